@@ -155,3 +155,50 @@ fn overrides_are_checked_against_the_table() {
         "params.speed: unknown key (allowed: alpha, slope, l, g, eps)"
     );
 }
+
+/// `[[terrain]]` tables: read, validated with named errors, written back, and only for a
+/// model that walks a terrain.
+#[test]
+fn terrain_in_scenario_files() {
+    let text = "model = 'kneed-walker-terrain'\n[[terrain]]\nlength = 2.0\nslope = 0.1\n[[terrain]]\nlength = 1.0\nslope = -0.05\n";
+    let s = Scenario::from_toml_str(text, "t").unwrap();
+    let t = s.terrain.clone().unwrap();
+    assert_eq!(t.segments.len(), 2);
+    assert_eq!((t.segments[1].length, t.segments[1].slope), (1.0, -0.05));
+    // The start stands on the first segment: the swing leg on its ground line.
+    assert!((s.initial[0] + s.initial[1] + 2.0 * 0.1).abs() < 1e-12);
+    let back = Scenario::from_toml_str(&s.to_toml(), "t").unwrap();
+    assert_eq!(back.terrain, s.terrain);
+    assert_eq!(back.initial, s.initial);
+    // Without [[terrain]]: the default hills, and no terrain written back.
+    let d = Scenario::from_toml_str("model = 'kneed-walker-terrain'\n", "d").unwrap();
+    assert!(d.terrain.is_none() && !d.to_toml().contains("[[terrain]]"));
+    assert_eq!(
+        d.build().unwrap().terrain(),
+        Some(&moit::terrain::Terrain::hills())
+    );
+    let e = err("model = 'kneed-walker-terrain'\n[[terrain]]\nlength = 2.0\nslope = 1.0\n");
+    assert!(
+        e.contains("terrain.segments[0].slope") && e.contains("(-pi/4, pi/4)"),
+        "{e}"
+    );
+    let e = err("model = 'kneed-walker-terrain'\n[[terrain]]\nlength = -2.0\nslope = 0.0\n");
+    assert!(e.contains("terrain.segments[0].length"), "{e}");
+    let e = err("model = 'kneed-walker-terrain'\n[[terrain]]\nlength = 2.0\nslop = 0.0\n");
+    assert!(e.contains("slop"), "{e}");
+    let e = err("model = 'kneed-walker'\n[[terrain]]\nlength = 2.0\nslope = 0.0\n");
+    assert!(
+        e.contains("terrain") && e.contains("kneed-walker-terrain"),
+        "{e}"
+    );
+    // set_terrain re-derives the start; a model without terrain refuses one.
+    let mut s2 = d.clone();
+    s2.set_terrain(Some(moit::terrain::Terrain::constant(-0.2, 10.0).unwrap()))
+        .unwrap();
+    assert!((s2.initial[0] + s2.initial[1] - 0.4).abs() < 1e-12);
+    let mut w = Scenario::builtin("kneed-walker").unwrap();
+    assert!(
+        w.set_terrain(Some(moit::terrain::Terrain::hills()))
+            .is_err()
+    );
+}

@@ -117,6 +117,8 @@ pub fn cycle_spec(kind: ModelKind) -> Option<CycleSpec> {
         | ModelKind::Duffing
         | ModelKind::Ship
         | ModelKind::BouncingBall => None,
+        // Its steps depend on where on the terrain the walker is: no one cycle.
+        ModelKind::KneedWalkerTerrain => None,
     }
 }
 

@@ -19,6 +19,18 @@
 //! integrator = { method = "dopri5", rtol = 1e-10, atol = 1e-10, h_max = 0.05 }
 //! ```
 //!
+//! A model that walks a terrain (`kneed-walker-terrain`) takes its slope segments in
+//! walking order (missing: [`Terrain::hills`]):
+//!
+//! ```toml
+//! [[terrain]]
+//! length = 3.0     # m along the surface
+//! slope = 0.4      # rad, > 0 downhill
+//! [[terrain]]
+//! length = 3.0
+//! slope = 0.28
+//! ```
+//!
 //! Unknown keys anywhere are errors, and so are values outside a parameter's range:
 //!
 //! ```
@@ -36,6 +48,7 @@ use crate::hybrid::Mode;
 use crate::models::{Model, ModelKind};
 use crate::params::Params;
 use crate::sim::{SimOptions, Simulation};
+use crate::terrain::{Segment, Terrain};
 
 /// The built-in scenarios: `(name, TOML text)`. These are the files under `scenarios/`.
 pub const BUILTIN: &[(&str, &str)] = &[
@@ -78,6 +91,14 @@ pub const BUILTIN: &[(&str, &str)] = &[
         include_str!("../../../scenarios/kneed-walker-cpg-slope.toml"),
     ),
     (
+        "kneed-walker-terrain",
+        include_str!("../../../scenarios/kneed-walker-terrain.toml"),
+    ),
+    (
+        "kneed-walker-terrain-steps",
+        include_str!("../../../scenarios/kneed-walker-terrain-steps.toml"),
+    ),
+    (
         "compass-gait",
         include_str!("../../../scenarios/compass-gait.toml"),
     ),
@@ -111,6 +132,8 @@ struct RawScenario {
     initial: BTreeMap<String, f64>,
     #[serde(default)]
     sim: Option<SimOptions>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    terrain: Option<Vec<Segment>>,
 }
 
 /// A validated scenario.
@@ -136,6 +159,9 @@ pub struct Scenario {
     pub initial_given: BTreeMap<String, f64>,
     /// Simulation settings.
     pub sim: SimOptions,
+    /// The terrain, for a model that walks one (`None`: its default); scenario files
+    /// give it as `[[terrain]]` tables of `length` (m) and `slope` (rad, > 0 downhill).
+    pub terrain: Option<Terrain>,
 }
 
 impl Scenario {
@@ -153,6 +179,7 @@ impl Scenario {
             initial,
             initial_given: BTreeMap::new(),
             sim: SimOptions::default(),
+            terrain: None,
         }
     }
 
@@ -223,8 +250,9 @@ impl Scenario {
         for (k, v) in &raw.params {
             params.set(k, *v)?;
         }
-        let system = model.build(&params)?;
-        let (default_mode, _) = model.default_initial(&params);
+        let terrain = raw.terrain.map(Terrain::new).transpose()?;
+        let system = model.build_on(&params, terrain.as_ref())?;
+        let (default_mode, _) = model.default_initial_on(&params, terrain.as_ref());
         let initial_mode = match &raw.initial_mode {
             None => default_mode,
             Some(m) => (0..system.mode_count())
@@ -253,7 +281,7 @@ impl Scenario {
                 });
             }
         }
-        let initial = Self::initial_state(model, &params, &raw.initial)?;
+        let initial = Self::initial_state(model, &params, terrain.as_ref(), &raw.initial)?;
         system.check_state(initial_mode, &initial)?;
         let sim = raw.sim.unwrap_or_default();
         sim.validate()?;
@@ -267,6 +295,7 @@ impl Scenario {
             initial,
             initial_given: raw.initial,
             sim,
+            terrain,
         })
     }
 
@@ -274,10 +303,11 @@ impl Scenario {
     fn initial_state(
         model: ModelKind,
         params: &Params,
+        terrain: Option<&Terrain>,
         given: &BTreeMap<String, f64>,
     ) -> Result<Vec<f64>, Error> {
-        let system = model.build(params)?;
-        let (_, mut initial) = model.default_initial(params);
+        let system = model.build_on(params, terrain)?;
+        let (_, mut initial) = model.default_initial_on(params, terrain);
         for (i, x) in initial.iter_mut().enumerate() {
             if let Some(v) = given.get(system.state_name(i).as_ref()) {
                 *x = *v;
@@ -303,6 +333,7 @@ impl Scenario {
                 .collect(),
             initial: self.initial_given.clone(),
             sim: Some(self.sim),
+            terrain: self.terrain.as_ref().map(|t| t.segments.clone()),
         };
         toml::to_string(&raw).unwrap_or_default()
     }
@@ -318,7 +349,12 @@ impl Scenario {
     /// Replace the parameters (validated values of this model) and re-derive the
     /// initial components that are not given explicitly.
     pub fn set_params(&mut self, params: Params) -> Result<(), Error> {
-        let initial = Self::initial_state(self.model, &params, &self.initial_given)?;
+        let initial = Self::initial_state(
+            self.model,
+            &params,
+            self.terrain.as_ref(),
+            &self.initial_given,
+        )?;
         self.params = params;
         self.initial = initial;
         Ok(())
@@ -347,9 +383,24 @@ impl Scenario {
         Ok(())
     }
 
-    /// Build the model.
+    /// Replace the terrain (validated; `None`: the model's default) and re-derive the
+    /// initial components that are not given explicitly. An error for a model that walks
+    /// no terrain.
+    pub fn set_terrain(&mut self, terrain: Option<Terrain>) -> Result<(), Error> {
+        let initial = Self::initial_state(
+            self.model,
+            &self.params,
+            terrain.as_ref(),
+            &self.initial_given,
+        )?;
+        self.terrain = terrain;
+        self.initial = initial;
+        Ok(())
+    }
+
+    /// Build the model (on the scenario's terrain, if it has one).
     pub fn build(&self) -> Result<Box<dyn Model>, Error> {
-        self.model.build(&self.params)
+        self.model.build_on(&self.params, self.terrain.as_ref())
     }
 
     /// Build the model and a simulation at the initial state.

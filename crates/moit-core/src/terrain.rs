@@ -32,15 +32,40 @@
 //! exactly the passive gait of `γ_gait` rotated by `b = γ_gait - γ`. At a transition the
 //! post-strike state lies on the old slope's rotated cycle, which is off the new one by
 //! the slope change (in all three angles); the passive basin absorbs it within a few steps
-//! or the walker falls. The thesis relies on its CPG's larger basin here; moit's terrain
-//! walker is the passive walker plus the offset (no CPG), and the tests report what that
-//! crosses.
+//! or the walker falls. The thesis relies on its CPG's larger basin here: the walker is
+//! any [`TerrainPlant`], the passive [`KneedWalker`] or the entrained [`KneedWalkerCpg`]
+//! (the registry model `kneed-walker-terrain`, eq. 6.6: `D u_o + u_1`). The largest
+//! slope change at a corner each survives (gait of 0.0504 rad; tests/
+//! thesis_6_4_terrain_cpg.rs): passive 0.026 rad towards steeper and 0.078 towards
+//! shallower, entrained 0.052 and 0.127. The entrained walker crosses the thesis's
+//! 0.4, 0.28, 0.17, 0.08 rad; in the other order (changes of 0.09-0.12 rad towards
+//! steeper) it falls at the first corner.
+//!
+//! ```
+//! use moit_core::models::{KneedWalkerCpg, ModelKind};
+//! use moit_core::scenario::Scenario;
+//! use moit_core::terrain::{OffsetPolicy, Terrain, TerrainWalker};
+//!
+//! // The registry model on the thesis's non-smooth terrain, from its scenario file.
+//! let s = Scenario::builtin("kneed-walker-terrain-steps").unwrap();
+//! let tw = TerrainWalker::new(
+//!     KneedWalkerCpg::from_params(&ModelKind::KneedWalkerCpg.default_params()),
+//!     s.terrain.clone().unwrap(),
+//!     OffsetPolicy::LookAhead { gait_slope: 0.0504, distance: 0.0 },
+//! );
+//! let walk = tw.walk(&s.initial, 30, s.sim).unwrap();
+//! assert!(!walk.fell());
+//! assert!(walk.steps[29].x_foot > 6.0); // past the second corner
+//! ```
 
 use std::borrow::Cow;
 
 use crate::Error;
+use crate::compose::Coupling;
 use crate::hybrid::{GuardSpec, HybridSystem, Jump, Mode, Termination};
-use crate::models::KneedWalker;
+use crate::models::{KNEED_WALKER_CPG_PARAMS, KneedWalker, KneedWalkerCpg};
+use crate::params::{ParamSpec, Params};
+use crate::pose::{Drawing, Role, v2};
 use crate::sim::{Outcome, SimOptions, Simulation};
 
 /// One straight piece of terrain.
@@ -222,20 +247,65 @@ impl OffsetPolicy {
     }
 }
 
-/// The kneed walker on a [`Terrain`] under an [`OffsetPolicy`] (see the module docs).
-#[derive(Debug, Clone, PartialEq)]
-pub struct TerrainWalker {
+/// A system whose first eight state components are the kneed walker's
+/// `[q1, q2, q3, q̇1, q̇2, q̇3, x_foot, step_time]` and whose modes, guards and resets are
+/// the walker's: the passive [`KneedWalker`] and the entrained [`KneedWalkerCpg`]. The
+/// terrain walker evaluates the walker's guards and resets on each step's slope.
+pub trait TerrainPlant: HybridSystem {
+    /// The kneed walker inside (its `slope` is replaced by each step's).
+    fn walker(&self) -> &KneedWalker;
+    /// The walker's joint torques at `(t, x)` when the system's own input is `u_ext`
+    /// (what the walker's guards, resets and checks see).
+    fn walker_input(&self, t: f64, x: &[f64], u_ext: &[f64], u: &mut [f64; 3]);
+}
+
+impl TerrainPlant for KneedWalker {
+    fn walker(&self) -> &KneedWalker {
+        self
+    }
+    fn walker_input(&self, _t: f64, _x: &[f64], u_ext: &[f64], u: &mut [f64; 3]) {
+        for (a, b) in u.iter_mut().zip(u_ext) {
+            *a = *b;
+        }
+    }
+}
+
+impl TerrainPlant for KneedWalkerCpg {
+    fn walker(&self) -> &KneedWalker {
+        KneedWalkerCpg::walker(self)
+    }
+    fn walker_input(&self, t: f64, x: &[f64], u_ext: &[f64], u: &mut [f64; 3]) {
+        let s = &self.system;
+        s.coupling.plant_input(
+            t,
+            &x[..8],
+            &x[KneedWalkerCpg::OSC..KneedWalkerCpg::OSC + 4],
+            u,
+        );
+        for (a, b) in u.iter_mut().zip(u_ext) {
+            *a += *b;
+        }
+    }
+}
+
+/// The kneed walker (passive, or entrained by its CPG: any [`TerrainPlant`]) on a
+/// [`Terrain`] under an [`OffsetPolicy`] (see the module docs). The state is the plant's
+/// followed by the step's slope and offset ([`TerrainWalker::slope_index`]).
+#[derive(Debug, Clone)]
+pub struct TerrainWalker<S = KneedWalker> {
     /// The walker (its `slope` is ignored: each step uses the terrain's).
-    pub walker: KneedWalker,
+    pub walker: S,
     /// The terrain.
     pub terrain: Terrain,
     /// The offset controller.
     pub policy: OffsetPolicy,
 }
 
-/// Index of the step's ground slope in the [`TerrainWalker`] state.
+/// Index of the step's ground slope in the passive [`TerrainWalker`]'s state (in general
+/// [`TerrainWalker::slope_index`]).
 pub const SLOPE: usize = 8;
-/// Index of the step's offset in the [`TerrainWalker`] state.
+/// Index of the step's offset in the passive [`TerrainWalker`]'s state (in general
+/// [`TerrainWalker::offset_index`]).
 pub const OFFSET: usize = 9;
 
 /// One step of a terrain walk.
@@ -275,37 +345,74 @@ impl Walk {
     }
 }
 
-impl TerrainWalker {
-    /// The walker with this step's slope.
-    fn at(&self, x: &[f64]) -> KneedWalker {
-        KneedWalker {
-            slope: x[SLOPE],
-            ..self.walker
+impl<S: TerrainPlant> TerrainWalker<S> {
+    /// The terrain walker of `walker` on `terrain` under `policy`.
+    pub fn new(walker: S, terrain: Terrain, policy: OffsetPolicy) -> Self {
+        Self {
+            walker,
+            terrain,
+            policy,
         }
     }
 
-    /// The start of a walk from a passive gait `gait` (post-heel-strike
-    /// `[q1, q2, q3, q̇1, q̇2, q̇3]`) with the stance foot at path distance `x_foot`: the
-    /// stance angle rotated by the policy's offset there, the rates kept, the swing leg on
-    /// the local ground.
+    /// Index of the step's ground slope in the state (after the plant's components).
+    pub fn slope_index(&self) -> usize {
+        self.walker.dim()
+    }
+
+    /// Index of the step's offset in the state.
+    pub fn offset_index(&self) -> usize {
+        self.walker.dim() + 1
+    }
+
+    /// The walker with this step's slope.
+    fn at(&self, x: &[f64]) -> KneedWalker {
+        KneedWalker {
+            slope: x[self.slope_index()],
+            ..*self.walker.walker()
+        }
+    }
+
+    fn walker_input(&self, t: f64, x: &[f64], u: &[f64]) -> [f64; 3] {
+        let mut v = [0.0; 3];
+        self.walker.walker_input(t, x, u, &mut v);
+        v
+    }
+
+    /// The start of a walk from a gait `gait` just after a heel strike (the plant's
+    /// state, or at least its `[q1, q2, q3, q̇1, q̇2, q̇3]`; components past `step_time`,
+    /// such as the CPG's, are copied) with the stance foot at path distance `x_foot`: the
+    /// stance angle rotated by the policy's offset there, the rates kept, the swing leg
+    /// on the local ground.
     pub fn start(&self, gait: &[f64], x_foot: f64) -> Vec<f64> {
+        let n = self.walker.dim();
         let slope = self.terrain.slope_at(x_foot);
         let b = self.policy.offset(&self.terrain, x_foot);
+        let mut x = vec![0.0; n + 2];
+        let k = gait.len().min(n);
+        x[..k].copy_from_slice(&gait[..k]);
         // The gait's stance angle rotated by b; the swing leg on the step's ground
         // (q2 = -2 slope - q1: the gait's own q2 + b when b matches the slope).
-        let q1 = gait[0] + b;
-        let q2 = -2.0 * slope - q1;
-        vec![q1, q2, q2, gait[3], gait[4], gait[4], x_foot, 0.0, slope, b]
+        x[0] = gait[0] + b;
+        x[1] = -2.0 * slope - x[0];
+        x[2] = x[1];
+        x[5] = x[4];
+        x[6] = x_foot;
+        x[7] = 0.0;
+        x[n] = slope;
+        x[n + 1] = b;
+        x
     }
 
     /// Walk `steps` heel strikes from `x0` (mode knee-free), or until the walker falls.
     pub fn walk(&self, x0: &[f64], steps: usize, options: SimOptions) -> Result<Walk, Error> {
         let mut sim = Simulation::new(self, KneedWalker::KNEE_FREE, x0, options)?;
+        let (si, oi) = (self.slope_index(), self.offset_index());
         let mut records = Vec::with_capacity(steps);
         let mut t_prev = 0.0;
         let mut before = x0.to_vec();
         while records.len() < steps {
-            let t_limit = sim.time() + self.walker.max_step_time + 1.0;
+            let t_limit = sim.time() + self.walker.walker().max_step_time + 1.0;
             match sim.run_to_event(t_limit, &mut (), |m, g| {
                 m == KneedWalker::KNEE_LOCKED && g == KneedWalker::HEEL_STRIKE
             }) {
@@ -313,8 +420,8 @@ impl TerrainWalker {
                     let x = sim.state();
                     records.push(StepRecord {
                         x_foot: before[6],
-                        slope: before[SLOPE],
-                        offset: before[OFFSET],
+                        slope: before[si],
+                        offset: before[oi],
                         length: x[6] - before[6],
                         duration: t - t_prev,
                         q1_after: x[0],
@@ -338,53 +445,112 @@ impl TerrainWalker {
             end: sim.state().to_vec(),
         })
     }
+
+    /// The configuration in world coordinates: the walker drawn with its stance foot on
+    /// the terrain at `x_foot`, and the terrain's segments near it.
+    pub fn draw_at(&self, mode: Mode, x: &[f64]) -> Drawing {
+        let w = self.at(x);
+        let mut d = w.draw_at(mode, &x[..8]);
+        let (sg, cg) = w.slope.sin_cos();
+        let (fx, fy) = self.terrain.point_at(x[6]);
+        let shift = v2(fx - x[6] * cg, fy + x[6] * sg);
+        d.segments.retain(|s| s.role != Role::Ground);
+        for s in &mut d.segments {
+            s.a += shift;
+            s.b += shift;
+        }
+        for c in &mut d.discs {
+            c.center += shift;
+        }
+        d.focus += shift;
+        // The ground from a few leg lengths behind to a few ahead, with every corner.
+        let l = w.leg_length();
+        let (from, to) = (x[6] - 4.0 * l, x[6] + 6.0 * l);
+        let mut s = from;
+        let mut start = 0.0;
+        let mut corners = Vec::new();
+        for seg in &self.terrain.segments {
+            start += seg.length;
+            if start > from && start < to {
+                corners.push(start);
+            }
+        }
+        for c in corners.into_iter().chain(std::iter::once(to)) {
+            let (a, b) = (self.terrain.point_at(s), self.terrain.point_at(c));
+            d.line(v2(a.0, a.1), v2(b.0, b.1), Role::Ground);
+            s = c;
+        }
+        d
+    }
+
+    /// Check an initial state: its length, the walker's own check on the step's slope.
+    pub fn check_initial(&self, mode: Mode, x: &[f64]) -> Result<(), Error> {
+        let n = self.walker.dim() + 2;
+        if x.len() != n {
+            return Err(Error::Dimension {
+                field: "initial".into(),
+                expected: n,
+                got: x.len(),
+            });
+        }
+        self.at(x).check_initial(mode, &x[..8])
+    }
 }
 
-impl HybridSystem for TerrainWalker {
+impl<S: TerrainPlant> HybridSystem for TerrainWalker<S> {
     fn dim(&self) -> usize {
-        10
+        self.walker.dim() + 2
     }
     fn input_dim(&self) -> usize {
         3
     }
     fn state_name(&self, i: usize) -> Cow<'static, str> {
-        match i {
-            SLOPE => "slope".into(),
-            OFFSET => "offset".into(),
-            _ => self.walker.state_name(i),
+        let n = self.walker.dim();
+        if i == n {
+            "slope".into()
+        } else if i == n + 1 {
+            "offset".into()
+        } else {
+            self.walker.state_name(i)
         }
     }
     fn input_name(&self, i: usize) -> Cow<'static, str> {
         self.walker.input_name(i)
     }
     fn mode_count(&self) -> usize {
-        2
+        self.walker.mode_count()
     }
     fn mode_name(&self, mode: Mode) -> Cow<'static, str> {
         self.walker.mode_name(mode)
     }
     fn flow(&self, mode: Mode, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
-        let b = x[OFFSET];
+        let n = self.walker.dim();
+        let b = x[n + 1];
         let mut v = [0.0; 3];
         for (k, vk) in v.iter_mut().enumerate() {
             *vk = u.get(k).copied().unwrap_or(0.0);
         }
         if b != 0.0 {
-            let n = self.walker.gravity(&x[..3]);
-            let nb = self.walker.gravity(&[x[0] - b, x[1] - b, x[2] - b]);
+            // The offset action u = N(q) - N(q - b) (crate::models::walker_actions);
+            // gravity is in world angles, so it does not depend on the step's slope.
+            let w = self.walker.walker();
+            let g = w.gravity(&x[..3]);
+            let gb = w.gravity(&[x[0] - b, x[1] - b, x[2] - b]);
             for k in 0..3 {
-                v[k] += n[k] - nb[k];
+                v[k] += g[k] - gb[k];
             }
         }
-        self.walker.flow(mode, t, &x[..8], &v, &mut dx[..8]);
-        dx[SLOPE] = 0.0;
-        dx[OFFSET] = 0.0;
+        // The walker's flow does not read its slope either (only guards and resets do).
+        self.walker.flow(mode, t, &x[..n], &v, &mut dx[..n]);
+        dx[n] = 0.0;
+        dx[n + 1] = 0.0;
     }
     fn guards(&self, mode: Mode) -> &[GuardSpec] {
         self.walker.guards(mode)
     }
     fn guard(&self, mode: Mode, index: usize, t: f64, x: &[f64], u: &[f64]) -> f64 {
-        self.at(x).guard(mode, index, t, &x[..8], u)
+        let v = self.walker_input(t, x, u);
+        self.at(x).guard(mode, index, t, &x[..8], &v)
     }
     fn reset(
         &self,
@@ -395,18 +561,132 @@ impl HybridSystem for TerrainWalker {
         u: &[f64],
         xp: &mut [f64],
     ) -> Jump {
+        // Everything past the walker's eight components (the CPG's state, the slope and
+        // the offset) passes through the strike; the slope and offset are then set anew.
         xp.copy_from_slice(x);
-        let jump = self.at(x).reset(mode, index, t, &x[..8], u, &mut xp[..8]);
+        let v = self.walker_input(t, x, u);
+        let jump = self.at(x).reset(mode, index, t, &x[..8], &v, &mut xp[..8]);
         if mode == KneedWalker::KNEE_LOCKED
             && index == KneedWalker::HEEL_STRIKE
             && matches!(jump, Jump::To(_))
         {
-            xp[SLOPE] = self.terrain.slope_at(xp[6]);
-            xp[OFFSET] = self.policy.offset(&self.terrain, xp[6]);
+            let n = self.walker.dim();
+            xp[n] = self.terrain.slope_at(xp[6]);
+            xp[n + 1] = self.policy.offset(&self.terrain, xp[6]);
         }
         jump
     }
     fn check(&self, mode: Mode, t: f64, x: &[f64], u: &[f64]) -> Option<Termination> {
-        self.at(x).check(mode, t, &x[..8], u)
+        let v = self.walker_input(t, x, u);
+        self.at(x).check(mode, t, &x[..8], &v)
+    }
+}
+
+/// Parameter table of the `kneed-walker-terrain` model: the entrained walker's
+/// ([`crate::models::KNEED_WALKER_CPG_PARAMS`]; its `slope` is replaced by the terrain's)
+/// and the look-ahead offset controller's (applied from the next heel strike, so live).
+pub const KNEED_WALKER_TERRAIN_PARAMS: &[ParamSpec] = &[
+    KNEED_WALKER_CPG_PARAMS[0],
+    KNEED_WALKER_CPG_PARAMS[1],
+    KNEED_WALKER_CPG_PARAMS[2],
+    KNEED_WALKER_CPG_PARAMS[3],
+    KNEED_WALKER_CPG_PARAMS[4],
+    KNEED_WALKER_CPG_PARAMS[5],
+    KNEED_WALKER_CPG_PARAMS[6],
+    KNEED_WALKER_CPG_PARAMS[8],
+    KNEED_WALKER_CPG_PARAMS[9],
+    KNEED_WALKER_CPG_PARAMS[10],
+    KNEED_WALKER_CPG_PARAMS[11],
+    KNEED_WALKER_CPG_PARAMS[12],
+    KNEED_WALKER_CPG_PARAMS[13],
+    KNEED_WALKER_CPG_PARAMS[14],
+    KNEED_WALKER_CPG_PARAMS[15],
+    ParamSpec::new(
+        "look_ahead",
+        "1",
+        1.0,
+        0.0,
+        1.0,
+        "offset controller: 1 = look ahead (offset = gait_slope - slope ahead), 0 = off",
+    )
+    .live(),
+    ParamSpec::new(
+        "gait_slope",
+        "rad",
+        DEFAULT_GAIT_SLOPE,
+        -0.02,
+        0.1,
+        "slope whose entrained gait is walked everywhere (the offset rotates it)",
+    )
+    .live(),
+    ParamSpec::new(
+        "look_ahead_distance",
+        "m",
+        0.0,
+        0.0,
+        5.0,
+        "how far past the new stance foot the controller averages the slope (0: that step's)",
+    )
+    .live(),
+];
+
+/// Default `gait_slope`: the slope of Chen's passive gait, whose entrained version has
+/// the widest basin of the gaits tried (0.03, 0.0504, 0.07 rad on the hills terrain).
+pub const DEFAULT_GAIT_SLOPE: f64 = 0.0504;
+
+impl Terrain {
+    /// The default terrain of the `kneed-walker-terrain` model: 2 m segments over two
+    /// hills, from Chen's slope down to level, up 0.06 rad and down 0.09 rad, changes of
+    /// 0.03 rad between segments (which the entrained walker absorbs and the passive
+    /// one, whose basin takes 0.027 rad towards steeper, does not).
+    pub fn hills() -> Self {
+        let slopes = [
+            0.0504, 0.03, 0.0, -0.03, -0.06, -0.03, 0.0, 0.03, 0.06, 0.09, 0.06, 0.03, 0.0,
+        ];
+        Self {
+            segments: slopes
+                .iter()
+                .map(|&slope| Segment { length: 2.0, slope })
+                .collect(),
+        }
+    }
+}
+
+impl TerrainWalker<KneedWalkerCpg> {
+    /// The `kneed-walker-terrain` model from a validated parameter set of
+    /// [`KNEED_WALKER_TERRAIN_PARAMS`] and a terrain.
+    pub fn from_params(p: &Params, terrain: Terrain) -> Self {
+        let mut cpg = Params::defaults("kneed-walker-cpg", KNEED_WALKER_CPG_PARAMS);
+        for spec in KNEED_WALKER_CPG_PARAMS {
+            if spec.key != "slope" {
+                // Same table entries, so the value is in range.
+                let _ = cpg.set(spec.key, p.get(spec.key));
+            }
+        }
+        let policy = if p.get("look_ahead") >= 0.5 {
+            OffsetPolicy::LookAhead {
+                gait_slope: p.get("gait_slope"),
+                distance: p.get("look_ahead_distance"),
+            }
+        } else {
+            OffsetPolicy::Passive
+        };
+        Self::new(KneedWalkerCpg::from_params(&cpg), terrain, policy)
+    }
+
+    /// A start on the entrained gait of the policy's gait slope (the terrain's slope at
+    /// 0 without the controller), rotated onto the terrain at path distance 0.
+    pub fn default_initial(&self) -> (Mode, Vec<f64>) {
+        let gait_slope = match self.policy {
+            OffsetPolicy::LookAhead { gait_slope, .. } => gait_slope,
+            OffsetPolicy::Fixed { offset } => self.terrain.slope_at(0.0) + offset,
+            OffsetPolicy::Passive => self.terrain.slope_at(0.0),
+        };
+        let on_gait = self.walker.with_walker(KneedWalker {
+            slope: gait_slope,
+            ..*self.walker.walker()
+        });
+        let (mode, gait) = on_gait.default_initial();
+        (mode, self.start(&gait, 0.0))
     }
 }

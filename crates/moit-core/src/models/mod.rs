@@ -40,6 +40,7 @@ use crate::Error;
 use crate::hybrid::{HybridSystem, Invariants, Mode};
 use crate::params::{ParamSpec, Params};
 use crate::pose::Drawing;
+use crate::terrain::{KNEED_WALKER_TERRAIN_PARAMS, Terrain, TerrainWalker};
 
 /// A model as the fronts use it: a hybrid system that can also report its energy, draw
 /// itself and check an initial state. Object safe: fronts hold `Box<dyn Model>`.
@@ -71,6 +72,10 @@ pub trait Model: HybridSystem + Send + Sync {
     fn phase_pairs(&self) -> Vec<(usize, usize)> {
         vec![(0, 1)]
     }
+    /// The terrain, for models that walk one.
+    fn terrain(&self) -> Option<&Terrain> {
+        None
+    }
 }
 
 /// Every model of moit.
@@ -101,6 +106,9 @@ pub enum ModelKind {
     KneedWalker,
     /// [`KneedWalkerCpg`], thesis 6.2 (the kneed walker with a CPG at the hip).
     KneedWalkerCpg,
+    /// [`TerrainWalker`] of the entrained walker with the look-ahead offset controller,
+    /// thesis 6.4.2 (fig. 6.41-6.45).
+    KneedWalkerTerrain,
 }
 
 impl ModelKind {
@@ -118,6 +126,7 @@ impl ModelKind {
         ModelKind::SimplestWalker,
         ModelKind::KneedWalker,
         ModelKind::KneedWalkerCpg,
+        ModelKind::KneedWalkerTerrain,
     ];
 
     /// Kebab-case name used in scenario files and on the command line.
@@ -135,6 +144,7 @@ impl ModelKind {
             ModelKind::SimplestWalker => "simplest-walker",
             ModelKind::KneedWalker => "kneed-walker",
             ModelKind::KneedWalkerCpg => "kneed-walker-cpg",
+            ModelKind::KneedWalkerTerrain => "kneed-walker-terrain",
         }
     }
 
@@ -161,6 +171,9 @@ impl ModelKind {
             ModelKind::KneedWalkerCpg => {
                 "kneed walker with a CPG at the hip, on level ground (thesis 6.2)"
             }
+            ModelKind::KneedWalkerTerrain => {
+                "entrained kneed walker on terrain, look-ahead offset controller (thesis 6.4.2)"
+            }
         }
     }
 
@@ -179,6 +192,7 @@ impl ModelKind {
             ModelKind::SimplestWalker => SIMPLEST_WALKER_PARAMS,
             ModelKind::KneedWalker => KNEED_WALKER_PARAMS,
             ModelKind::KneedWalkerCpg => KNEED_WALKER_CPG_PARAMS,
+            ModelKind::KneedWalkerTerrain => KNEED_WALKER_TERRAIN_PARAMS,
         }
     }
 
@@ -187,8 +201,24 @@ impl ModelKind {
         Params::defaults(self.name(), self.params())
     }
 
-    /// A sensible initial `(mode, state)` for these parameters.
+    /// Whether the model walks a [`Terrain`] (given by scenario files' `[[terrain]]`).
+    pub fn walks_terrain(self) -> bool {
+        self == ModelKind::KneedWalkerTerrain
+    }
+
+    /// A sensible initial `(mode, state)` for these parameters (on the model's default
+    /// terrain, for a model that walks one).
     pub fn default_initial(self, params: &Params) -> (Mode, Vec<f64>) {
+        self.default_initial_on(params, None)
+    }
+
+    /// [`ModelKind::default_initial`] on `terrain` (`None`: the default terrain; ignored
+    /// by models that walk none).
+    pub fn default_initial_on(
+        self,
+        params: &Params,
+        terrain: Option<&Terrain>,
+    ) -> (Mode, Vec<f64>) {
         match self {
             ModelKind::MassSpring | ModelKind::DampedSpring | ModelKind::Duffing => {
                 (0, vec![1.0, 0.0])
@@ -215,6 +245,10 @@ impl ModelKind {
             }
             ModelKind::KneedWalker => KneedWalker::from_params(params).default_initial(),
             ModelKind::KneedWalkerCpg => KneedWalkerCpg::from_params(params).default_initial(),
+            ModelKind::KneedWalkerTerrain => {
+                let terrain = terrain.cloned().unwrap_or_else(Terrain::hills);
+                TerrainWalker::<KneedWalkerCpg>::from_params(params, terrain).default_initial()
+            }
         }
     }
 
@@ -234,8 +268,34 @@ impl ModelKind {
             })
     }
 
-    /// Build the model from parameters (which must belong to this model).
+    /// Build the model from parameters (which must belong to this model), on its default
+    /// terrain if it walks one.
     pub fn build(self, params: &Params) -> Result<Box<dyn Model>, Error> {
+        self.build_on(params, None)
+    }
+
+    /// Build the model on `terrain` (`None`: the default, [`Terrain::hills`]). A terrain
+    /// given to a model that walks none is an error.
+    pub fn build_on(
+        self,
+        params: &Params,
+        terrain: Option<&Terrain>,
+    ) -> Result<Box<dyn Model>, Error> {
+        if terrain.is_some() && !self.walks_terrain() {
+            return Err(Error::Invalid {
+                field: "terrain".into(),
+                message: format!(
+                    "'{}' walks no terrain (models that do: {})",
+                    self.name(),
+                    Self::ALL
+                        .iter()
+                        .filter(|k| k.walks_terrain())
+                        .map(|k| k.name())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            });
+        }
         if params.model() != self.name() {
             return Err(Error::Invalid {
                 field: "params".into(),
@@ -262,6 +322,12 @@ impl ModelKind {
             ModelKind::SimplestWalker => Box::new(SimplestWalker::from_params(params)),
             ModelKind::KneedWalker => Box::new(KneedWalker::from_params(params)),
             ModelKind::KneedWalkerCpg => Box::new(KneedWalkerCpg::from_params(params)),
+            ModelKind::KneedWalkerTerrain => {
+                let terrain = terrain.cloned().unwrap_or_else(Terrain::hills);
+                Box::new(TerrainWalker::<KneedWalkerCpg>::from_params(
+                    params, terrain,
+                ))
+            }
         })
     }
 }
@@ -499,5 +565,33 @@ impl Model for KneedWalkerCpg {
     }
     fn phase_pairs(&self) -> Vec<(usize, usize)> {
         self.walker().phase_pairs()
+    }
+}
+
+impl Model for TerrainWalker<KneedWalkerCpg> {
+    fn kind(&self) -> ModelKind {
+        ModelKind::KneedWalkerTerrain
+    }
+    fn cpg_output(&self, x: &[f64]) -> Option<(&'static str, f64)> {
+        Some(("CPG output: hip torque (N m)", self.walker.hip_torque(x)))
+    }
+    fn dof(&self) -> Option<usize> {
+        Some(3)
+    }
+    /// The walker's energy (the CPG has none; the potential is in world angles).
+    fn energy(&self, mode: Mode, x: &[f64]) -> Option<f64> {
+        Some(Invariants::energy(self.walker.walker(), mode, &x[..8]))
+    }
+    fn draw(&self, mode: Mode, x: &[f64], _u: &[f64]) -> Drawing {
+        self.draw_at(mode, x)
+    }
+    fn check_state(&self, mode: Mode, x: &[f64]) -> Result<(), Error> {
+        self.check_initial(mode, x)
+    }
+    fn phase_pairs(&self) -> Vec<(usize, usize)> {
+        self.walker.walker().phase_pairs()
+    }
+    fn terrain(&self) -> Option<&Terrain> {
+        Some(&self.terrain)
     }
 }
