@@ -22,6 +22,7 @@
 pub mod cycle;
 pub mod export;
 pub mod state;
+mod terrain_editor;
 mod view;
 
 use std::time::Instant;

@@ -27,6 +27,7 @@ use moit_core::models::{Model, ModelKind};
 use moit_core::pose::{Drawing, Role};
 use moit_core::scenario::{BUILTIN, Scenario};
 use moit_core::sim::{Event, Observer, Outcome, Simulation, StepView, Trace};
+use moit_core::terrain::{Segment, Terrain};
 
 use crate::cycle::{CycleJobs, CycleStatus, LimitCycle};
 
@@ -426,6 +427,35 @@ impl AppState {
                     self.events_before += self.sim.events();
                     self.sim = sim;
                 }
+                self.error = None;
+                self.cycle.request(&self.scenario);
+                Ok(())
+            }
+            Err(message) => {
+                self.error = Some(message.clone());
+                Err(message)
+            }
+        }
+    }
+
+    /// The terrain the model walks, if it walks one.
+    pub fn terrain(&self) -> Option<&Terrain> {
+        self.model().terrain()
+    }
+
+    /// Replace the terrain (validated by the core: the error names the segment and the
+    /// allowed range, and the run goes on unchanged) and restart on it.
+    pub fn set_terrain(&mut self, terrain: Vec<Segment>) -> Result<(), String> {
+        let mut scenario = self.scenario.clone();
+        let result = Terrain::new(terrain)
+            .and_then(|t| scenario.set_terrain(Some(t)))
+            .map_err(|e| e.to_string())
+            .and_then(|()| simulation_for(&mut scenario));
+        match result {
+            Ok(sim) => {
+                self.scenario = scenario;
+                self.sim = sim;
+                self.restarted();
                 self.error = None;
                 self.cycle.request(&self.scenario);
                 Ok(())

@@ -203,6 +203,7 @@ fn controls(ui: &mut egui::Ui, state: &mut AppState) {
         // A built-in scenario that fails to load is a bug in the core; the error shows.
         let _ = state.load(name);
     }
+    crate::terrain_editor::terrain_editor(ui, state);
 
     let specs = state.scenario().params.specs();
     let mut change: Option<(&str, f64)> = None;
@@ -214,6 +215,10 @@ fn controls(ui: &mut egui::Ui, state: &mut AppState) {
         ui.separator();
         ui.label(RichText::new(*title).strong());
         for spec in group {
+            if spec.unit == "on/off" {
+                // A switch, shown by its own panel (the terrain editor's look-ahead).
+                continue;
+            }
             let Ok(mut value) = state.scenario().params.try_get(spec.key) else {
                 continue;
             };

@@ -563,6 +563,7 @@ fn app_every_model_opens_runs_and_draws() {
                 | ModelKind::SimplestWalker
                 | ModelKind::KneedWalker
                 | ModelKind::KneedWalkerCpg
+                | ModelKind::KneedWalkerTerrain
         );
         assert_eq!(s.is_walker(), walker, "{kind}");
     }
@@ -655,4 +656,47 @@ fn app_png_export_crops_the_phase_portrait() {
     h.get_by_label("Export PNG").click();
     h.step();
     h.get_by_label_contains("no path given");
+}
+
+/// The terrain editor (issue: "a list of slope segments; the look-ahead offset
+/// controller on or off"): shown for the terrain walker only; adding a segment, a preset
+/// and the look-ahead switch change the scenario and restart the run; a bad segment
+/// keeps the run and shows the core's message.
+#[test]
+fn terrain_editor_edits_segments_and_the_controller() {
+    let mut h = harness(MoitApp::from_scenario("kneed-walker"));
+    h.run_steps(2);
+    assert!(h.query_by_label("Add segment").is_none());
+    let mut h = harness(MoitApp::from_scenario("kneed-walker-terrain"));
+    h.run_steps(2);
+    let n = h.state().state.terrain().unwrap().segments.len();
+    let restarts = h.state().state.restarts();
+    h.get_by_label("Add segment").click();
+    h.run_steps(2);
+    let state = &h.state().state;
+    assert_eq!(state.terrain().unwrap().segments.len(), n + 1);
+    assert_eq!(
+        state.scenario().terrain.as_ref().unwrap().segments.len(),
+        n + 1
+    );
+    assert!(state.restarts() > restarts);
+    // The run walks the edited terrain.
+    h.run_steps(30);
+    assert!(time(&h) > 0.2 && h.state().state.status() != RunStatus::Ended);
+    // The switch turns the controller off (a live parameter).
+    assert_eq!(h.state().state.scenario().params.get("look_ahead"), 1.0);
+    h.get_by_label("Look-ahead offset controller").click();
+    h.run_steps(2);
+    assert_eq!(h.state().state.scenario().params.get("look_ahead"), 0.0);
+    // A bad terrain from code: message kept, terrain unchanged, still running.
+    let before = h.state().state.terrain().unwrap().clone();
+    let bad = vec![moit_core::terrain::Segment {
+        length: 1.0,
+        slope: 2.0,
+    }];
+    let e = h.state_mut().state.set_terrain(bad).unwrap_err();
+    assert!(e.contains("terrain.segments[0].slope"), "{e}");
+    h.run_steps(2);
+    assert_eq!(h.state().state.terrain().unwrap(), &before);
+    assert!(h.state().state.error().is_some());
 }

@@ -66,7 +66,9 @@ impl ParamSpec {
 
     /// `"[min, max] unit"`.
     pub fn range_text(&self) -> String {
-        if self.unit == "1" || self.unit.is_empty() {
+        if self.unit == "on/off" {
+            format!("[{}, {}] (0 off, 1 on)", self.min, self.max)
+        } else if self.unit == "1" || self.unit.is_empty() {
             format!("[{}, {}]", self.min, self.max)
         } else {
             format!("[{}, {}] {}", self.min, self.max, self.unit)

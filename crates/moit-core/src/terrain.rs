@@ -603,7 +603,7 @@ pub const KNEED_WALKER_TERRAIN_PARAMS: &[ParamSpec] = &[
     KNEED_WALKER_CPG_PARAMS[15],
     ParamSpec::new(
         "look_ahead",
-        "1",
+        "on/off",
         1.0,
         0.0,
         1.0,
@@ -649,6 +649,33 @@ impl Terrain {
                 .map(|&slope| Segment { length: 2.0, slope })
                 .collect(),
         }
+    }
+}
+
+impl Terrain {
+    /// Named terrains for fronts to offer (the app's terrain editor): the default hills,
+    /// the thesis's non-smooth terrain (fig. 6.44, 3 m each), a continuously varying
+    /// slope (fig. 6.41: `0.1 sin(2π s / 10 m)` in 0.5 m segments) and level ground.
+    pub fn presets() -> Vec<(&'static str, Terrain)> {
+        let tau = 2.0 * std::f64::consts::PI;
+        let level = Segment {
+            length: 10.0,
+            slope: 0.0,
+        };
+        let mut presets = vec![("hills", Self::hills())];
+        if let Ok(t) = Self::steps(&[0.4, 0.28, 0.17, 0.08], 3.0) {
+            presets.push(("thesis fig. 6.44: 0.4, 0.28, 0.17, 0.08 rad", t));
+        }
+        if let Ok(t) = Self::sampled(|s| 0.1 * (tau * s / 10.0).sin(), 30.0, 60) {
+            presets.push(("varying: 0.1 sin(2 pi s / 10 m)", t));
+        }
+        presets.push((
+            "level",
+            Self {
+                segments: vec![level],
+            },
+        ));
+        presets
     }
 }
 
