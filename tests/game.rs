@@ -102,3 +102,62 @@ fn action_parameters_change_live() {
     let err = c.set_param("eps=9").unwrap_err().to_string();
     assert!(err.starts_with("params.eps = 9: out of range"), "{err}");
 }
+
+/// One push for every front: in the knee-locked phase a push keeps the knee locked
+/// (`q̇3 = q̇2`), a forward push speeds the hip forward, and the errors name the field.
+#[test]
+fn walker_push_keeps_the_locked_knee_and_goes_forward() {
+    let s = Scenario::builtin("kneed-walker-cpg").unwrap();
+    let mut c = Character::new(&s, 1e-3).unwrap();
+    // Into the knee-locked phase of a step.
+    let mut frames = 0;
+    while c.simulation().mode() != moit::models::KneedWalker::KNEE_LOCKED {
+        assert!(c.step(1.0 / 600.0).is_none());
+        frames += 1;
+        assert!(frames < 6000);
+    }
+    let forward = c.forward_push().unwrap();
+    assert_eq!(forward, vec![-1.0, 0.0, 0.0]);
+    c.push(&[0.0, 0.2, 0.0]).unwrap();
+    let x = c.simulation().state();
+    assert_eq!(x[5], x[4], "the shank moves with the thigh");
+    let hip = c.pose().focus.x;
+    let mut pushed = Character::new(&s, 1e-3).unwrap();
+    let mut plain = Character::new(&s, 1e-3).unwrap();
+    pushed.push(&[-0.1, 0.0, 0.0]).unwrap();
+    for _ in 0..6 {
+        pushed.step(1.0 / 60.0);
+        plain.step(1.0 / 60.0);
+    }
+    assert!(pushed.pose().focus.x > plain.pose().focus.x + 1e-3);
+    assert!(hip.is_finite());
+    let e = c.push(&[0.1]).unwrap_err().to_string();
+    assert!(e.contains("push"), "{e}");
+    let e = c.push(&[f64::NAN, 0.0, 0.0]).unwrap_err().to_string();
+    assert!(e.contains("push[0]"), "{e}");
+}
+
+/// A character on terrain keeps its terrain when a parameter changes live, and its pose
+/// stands on the terrain.
+#[test]
+fn terrain_character_keeps_its_terrain() {
+    let s = Scenario::builtin("kneed-walker-terrain-steps").unwrap();
+    let mut c = Character::new(&s, 1e-3).unwrap();
+    for _ in 0..120 {
+        assert!(c.step(1.0 / 60.0).is_none());
+    }
+    c.set_param("gait_slope=0.04").unwrap();
+    let t = c.simulation().system().terrain().unwrap().clone();
+    assert_eq!(Some(&t), s.terrain.as_ref());
+    let x = c.simulation().state().to_vec();
+    let (fx, fy) = t.point_at(x[6]);
+    let low = c
+        .pose()
+        .segments
+        .iter()
+        .filter(|g| g.role == moit::pose::Role::Stance)
+        .flat_map(|g| [g.a, g.b])
+        .min_by(|a, b| a.y.total_cmp(&b.y))
+        .unwrap();
+    assert!((low.x - fx as f32).abs() < 1e-4 && (low.y - fy as f32).abs() < 1e-4);
+}

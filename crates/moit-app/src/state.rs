@@ -521,20 +521,22 @@ impl AppState {
         if self.outcome.is_some() {
             return Err(format!("cannot {word}: the run has ended (reset first)"));
         }
-        let dof = self.model().dof().ok_or_else(|| {
-            format!(
-                "cannot {word}: model '{}' has no velocity coordinates",
-                self.model_kind()
-            )
-        })?;
-        let before = self.sim.state().to_vec();
-        let mut x = before.clone();
-        let dv = direction.signum() * self.forward_sign() * self.push_size;
-        x[dof] += dv;
         let mode = self.sim.mode();
-        self.sim
-            .set_state(mode, &x)
-            .map_err(|e| format!("cannot {word}: {e}"))?;
+        let forward = self
+            .model()
+            .forward_push(mode, self.sim.state(), self.sim.input())
+            .ok_or_else(|| {
+                format!(
+                    "cannot {word}: model '{}' has no velocity coordinates",
+                    self.model_kind()
+                )
+            })?;
+        let before = self.sim.state().to_vec();
+        let scale = direction.signum() * self.push_size;
+        let dv: Vec<f64> = forward.iter().map(|f| f * scale).collect();
+        moit_core::models::push(&mut self.sim, &dv).map_err(|e| format!("cannot {word}: {e}"))?;
+        let x = self.sim.state().to_vec();
+        let dof = dv.len();
         push_bounded(
             &mut self.events,
             EventMark {
@@ -551,27 +553,20 @@ impl AppState {
         self.piece += 1;
         self.record_sample();
         Ok(format!(
-            "{word}: {} {dv:+.3} at t = {:.3} s",
+            "{word}: {} {:+.3} at t = {:.3} s",
             self.state_name(dof),
+            dv[0],
             self.sim.time()
         ))
     }
 
-    /// +1 if increasing the first coordinate moves the drawing's focus forward (+x),
-    /// -1 if backward (a walker's stance angle grows backwards), +1 when it does not move.
+    /// +1 if increasing the first velocity pushes the model forward (+x), -1 if it
+    /// pushes it backward (a walker's stance angle grows backwards); see
+    /// `Model::forward_push`.
     pub fn forward_sign(&self) -> f64 {
-        let mode = self.sim.mode();
-        let mut x = self.sim.state().to_vec();
-        let Some(&q0) = x.first() else {
-            return 1.0;
-        };
-        let h = 1e-4;
-        let u = self.sim.input();
-        x[0] = q0 + h;
-        let ahead = self.model().draw(mode, &x, u).focus.x;
-        x[0] = q0 - h;
-        let behind = self.model().draw(mode, &x, u).focus.x;
-        if ahead < behind { -1.0 } else { 1.0 }
+        self.model()
+            .forward_push(self.sim.mode(), self.sim.state(), self.sim.input())
+            .map_or(1.0, |f| f[0])
     }
 
     /// Pause or resume.

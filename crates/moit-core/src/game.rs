@@ -30,7 +30,6 @@
 //! ```
 
 use crate::Error;
-use crate::hybrid::Mode;
 use crate::integrate::Method;
 use crate::models::Model;
 use crate::pose::Drawing;
@@ -112,37 +111,28 @@ impl Character {
 
     /// A push (or, with negative values, a pull): add `delta_velocity` to the velocity
     /// components of the state (the second half of `[q, q̇]` for mechanical models; the
-    /// slice must have one entry per coordinate). Errors name the field.
+    /// slice must have one entry per coordinate; a locked knee stays locked). Errors name
+    /// the field. The same push as the app's ([`crate::models::push`]).
     pub fn push(&mut self, delta_velocity: &[f64]) -> Result<(), Error> {
-        let dof = self.sim.system().dof().ok_or_else(|| Error::Invalid {
-            field: "push".into(),
-            message: format!(
-                "model '{}' has no velocity coordinates to push",
-                self.sim.system().kind()
-            ),
-        })?;
-        if delta_velocity.len() != dof {
-            return Err(Error::Dimension {
-                field: "push".into(),
-                expected: dof,
-                got: delta_velocity.len(),
-            });
-        }
-        let mut x = self.sim.state().to_vec();
-        for (k, dv) in delta_velocity.iter().enumerate() {
-            x[dof + k] += dv;
-        }
-        let mode: Mode = self.sim.mode();
-        self.sim.set_state(mode, &x)
+        crate::models::push(&mut self.sim, delta_velocity)
+    }
+
+    /// The velocity change of a unit push forward (see [`Model::forward_push`]): scale
+    /// it and give it to [`Character::push`].
+    pub fn forward_push(&self) -> Option<Vec<f64>> {
+        self.sim
+            .system()
+            .forward_push(self.sim.mode(), self.sim.state(), self.sim.input())
     }
 
     /// Change a parameter live (`"eps=0.5"`: an action's parameter, a gain, a slope):
     /// the model is rebuilt with the new value and the motion continues from the current
     /// time and state. The value is checked against the model's parameter table.
     pub fn set_param(&mut self, assignment: &str) -> Result<(), Error> {
-        let mut params = self.scenario.params.clone();
-        params.set_text(assignment)?;
-        let model = self.scenario.model.build(&params)?;
+        let mut scenario = self.scenario.clone();
+        scenario.params.set_text(assignment)?;
+        // The scenario builds it: the same terrain, if the model walks one.
+        let model = scenario.build()?;
         let sim = Simulation::new_at(
             model,
             self.sim.time(),
@@ -150,7 +140,7 @@ impl Character {
             self.sim.state(),
             *self.sim.options(),
         )?;
-        self.scenario.params = params;
+        self.scenario = scenario;
         self.sim = sim;
         Ok(())
     }

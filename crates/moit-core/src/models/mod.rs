@@ -40,6 +40,7 @@ use crate::Error;
 use crate::hybrid::{HybridSystem, Invariants, Mode};
 use crate::params::{ParamSpec, Params};
 use crate::pose::Drawing;
+use crate::sim::Simulation;
 use crate::terrain::{KNEED_WALKER_TERRAIN_PARAMS, Terrain, TerrainWalker};
 
 /// A model as the fronts use it: a hybrid system that can also report its energy, draw
@@ -76,6 +77,99 @@ pub trait Model: HybridSystem + Send + Sync {
     fn terrain(&self) -> Option<&Terrain> {
         None
     }
+    /// The state after a push (a pull: negative entries) that adds `delta_velocity` to
+    /// the generalised velocities of `(mode, x)` (the components `dof..2 dof`). Modes
+    /// with constraints keep them: in a kneed walker's knee-locked mode the shank moves
+    /// with the thigh, so `q̇3` gets `q̇2`'s change. Errors name the field.
+    fn pushed(&self, mode: Mode, x: &[f64], delta_velocity: &[f64]) -> Result<Vec<f64>, Error> {
+        let _ = mode;
+        add_velocity(self, x, delta_velocity)
+    }
+    /// The velocity change of a unit push *forward*: `+1` or `-1` on the first velocity,
+    /// whichever moves the drawing's focus (a walker's hip) towards `+x` when the first
+    /// coordinate moves that way (a walker's stance angle grows backwards). `None` for
+    /// models without velocity coordinates.
+    fn forward_push(&self, mode: Mode, x: &[f64], u: &[f64]) -> Option<Vec<f64>> {
+        let dof = self.dof()?;
+        let mut y = x.to_vec();
+        let h = 1e-4;
+        y[0] = x[0] + h;
+        let ahead = self.draw(mode, &y, u).focus.x;
+        y[0] = x[0] - h;
+        let behind = self.draw(mode, &y, u).focus.x;
+        let mut dv = vec![0.0; dof];
+        dv[0] = if ahead < behind { -1.0 } else { 1.0 };
+        Some(dv)
+    }
+}
+
+/// `x` with `dv` added to its velocities `dof..2 dof` (the default [`Model::pushed`]).
+fn add_velocity<M: Model + ?Sized>(model: &M, x: &[f64], dv: &[f64]) -> Result<Vec<f64>, Error> {
+    let dof = model.dof().ok_or_else(|| Error::Invalid {
+        field: "push".into(),
+        message: format!(
+            "model '{}' has no velocity coordinates to push",
+            model.kind()
+        ),
+    })?;
+    if dv.len() != dof {
+        return Err(Error::Dimension {
+            field: "push".into(),
+            expected: dof,
+            got: dv.len(),
+        });
+    }
+    if let Some(k) = dv.iter().position(|v| !v.is_finite()) {
+        return Err(Error::NotFinite {
+            field: format!("push[{k}]"),
+        });
+    }
+    let mut y = x.to_vec();
+    for (k, v) in dv.iter().enumerate() {
+        y[dof + k] += v;
+    }
+    Ok(y)
+}
+
+/// [`add_velocity`] for the kneed walkers: in the knee-locked mode the knee stays locked.
+fn kneed_pushed<M: Model + ?Sized>(
+    model: &M,
+    mode: Mode,
+    x: &[f64],
+    dv: &[f64],
+) -> Result<Vec<f64>, Error> {
+    let mut y = add_velocity(model, x, dv)?;
+    if mode == KneedWalker::KNEE_LOCKED {
+        y[5] = y[4];
+    }
+    Ok(y)
+}
+
+/// Push (or pull) a running simulation: [`Model::pushed`] at its current mode and state,
+/// and the run goes on from there. The one push of moit: the app's buttons, the game API
+/// ([`crate::game::Character::push`]) and the tests all come here.
+///
+/// ```
+/// use moit_core::models::{push, Model};
+/// use moit_core::scenario::Scenario;
+///
+/// let mut sim = Scenario::builtin("kneed-walker-cpg").unwrap().simulation().unwrap();
+/// sim.run_until(1.0, &mut ());
+/// let forward = sim.system().forward_push(sim.mode(), sim.state(), sim.input()).unwrap();
+/// assert_eq!(forward, [-1.0, 0.0, 0.0]); // the stance leg rotates faster forward
+/// let before = sim.state()[3];
+/// push(&mut sim, &[-0.1, 0.0, 0.0]).unwrap();
+/// assert!((sim.state()[3] - (before - 0.1)).abs() < 1e-15);
+/// assert!(push(&mut sim, &[0.1]).unwrap_err().to_string().contains("push"));
+/// ```
+pub fn push<M, S>(sim: &mut Simulation<S>, delta_velocity: &[f64]) -> Result<(), Error>
+where
+    M: Model + ?Sized,
+    S: HybridSystem + std::ops::Deref<Target = M>,
+{
+    let mode = sim.mode();
+    let x = sim.system().pushed(mode, sim.state(), delta_velocity)?;
+    sim.set_state(mode, &x)
 }
 
 /// Every model of moit.
@@ -523,6 +617,9 @@ impl Model for SimplestWalker {
 }
 
 impl Model for KneedWalker {
+    fn pushed(&self, mode: Mode, x: &[f64], delta_velocity: &[f64]) -> Result<Vec<f64>, Error> {
+        kneed_pushed(self, mode, x, delta_velocity)
+    }
     fn kind(&self) -> ModelKind {
         ModelKind::KneedWalker
     }
@@ -544,6 +641,9 @@ impl Model for KneedWalker {
 }
 
 impl Model for KneedWalkerCpg {
+    fn pushed(&self, mode: Mode, x: &[f64], delta_velocity: &[f64]) -> Result<Vec<f64>, Error> {
+        kneed_pushed(self, mode, x, delta_velocity)
+    }
     fn kind(&self) -> ModelKind {
         ModelKind::KneedWalkerCpg
     }
@@ -569,6 +669,9 @@ impl Model for KneedWalkerCpg {
 }
 
 impl Model for TerrainWalker<KneedWalkerCpg> {
+    fn pushed(&self, mode: Mode, x: &[f64], delta_velocity: &[f64]) -> Result<Vec<f64>, Error> {
+        kneed_pushed(self, mode, x, delta_velocity)
+    }
     fn kind(&self) -> ModelKind {
         ModelKind::KneedWalkerTerrain
     }
