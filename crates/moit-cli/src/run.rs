@@ -10,6 +10,7 @@
 //!   --events N     sim.max_events
 //!   --sample DT    Trace::sampled(DT)      (default Trace::every_step; no -o: events only)
 //!   -o FILE|-      Trace::write_csv, to a temp file renamed on success, or to stdout
+//!   --push T:DV    moit_core::models::push at time T (the trace marks it `push-`/`push+`)
 //! ```
 
 use std::collections::BTreeMap;
@@ -21,6 +22,7 @@ use clap::Args;
 use moit_core::integrate::Method;
 use moit_core::prelude::*;
 use moit_core::scenario::BUILTIN;
+use moit_core::sim::{Row, RowKind};
 
 use crate::output::{AtomicFile, Target};
 use crate::table::Table;
@@ -35,6 +37,7 @@ type EnergyFn<'a> = &'a dyn Fn(Mode, &[f64]) -> Option<f64>;
                         stdout (-o -).\n\nExamples:\n  \
                         moit run bouncing-ball -o ball.csv\n  \
                         moit run rimless-wheel --set slope=0.1 --events 40 -o wheel.csv\n  \
+                        moit run kneed-walker-cpg --push 2.0:0.1 --push 6.0:-0.05 -o push.csv\n  \
                         moit run scenarios/ship.toml --time 10 --sample 0.01 -o -"
 )]
 pub struct RunArgs {
@@ -66,6 +69,95 @@ pub struct RunArgs {
     /// just before a jump, `guard+` just after).
     #[arg(short, long, value_name = "FILE")]
     pub output: Option<PathBuf>,
+
+    /// Push at time T (repeatable): `T:SIZE` pushes forward by SIZE (a negative SIZE
+    /// pulls; for a walker, SIZE rad/s on the stance leg's rate in the direction that
+    /// moves the hip forward), `T:DV1,DV2,...` adds that velocity change, one entry per
+    /// coordinate. The same push as the app's buttons and the game API's.
+    #[arg(long, value_name = "T:DV", allow_hyphen_values = true)]
+    pub push: Vec<String>,
+}
+
+/// One `--push`: its time and velocity change (one entry: a push forward of that size).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PushAt {
+    /// Time (s).
+    pub t: f64,
+    /// The size forward, or the velocity change per coordinate.
+    pub dv: Vec<f64>,
+}
+
+/// Parse `--push T:DV[,DV...]`; the error names the flag and says the format.
+pub fn parse_push(text: &str) -> anyhow::Result<PushAt> {
+    let format = "expected T:SIZE or T:DV1,DV2,... (seconds : rad/s or m/s)";
+    let Some((t, dv)) = text.split_once(':') else {
+        bail!("--push {text}: {format}");
+    };
+    let t: f64 = t
+        .trim()
+        .parse()
+        .map_err(|_| anyhow::anyhow!("--push {text}: time '{t}' is not a number; {format}"))?;
+    if !(t.is_finite() && t >= 0.0) {
+        bail!("--push {text}: the time must be a finite number of seconds >= 0");
+    }
+    let dv = dv
+        .split(',')
+        .map(|v| {
+            v.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    anyhow::anyhow!("--push {text}: '{v}' is not a finite number; {format}")
+                })
+        })
+        .collect::<anyhow::Result<Vec<f64>>>()?;
+    Ok(PushAt { t, dv })
+}
+
+/// Apply one push to the running simulation and mark it in the trace.
+fn apply_push(
+    sim: &mut Simulation<Box<dyn Model>>,
+    trace: &mut Trace,
+    push: &PushAt,
+    text: &str,
+) -> anyhow::Result<String> {
+    let mode = sim.mode();
+    let dv = if push.dv.len() == 1 && sim.system().dof().is_some_and(|d| d > 1) {
+        let forward = sim
+            .system()
+            .forward_push(mode, sim.state(), sim.input())
+            .unwrap_or_default();
+        forward.iter().map(|f| f * push.dv[0]).collect()
+    } else {
+        push.dv.clone()
+    };
+    let before = sim.state().to_vec();
+    moit_core::models::push(sim, &dv).with_context(|| format!("--push {text}"))?;
+    let t = sim.time();
+    let after = sim.state().to_vec();
+    trace.rows.push(Row {
+        t,
+        mode,
+        x: before,
+        kind: RowKind::BeforeJump("push"),
+    });
+    trace.rows.push(Row {
+        t,
+        mode,
+        x: after,
+        kind: RowKind::AfterJump("push"),
+    });
+    let names: Vec<String> = dv
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| **v != 0.0)
+        .map(|(k, v)| {
+            let dof = dv.len();
+            format!("{} {v:+}", sim.system().state_name(dof + k))
+        })
+        .collect();
+    Ok(format!("t = {} s: {}", g6(t), names.join(", ")))
 }
 
 /// Load a built-in scenario or a file; a name that is neither gets a message listing the
@@ -156,8 +248,45 @@ pub fn execute(args: &RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyh
         (_, Some(dt)) => Trace::sampled(&sim, dt),
         (_, None) => Trace::every_step(&sim),
     };
+    let mut pushes = args
+        .push
+        .iter()
+        .map(|p| parse_push(p).map(|at| (at, p.as_str())))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    pushes.sort_by(|a, b| a.0.t.total_cmp(&b.0.t));
+    let t_max = sim.options().t_max;
+    if let Some((_, text)) = pushes.iter().find(|(p, _)| p.t > t_max) {
+        bail!("--push {text}: after the end of the run (t_max = {t_max} s)");
+    }
+    // Check every push's size against the model before running.
+    if let Some((p, text)) = pushes.first() {
+        let mut probe = scenario.simulation()?;
+        let mut probe_trace = Trace::events_only(&probe);
+        apply_push(&mut probe, &mut probe_trace, p, text)?;
+        for (p, text) in &pushes[1..] {
+            apply_push(&mut probe, &mut probe_trace, p, text)?;
+        }
+    }
     let start = (sim.time(), sim.mode(), sim.state().to_vec());
-    let outcome = sim.run(&mut trace);
+    let mut ended = None;
+    let mut pushed = Vec::new();
+    for (p, text) in &pushes {
+        if let Some(o) = sim.run_until(p.t, &mut trace) {
+            ended = Some(o);
+            break;
+        }
+        pushed.push(apply_push(&mut sim, &mut trace, p, text)?);
+    }
+    if pushed.len() < pushes.len() {
+        pushed.push(format!(
+            "{} not applied (the run ended first)",
+            pushes.len() - pushed.len()
+        ));
+    }
+    let outcome = match ended {
+        Some(o) => o,
+        None => sim.run(&mut trace),
+    };
     trace.close(&sim);
 
     let model = sim.system();
@@ -186,6 +315,7 @@ pub fn execute(args: &RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyh
         trace: &trace,
         start: (start.1, &start.2),
         trace_line,
+        pushes: pushed,
     };
     let text = summary.render();
     let dest: &mut dyn Write = if target == Target::Stdout { err } else { out };
@@ -202,6 +332,7 @@ struct Summary<'a> {
     trace: &'a Trace,
     start: (Mode, &'a [f64]),
     trace_line: Option<String>,
+    pushes: Vec<String>,
 }
 
 impl Summary<'_> {
@@ -263,6 +394,9 @@ impl Summary<'_> {
             }
         }
         t.row(["events".to_string(), events]);
+        if !self.pushes.is_empty() {
+            t.row(["pushes".to_string(), self.pushes.join("; ")]);
+        }
 
         t.row([
             "initial state".to_string(),
