@@ -883,7 +883,7 @@ impl AppState {
         let m = self.model();
         let mut names: Vec<String> = (0..m.dim()).map(|i| self.state_name(i)).collect();
         names.extend((0..m.input_dim()).map(|i| format!("u.{}", m.input_name(i))));
-        if let Some((name, _)) = self.cpg_output() {
+        if let Some(name) = self.cpg_output_name() {
             names.push(name.into());
         }
         names
@@ -895,40 +895,33 @@ impl AppState {
         let n = self.series_names().len();
         match self.series_channel {
             Some(c) if c < n => c,
-            _ if self.cpg_output().is_some() => n - 1,
+            _ if self.cpg_output_name().is_some() => n - 1,
             _ => self.phase_indices().0,
         }
     }
 
     /// Channel `c` of a sample, as a function (built once per plot).
-    pub fn series(&self, c: usize) -> impl Fn(&Sample) -> Option<f64> + use<> {
-        let dim = self.model().dim();
-        let inputs = self.model().input_dim();
-        let cpg = (c >= dim + inputs)
-            .then(|| self.cpg_output())
-            .flatten()
-            .map(|(_, f)| f);
+    pub fn series(&self, c: usize) -> impl Fn(&Sample) -> Option<f64> + '_ {
+        let model = self.model();
+        let dim = model.dim();
+        let inputs = model.input_dim();
         move |s: &Sample| {
             if c < dim {
                 s.x.get(c).copied()
             } else if c < dim + inputs {
                 s.u.get(c - dim).copied()
             } else {
-                cpg.as_ref().map(|f| f(&s.x))
+                model.cpg_output(&s.x).map(|(_, v)| v)
             }
         }
     }
 
-    /// The CPG's output (its name and a function of the state), for models coupled to
-    /// a CPG (core's `Model::cpg_output`: the ball's paddle, the walker's hip torque).
-    #[allow(clippy::type_complexity)]
-    fn cpg_output(&self) -> Option<(&'static str, Box<dyn Fn(&[f64]) -> f64>)> {
-        let model = self.scenario.build().ok()?;
-        let (name, _) = model.cpg_output(self.sim.state())?;
-        Some((
-            name,
-            Box::new(move |x| model.cpg_output(x).map_or(f64::NAN, |(_, v)| v)),
-        ))
+    /// The name of the CPG's output, for models coupled to a CPG (core's
+    /// `Model::cpg_output`: the ball's paddle, the walker's hip torque).
+    fn cpg_output_name(&self) -> Option<&'static str> {
+        self.model()
+            .cpg_output(self.sim.state())
+            .map(|(name, _)| name)
     }
 
     /// Ticks the last call to [`AppState::advance`] took.
