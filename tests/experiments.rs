@@ -1,8 +1,18 @@
 //! Every experiment `moit reproduce` reports agrees with the thesis (or the cited source)
-//! within its stated tolerance.
+//! within its stated tolerance, except the disagreements listed in [`KNOWN`], which must
+//! still disagree (so a fix has to update the list, the README and the report).
+
+/// `(section, start of the quantity)` of the rows where moit disagrees with the thesis:
+///
+/// - 6.2.1: after a push or a pull on level ground the entrained walker's rhythm is back
+///   within 2% in at most 5 steps, but its step length needs 6-17 steps to stay within
+///   5% (the level gait's slow speed mode, |λ| = 0.876); the thesis sees the whole gait
+///   back "within next a few period".
+const KNOWN: &[(&str, &str)] = &[("6.2.1", "steps until the step length stays within")];
 
 #[test]
 fn every_reproduced_experiment_agrees() {
+    let mut known_seen = 0;
     for section in moit::experiments::SECTIONS {
         let e = moit::experiments::run(section).unwrap();
         assert!(!e.rows.is_empty(), "{section}");
@@ -11,13 +21,34 @@ fn every_reproduced_experiment_agrees() {
                 "{section}: {}: moit {} vs {}",
                 r.quantity, r.moit, r.reference
             );
-            assert!(
-                r.agrees,
+            let known = KNOWN
+                .iter()
+                .any(|(s, q)| s == section && r.quantity.starts_with(q));
+            if known {
+                known_seen += 1;
+            }
+            assert_eq!(
+                r.agrees, !known,
                 "{section}: {} = {} vs {}",
                 r.quantity, r.moit, r.reference
             );
         }
         assert!(e.trace.is_none_or(|(_, t, _, _)| t.rows.len() > 10));
+        match *section {
+            // All eight rows of table 6.1 and the two claims.
+            "6.5.2" => assert_eq!(e.rows.len(), moit::cost::TABLE_6_1.len() + 2),
+            // The four panels of fig. 6.46 and the CPG on 0.06 rad.
+            "6.5.1" => assert!(
+                e.rows
+                    .iter()
+                    .any(|r| r.quantity.starts_with("(d) CPG + offset"))
+            ),
+            _ => {}
+        }
+    }
+    assert_eq!(known_seen, KNOWN.len());
+    for s in ["6.2.1", "6.5.1", "6.5.2"] {
+        assert!(moit::experiments::SECTIONS.contains(&s), "{s}");
     }
     assert!(moit::experiments::run("9.9").is_err());
 }

@@ -351,3 +351,53 @@ fn fig_6_16_to_6_19_a_big_or_small_first_step_is_recovered() {
     println!("smallest start recovered: {ok:.3} x the cycle's state");
     assert!(ok < 0.7);
 }
+
+/// What "recovered within a few steps" means for a viewer: the rhythm (each step's
+/// duration within 2% of the period) and the stride (each step's length within 5% of the
+/// cycle's) back for good, with no fall (`moit::metrics::gait_recovery`).
+#[test]
+fn fig_6_12_to_6_15_the_rhythm_is_back_in_a_few_steps_the_stride_takes_longer() {
+    use moit::metrics::{RecoveryTolerance, cycle_spec, gait_recovery};
+    let m = model(0.0);
+    let (fp, step) = cycle(&m, &KneedWalkerCpg::LEVEL_FIXED_POINT);
+    let spec = cycle_spec(ModelKind::KneedWalkerCpg).unwrap();
+    let tol = RecoveryTolerance::default();
+    let lambda = fp.max_abs_multiplier();
+    for (dv, at) in [(-0.1, 0.0), (0.04, 0.5 * fp.period)] {
+        let o = SimOptions {
+            t_max: 1e3,
+            ..opts()
+        };
+        let mut sim = Simulation::new(&m, KneedWalker::KNEE_FREE, &fp.x, o).unwrap();
+        assert!(sim.run_until(at, &mut ()).is_none());
+        push(&mut sim, &[dv, 0.0, 0.0]).unwrap();
+        let r = gait_recovery(&mut sim, &spec, &fp.y, step, fp.period, at, &tol);
+        println!(
+            "dq1_dot {dv:+} at {at:.3} s: period off for {:?} steps, step length for {:?}, \
+             state within 1e-3 after {:?}; steps {:?}",
+            r.period_after,
+            r.step_after,
+            r.converged_after,
+            r.step_lengths[..6]
+                .iter()
+                .map(|s| format!("{s:.3}"))
+                .collect::<Vec<_>>()
+        );
+        assert!(r.failure.is_none(), "{r:?}");
+        let (rhythm, stride) = (r.period_after.unwrap(), r.step_after.unwrap());
+        // The CPG restores the rhythm within a few steps ...
+        assert!(rhythm <= 5, "{r:?}");
+        // ... the stride follows the slow speed mode: its excess shrinks by about
+        // lambda = 0.876 a step, so from a ~20-50% change to 5% takes ln(0.1..0.25) /
+        // ln(lambda) = 10-18 steps (the pull mid-step changes the first step less).
+        let first = (r.step_lengths[0] / step - 1.0).abs();
+        let expected = (tol.step_length / first).ln() / lambda.ln();
+        assert!(stride > rhythm && stride >= 5, "{r:?}");
+        assert!(
+            (stride as f64 - expected).abs() < 6.0,
+            "{stride} vs {expected:.1}"
+        );
+        assert_eq!(r.recovered_after, Some(stride.max(rhythm)));
+        assert!(r.converged_after.unwrap() > stride);
+    }
+}

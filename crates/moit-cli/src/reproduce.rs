@@ -1,6 +1,7 @@
 //! `moit reproduce`: re-run the thesis experiments implemented so far
 //! ([`moit_core::experiments`]) and write, into `--out DIR`, one trace CSV and one phase
-//! plot per experiment and a Markdown report comparing moit's numbers with the thesis's.
+//! plot per experiment that has a trace and a Markdown report comparing moit's numbers
+//! with the thesis's (tables such as 6.1 of section 6.5.2 are rows of the report).
 
 use std::io::Write;
 use std::path::PathBuf;

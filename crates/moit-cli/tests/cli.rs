@@ -1260,6 +1260,41 @@ fn reproduce_writes_the_report_csvs_and_plots() {
 }
 
 #[test]
+fn reproduce_reports_table_6_1_and_the_basins_of_fig_6_46() {
+    let dir = tempfile::tempdir().unwrap();
+    moit()
+        .args([
+            "reproduce",
+            "--section",
+            "6.5.2",
+            "--section",
+            "6.5.1",
+            "--no-plots",
+            "--out",
+        ])
+        .arg(dir.path())
+        .assert()
+        .success()
+        // Eight rows of table 6.1 and the two claims; four panels and the CPG on 0.06.
+        .stdout(predicate::str::contains("6.5.2: 10 comparisons"))
+        .stdout(predicate::str::contains("6.5.1: 5 comparisons"))
+        .stdout(predicate::str::contains("(0 disagreements)"));
+    let report = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    assert!(
+        report.contains("## 6.5.2") && report.contains("## 6.5.1"),
+        "{report}"
+    );
+    // The steep rows (the gait of 0.08 rad) are there, beside the thesis's numbers.
+    assert!(
+        report.contains("| gradient +0.02, offset 0.08: action / neural / net cost | 0.0800 / ")
+            && report.contains("| 0.081 / 0.021 / 0.065 | yes |"),
+        "{report}"
+    );
+    assert!(report.contains("(d) CPG + offset 0.03"), "{report}");
+    assert!(!report.contains("**no**"), "{report}");
+}
+
+#[test]
 fn reproduce_rejects_an_unknown_section() {
     let dir = tempfile::tempdir().unwrap();
     moit()
@@ -1269,6 +1304,7 @@ fn reproduce_rejects_an_unknown_section() {
         .code(2)
         .stderr(predicate::str::contains(
             "section '9.9': unknown key (allowed: 1.3.3",
-        ));
+        ))
+        .stderr(predicate::str::contains("6.5.1, 6.5.2, 8.2.1)"));
     assert!(!dir.path().join("report.md").exists());
 }

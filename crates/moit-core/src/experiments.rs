@@ -10,10 +10,15 @@
 
 use crate::Error;
 use crate::actions::{Action, conjugacy_error};
-use crate::analysis::{EquilibriumKind, classify_equilibrium};
-use crate::metrics::{MetricsOptions, scenario_cycle};
+use crate::analysis::AnalysisError;
+use crate::analysis::{Convergence, EquilibriumKind, PoincareMap, classify_equilibrium};
+use crate::cost::TABLE_6_1;
+use crate::metrics::{
+    Cycle, GaitRecovery, MetricsOptions, RecoveryTolerance, gait_recovery, scenario_cycle,
+};
 use crate::models::{BallCpg, BouncingBall, RimlessWheel, Ship};
 use crate::scenario::Scenario;
+use crate::sim::SimOptions;
 use crate::sim::{EventLog, Simulation, Trace};
 
 /// One compared quantity.
@@ -44,44 +49,77 @@ pub struct Experiment {
 
 /// The sections [`run`] knows, in order.
 pub const SECTIONS: &[&str] = &[
-    "1.3.3", "1.3.5", "3.4", "4.3", "5.1.3", "6.1", "6.2.1", "6.5.1", "8.2.1",
+    "1.3.3", "1.3.5", "3.4", "4.3", "5.1.3", "6.1", "6.2.1", "6.5.1", "6.5.2", "8.2.1",
 ];
 
 /// The basin of fig. 6.46: the range of factors `k` on the cycle's post-strike stance
 /// velocity (`q1_dot`, index 3) whose starts converge back to the scenario's cycle, from
 /// `n` factors in `[lo, hi]`: `(k_min, k_max, count)`, or `None` when the scenario has no
-/// stable cycle.
+/// stable cycle. See [`velocity_basin_of`].
 pub fn velocity_basin(
     scenario: &Scenario,
     lo: f64,
     hi: f64,
     n: usize,
 ) -> Option<(f64, f64, usize)> {
-    let opts = MetricsOptions {
-        max_returns: 120,
-        ..MetricsOptions::default()
-    };
+    let opts = basin_options();
     let cycle = scenario_cycle(scenario, &opts).ok()?;
     if !cycle.is_stable() {
         return None;
     }
     let model = scenario.build().ok()?;
     let spec = crate::metrics::cycle_spec(scenario.model)?;
+    velocity_basin_of(
+        model.as_ref(),
+        &spec,
+        &cycle.state,
+        &cycle.fixed_point.y,
+        scenario.sim,
+        lo,
+        hi,
+        n,
+    )
+}
+
+/// Convergence to `1e-6` within 120 steps: what [`velocity_basin`] counts as in the basin.
+fn basin_options() -> MetricsOptions {
+    MetricsOptions {
+        max_returns: 120,
+        ..MetricsOptions::default()
+    }
+}
+
+/// The basin of fig. 6.46 for any system with a cycle on `spec`'s section (a walker under
+/// an action, which has no scenario): starts `state` (the cycle's state just after the
+/// section, distance coordinate 0) with `q1_dot` (index 3) scaled by `n` factors `k` in
+/// `[lo, hi]`, each mapped on `spec.free` until within `1e-6` of `y_star` (120 steps at
+/// most): `(k_min, k_max, count)` of those that converge, `None` when none does.
+#[allow(clippy::too_many_arguments)]
+pub fn velocity_basin_of<S: crate::HybridSystem>(
+    system: S,
+    spec: &crate::metrics::CycleSpec,
+    state: &[f64],
+    y_star: &[f64],
+    sim: crate::sim::SimOptions,
+    lo: f64,
+    hi: f64,
+    n: usize,
+) -> Option<(f64, f64, usize)> {
+    let opts = basin_options();
     let converged: Vec<f64> = (0..n)
         .map(|i| lo + (hi - lo) * i as f64 / (n.max(2) - 1) as f64)
         .filter(|k| {
-            let mut x0 = cycle.state.clone();
+            let mut x0 = state.to_vec();
             x0[3] *= k;
-            crate::metrics::converge_to(
-                model.as_ref(),
-                &spec,
-                spec.mode,
-                &x0,
-                &cycle.fixed_point.y,
-                scenario.sim,
-                &opts,
+            let Ok(map) = PoincareMap::new(&system, spec.section, spec.mode, &x0, &spec.free, sim)
+            else {
+                return false;
+            };
+            let y0: Vec<f64> = spec.free.iter().map(|&i| x0[i]).collect();
+            matches!(
+                map.convergence(&y0, y_star, opts.tol, opts.max_returns),
+                Convergence::Converged { .. }
             )
-            .converged
         })
         .collect();
     Some((*converged.first()?, *converged.last()?, converged.len()))
@@ -329,110 +367,9 @@ pub fn run(section: &str) -> Result<Experiment, Error> {
                 )),
             }
         }
-        "6.2.1" => {
-            let mut passive = Scenario::builtin("kneed-walker")?;
-            passive.set("slope=0")?;
-            let mut sim = passive.simulation()?;
-            let outcome = sim.run(&mut ());
-            let s = Scenario::builtin("kneed-walker-cpg")?;
-            let c = scenario_cycle(&s, &opts).map_err(analysis)?;
-            let model = s.build()?;
-            let spec = crate::metrics::cycle_spec(s.model)
-                .ok_or_else(|| crate::metrics::no_cycle(s.model))?;
-            let mut pushed = c.state.clone();
-            pushed[3] -= 0.1;
-            let m = crate::metrics::converge_to(
-                model.as_ref(),
-                &spec,
-                spec.mode,
-                &pushed,
-                &c.fixed_point.y,
-                s.sim,
-                &MetricsOptions { tol: 1e-3, ..opts },
-            );
-            Experiment {
-                section: "6.2.1",
-                claim: "on level ground the passive walker stops or falls; with the CPG at the hip it settles to a smaller stable cycle and recovers from pushes",
-                rows: vec![
-                    Comparison {
-                        quantity: "passive walker on level ground".into(),
-                        moit: outcome.to_string(),
-                        reference: "stops or falls".into(),
-                        agrees: matches!(outcome.code(), "fall" | "rest" | "zeno"),
-                    },
-                    Comparison {
-                        quantity: "entrained walker on level ground: period / step / |λ|max".into(),
-                        moit: format!(
-                            "{:.4} s / {:.4} m / {:.3}",
-                            c.period(),
-                            c.step_length.unwrap_or(f64::NAN),
-                            c.max_abs_multiplier()
-                        ),
-                        reference:
-                            "a stable cycle with a smaller step than on the slope (0.4727 m)".into(),
-                        agrees: c.is_stable() && c.step_length.is_some_and(|l| l < 0.4727),
-                    },
-                    Comparison {
-                        quantity: "push dq1_dot = -0.1 rad/s after heel strike".into(),
-                        moit: match m.steps_to_converge {
-                            Some(n) => format!("recovered, within 1e-3 after {n} steps"),
-                            None => format!("{}: {}", m.outcome, m.fall_reason),
-                        },
-                        reference: "recovered within a few steps".into(),
-                        agrees: m.converged,
-                    },
-                ],
-                trace: Some((
-                    "kneed-walker-cpg".into(),
-                    trace_of(&s, 10.0, 0.002)?,
-                    "q1".into(),
-                    "q1_dot".into(),
-                )),
-            }
-        }
-        "6.5.1" => {
-            let (lo, hi, n) = (0.5, 1.5, 21);
-            let width = |b: Option<(f64, f64, usize)>| match b {
-                Some((a, z, count)) => format!("k in [{a:.2}, {z:.2}] ({count} of {n})"),
-                None => "no stable gait".into(),
-            };
-            let p06 = velocity_basin(&with_slope("kneed-walker", 0.06)?, lo, hi, n);
-            let p03 = velocity_basin(&with_slope("kneed-walker", 0.03)?, lo, hi, n);
-            let c03 = velocity_basin(&with_slope("kneed-walker-cpg", 0.03)?, lo, hi, n);
-            let c06 = velocity_basin(&with_slope("kneed-walker-cpg", 0.06)?, lo, hi, n);
-            let count = |b: &Option<(f64, f64, usize)>| b.map_or(0, |b| b.2);
-            Experiment {
-                section: "6.5.1",
-                claim: "the basin against the initial angular velocity: passive stable on 0.06, much less on 0.03; the CPG enlarges it",
-                rows: vec![
-                    Comparison {
-                        quantity: "passive, slope 0.06".into(),
-                        moit: width(p06),
-                        reference: "stable".into(),
-                        agrees: count(&p06) > 0,
-                    },
-                    Comparison {
-                        quantity: "passive, slope 0.03".into(),
-                        moit: width(p03),
-                        reference: "considerably less stable".into(),
-                        agrees: count(&p03) < count(&p06),
-                    },
-                    Comparison {
-                        quantity: "CPG, slope 0.03".into(),
-                        moit: width(c03),
-                        reference: "greatly improved".into(),
-                        agrees: count(&c03) > count(&p03),
-                    },
-                    Comparison {
-                        quantity: "CPG, slope 0.06".into(),
-                        moit: width(c06),
-                        reference: "larger than passive".into(),
-                        agrees: count(&c06) > count(&p06),
-                    },
-                ],
-                trace: None,
-            }
-        }
+        "6.2.1" => entrainment(&opts).map_err(analysis)?,
+        "6.5.1" => basins()?,
+        "6.5.2" => cost_table()?,
         "8.2.1" => {
             let s = Scenario::builtin("simplest-walker")?;
             let c = scenario_cycle(&s, &opts).map_err(analysis)?;
@@ -469,5 +406,325 @@ pub fn run(section: &str) -> Result<Experiment, Error> {
                 allowed: SECTIONS.join(", "),
             });
         }
+    })
+}
+
+/// A push (`dv < 0`) or a pull on `q1_dot` of the cycle `c` of scenario `s`, `at` seconds
+/// after a heel strike, and how the gait recovers ([`gait_recovery`]).
+fn push_recovery(s: &Scenario, c: &Cycle, dv: f64, at: f64) -> Result<GaitRecovery, AnalysisError> {
+    let model = s.build()?;
+    let spec =
+        crate::metrics::cycle_spec(s.model).ok_or_else(|| crate::metrics::no_cycle(s.model))?;
+    let tol = RecoveryTolerance::default();
+    let o = SimOptions {
+        t_max: 1e4,
+        ..s.sim
+    };
+    let mut sim = Simulation::new(model.as_ref(), spec.mode, &c.state, o)?;
+    if let Some(outcome) = sim.run_until(at, &mut ()) {
+        return Err(AnalysisError::LeftDomain(outcome));
+    }
+    crate::models::walker_cpg::push(&mut sim, &[dv, 0.0, 0.0])?;
+    Ok(gait_recovery(
+        &mut sim,
+        &spec,
+        &c.fixed_point.y,
+        c.step_length.unwrap_or(f64::NAN),
+        c.period(),
+        at,
+        &tol,
+    ))
+}
+
+/// Thesis 6.2.1: the passive walker on level ground, the entrained one, pushes and pulls.
+fn entrainment(opts: &MetricsOptions) -> Result<Experiment, AnalysisError> {
+    let mut passive = Scenario::builtin("kneed-walker")?;
+    passive.set("slope=0")?;
+    let mut sim = passive.simulation()?;
+    let outcome = sim.run(&mut ());
+    let s = Scenario::builtin("kneed-walker-cpg")?;
+    let c = scenario_cycle(&s, opts)?;
+    let mut rows = vec![
+        Comparison {
+            quantity: "passive walker on level ground".into(),
+            moit: outcome.to_string(),
+            reference: "stops or falls".into(),
+            agrees: matches!(outcome.code(), "fall" | "rest" | "zeno"),
+        },
+        Comparison {
+            quantity: "entrained walker on level ground: period / step / |λ|max".into(),
+            moit: format!(
+                "{:.4} s / {:.4} m / {:.3}",
+                c.period(),
+                c.step_length.unwrap_or(f64::NAN),
+                c.max_abs_multiplier()
+            ),
+            reference: "a stable cycle with a smaller step than on the slope (0.4727 m)".into(),
+            agrees: c.is_stable() && c.step_length.is_some_and(|l| l < 0.4727),
+        },
+    ];
+    let tol = RecoveryTolerance::default();
+    let mut strides = Vec::new();
+    for (what, dv, at) in PUSHES.iter().map(|&(w, dv, f)| (w, dv, f * c.period())) {
+        let r = push_recovery(&s, &c, dv, at)?;
+        let after = |n: Option<usize>| {
+            n.map_or(format!("not within {} steps", tol.horizon), |n| {
+                format!("{n}")
+            })
+        };
+        let moit = match &r.failure {
+            Some(why) => format!("fell: {why}"),
+            None => format!(
+                "first step {:.3} m ({:+.0}%); steps off the cycle's period (2%): {}, off its step length (5%): {}; within {:.0e} of the cycle after {} steps",
+                r.step_lengths.first().copied().unwrap_or(f64::NAN),
+                100.0
+                    * (r.step_lengths.first().copied().unwrap_or(f64::NAN)
+                        / c.step_length.unwrap_or(f64::NAN)
+                        - 1.0),
+                after(r.period_after),
+                after(r.step_after),
+                tol.state,
+                after(r.converged_after),
+            ),
+        };
+        strides.push(r.step_after);
+        rows.push(Comparison {
+            quantity: format!("{what} dq1_dot = {dv:+} rad/s, {at:.3} s after heel strike: walks on, rhythm back"),
+            moit,
+            reference: format!(
+                "recovered: no fall, the period within {:.0}% of the cycle's after at most {FEW_STEPS} steps (thesis: \"converges to the limit cycle within next a few period\")",
+                100.0 * tol.period
+            ),
+            agrees: r.failure.is_none() && r.period_after.is_some_and(|n| n <= FEW_STEPS),
+        });
+    }
+    let worst = strides
+        .iter()
+        .map(|n| n.unwrap_or(usize::MAX))
+        .max()
+        .unwrap_or(0);
+    rows.push(Comparison {
+        quantity: format!(
+            "steps until the step length stays within {:.0}% of the cycle's, worst of the pushes and pulls above",
+            100.0 * tol.step_length
+        ),
+        moit: format!(
+            "{} steps (the level gait's slow speed mode, |λ| = {:.3}: a step's excess over the cycle's shrinks by about that factor per step)",
+            if worst == usize::MAX { format!("more than {}", tol.horizon) } else { worst.to_string() },
+            c.max_abs_multiplier()
+        ),
+        reference: format!("a few (at most {FEW_STEPS}) for a push; \"several steps\" for a pull"),
+        agrees: worst <= FEW_STEPS,
+    });
+    Ok(Experiment {
+        section: "6.2.1",
+        claim: "on level ground the passive walker stops or falls; with the CPG at the hip it settles to a smaller stable cycle and recovers from pushes and pulls within a few steps",
+        rows,
+        trace: Some((
+            "kneed-walker-cpg".into(),
+            trace_of(&s, 10.0, 0.002)?,
+            "q1".into(),
+            "q1_dot".into(),
+        )),
+    })
+}
+
+/// "A few steps" of thesis 6.2.1, for the pushes' `agrees`.
+const FEW_STEPS: usize = 5;
+
+/// The pushes and pulls of experiment 6.2.1: `(what, Δq̇1 in rad/s, when as a fraction
+/// of the period after heel strike)`. A push forward speeds the stance leg's forward
+/// rotation (`Δq̇1 < 0`; the level cycle's `q̇1` after heel strike is -0.393 rad/s).
+/// Thesis 6.2.1 pushes "at the end of the first step": just after its heel strike here.
+const PUSHES: [(&str, f64, f64); 6] = [
+    ("push", -0.1, 0.0),
+    ("push", -0.2, 0.0),
+    ("pull", 0.02, 0.0),
+    ("pull", 0.04, 0.0),
+    ("push", -0.1, 0.5),
+    ("pull", 0.04, 0.5),
+];
+
+/// A basin of fig. 6.46: the cycle's post-strike `q1_dot` and the factors on it that
+/// converge ([`velocity_basin_of`]).
+struct Basin {
+    q1_dot: f64,
+    range: Option<(f64, f64, usize)>,
+}
+
+impl Basin {
+    /// Width in factors of `q1_dot` (0 without a basin).
+    fn width(&self) -> f64 {
+        self.range.map_or(0.0, |(a, z, _)| z - a)
+    }
+    fn text(&self, n: usize) -> String {
+        match self.range {
+            Some((a, z, count)) => format!(
+                "k in [{a:.2}, {z:.2}] ({count} of {n}): q1_dot from {:.3} to {:.3} rad/s, width {:.2} (x q1_dot* = {:.3} rad/s)",
+                a * self.q1_dot,
+                z * self.q1_dot,
+                z - a,
+                (z - a) * self.q1_dot.abs()
+            ),
+            None => "no stable gait".into(),
+        }
+    }
+}
+
+/// The grid of fig. 6.46's factors: 21 in [0.5, 1.5].
+const BASIN_GRID: (f64, f64, usize) = (0.5, 1.5, 21);
+
+fn scenario_basin(name: &str, slope: f64) -> Result<Basin, Error> {
+    let s = with_slope(name, slope)?;
+    let (lo, hi, n) = BASIN_GRID;
+    let q1_dot = scenario_cycle(&s, &basin_options())
+        .ok()
+        .filter(|c| c.is_stable())
+        .map_or(f64::NAN, |c| c.state[3]);
+    Ok(Basin {
+        q1_dot,
+        range: velocity_basin(&s, lo, hi, n),
+    })
+}
+
+/// Thesis 6.5.1, fig. 6.46.
+fn basins() -> Result<Experiment, Error> {
+    let (lo, hi, n) = BASIN_GRID;
+    let p06 = scenario_basin("kneed-walker", 0.06)?;
+    let p03 = scenario_basin("kneed-walker", 0.03)?;
+    let c03 = scenario_basin("kneed-walker-cpg", 0.03)?;
+    let c06 = scenario_basin("kneed-walker-cpg", 0.06)?;
+    // (d): the entrained walker on 0.03 rad with the offset 0.03, i.e. the entrained gait
+    // of 0.06 rad rotated onto the 0.03 rad ground ("the step size is adjusted to
+    // compensate for the change in slope angle").
+    let s = Scenario::builtin("kneed-walker-cpg")?;
+    let plant = crate::models::KneedWalkerCpg::from_params(&s.params);
+    let spec =
+        crate::metrics::cycle_spec(s.model).ok_or_else(|| crate::metrics::no_cycle(s.model))?;
+    let d03 = match crate::models::walker_actions::offset_entrained_gait(&plant, 0.03, 0.03, s.sim)
+    {
+        Ok((sys, fp)) => Basin {
+            q1_dot: fp.x[3],
+            range: velocity_basin_of(&sys, &spec, &fp.x, &fp.y, s.sim, lo, hi, n),
+        },
+        Err(_) => Basin {
+            q1_dot: f64::NAN,
+            range: None,
+        },
+    };
+    let count = |b: &Basin| b.range.map_or(0, |r| r.2);
+    let rows = vec![
+        Comparison {
+            quantity: "(a) passive, slope 0.06".into(),
+            moit: p06.text(n),
+            reference: "stable".into(),
+            agrees: count(&p06) > 0,
+        },
+        Comparison {
+            quantity: "(b) passive, slope 0.03".into(),
+            moit: p03.text(n),
+            reference: "considerably less stable".into(),
+            agrees: count(&p03) < count(&p06),
+        },
+        Comparison {
+            quantity: "(c) CPG, slope 0.03".into(),
+            moit: c03.text(n),
+            reference: "greatly improved".into(),
+            agrees: count(&c03) > count(&p03),
+        },
+        Comparison {
+            quantity:
+                "(d) CPG + offset 0.03, slope 0.03 (the entrained gait of 0.06 rotated onto 0.03)"
+                    .into(),
+            moit: d03.text(n),
+            reference: "improved further".into(),
+            agrees: d03.width() > c03.width()
+                && (d03.width() * d03.q1_dot.abs()) > (c03.width() * c03.q1_dot.abs()),
+        },
+        Comparison {
+            quantity: "CPG, slope 0.06 (not a thesis panel)".into(),
+            moit: c06.text(n),
+            reference: "larger than passive (a)".into(),
+            agrees: count(&c06) > count(&p06),
+        },
+    ];
+    Ok(Experiment {
+        section: "6.5.1",
+        claim: "the basin against the initial angular velocity: passive stable on 0.06, much less on 0.03; the CPG enlarges it; the offset 0.03 enlarges it further",
+        rows,
+        trace: None,
+    })
+}
+
+/// Thesis 6.5.2, table 6.1.
+fn cost_table() -> Result<Experiment, Error> {
+    let s = Scenario::builtin("kneed-walker-cpg")?;
+    let plant = crate::models::KneedWalkerCpg::from_params(&s.params);
+    let costs = crate::cost::table_6_1(&plant, s.sim);
+    let mut rows = Vec::new();
+    let (mut fit, mut neural) = (Vec::new(), Vec::new());
+    for (t, c) in TABLE_6_1.iter().zip(&costs) {
+        let quantity = format!(
+            "gradient {:+.2}, offset {:.2}: action / neural / net cost",
+            t.gradient, t.offset
+        );
+        let reference = format!("{:.3} / {:.3} / {:.3}", t.action, t.neural, t.net);
+        rows.push(match c {
+            Ok(c) => {
+                fit.push((t.offset, c.action));
+                neural.push(c.neural);
+                Comparison {
+                    quantity,
+                    moit: format!("{:.4} / {:.4} / {:.4}", c.action, c.neural, c.net),
+                    reference,
+                    // The thesis's claims: the action cost is the offset (to its rounding),
+                    // the neural cost of the same size everywhere.
+                    agrees: (c.action - t.action).abs() <= 0.002
+                        && (c.neural / t.neural).abs() < 1.6
+                        && (c.neural / t.neural).abs() > 1.0 / 1.6,
+                }
+            }
+            Err(e) => Comparison {
+                quantity,
+                moit: format!("no stable cycle: {e}"),
+                reference,
+                agrees: false,
+            },
+        });
+    }
+    // Least squares action = a r + c over the rows.
+    let m = fit.len() as f64;
+    let (sx, sy) = fit.iter().fold((0.0, 0.0), |(a, b), (x, y)| (a + x, b + y));
+    let (sxx, sxy) = fit
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x * x, b + x * y));
+    let slope = (m * sxy - sx * sy) / (m * sxx - sx * sx);
+    let intercept = (sy - slope * sx) / m;
+    let residual = fit
+        .iter()
+        .map(|(x, y)| (y - slope * x - intercept).abs())
+        .fold(0.0, f64::max);
+    rows.push(Comparison {
+        quantity:
+            "action cost against the offset: least-squares slope / intercept / largest residual"
+                .into(),
+        moit: format!("{slope:.4} / {intercept:.5} / {residual:.5}"),
+        reference: "increases linearly with the offset (table: 1.01 / 0 / 0.001)".into(),
+        agrees: fit.len() == TABLE_6_1.len() && (slope - 1.0).abs() < 0.05 && residual < 0.002,
+    });
+    let (lo, hi) = neural
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(*v), b.max(*v)));
+    rows.push(Comparison {
+        quantity: "neural cost over the rows: min / max (max / min)".into(),
+        moit: format!("{lo:.4} / {hi:.4} ({:.2})", hi / lo),
+        reference: "relatively constant (table: 0.020 / 0.029 (1.45))".into(),
+        agrees: neural.len() == TABLE_6_1.len() && hi / lo < 1.5,
+    });
+    Ok(Experiment {
+        section: "6.5.2",
+        claim: "cost of transport (eq. 6.7, per unit weight and distance) of the offset action, the CPG and both through one actuator: the action cost grows linearly with the offset, the neural cost stays about constant",
+        rows,
+        trace: None,
     })
 }

@@ -41,6 +41,7 @@
 pub mod actions;
 pub mod analysis;
 pub mod compose;
+pub mod cost;
 pub mod cpg;
 mod error;
 pub mod experiments;

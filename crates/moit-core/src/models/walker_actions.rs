@@ -49,12 +49,25 @@
 //! and offset it back onto the ground ([`energy_scaling`]). The result has the gait
 //! energy asked for (the kinetic energy just after heel strike scaled by `ε²`), but its
 //! shape is the other slope's gait, not the reference gait with `q̇ ↦ ε q̇`.
+//!
+//! **The entrained walker under the offset** (thesis 6.5.1 fig. 6.46(d), 6.5.2 table 6.1).
+//! The CPG's input (the hip angle `q1 - q2`) and its output (a hip torque, `D = [1, -1, 0]`)
+//! are invariant under a uniform offset too, so `Symmetric<KneedWalkerCpg>` on ground `γ`
+//! with offset `b` is the entrained walker of slope `γ + b` in a rotated frame
+//! ([`offset_entrained_gait`]). Its gait is found on slope `γ + b` by continuation
+//! ([`entrained_gait`]: the slope walked from a stored gait in small steps, each Newton
+//! solve started from the last fixed point, so that every solve starts near its answer
+//! whatever the slope; the model's default start only interpolates the stored gaits of 0
+//! and 0.0504 rad), then rotated by `b` and polished by Newton on the offset system
+//! itself. (The start must be the gait's angles *plus* `b`: rotated the other way, by
+//! `-b`, it is `2b` off the cycle, and for `b = 0.08` the walker falls.)
 
 use crate::Error;
 use crate::actions::{Action, Symmetric};
 use crate::analysis::{AnalysisError, FixedPoint, NewtonOptions, PoincareMap, Section};
 use crate::hybrid::{HybridSystem, Mode};
 use crate::models::KneedWalker;
+use crate::models::walker_cpg::{KneedWalkerCpg, STEP_MAP_FREE};
 use crate::sim::SimOptions;
 
 /// The uniform offset `b = γ_gait - γ_ground` of the three angles that carries the gait of
@@ -229,4 +242,153 @@ pub fn energy_scaling(
         gait: fp1,
         kinetic_energy: k1,
     })
+}
+
+/// Largest slope step of [`entrained_gait`]'s continuation (rad).
+pub const CONTINUATION_STEP: f64 = 0.01;
+
+/// Newton's settings for the entrained gaits: `1e-8`, above the step map's integration
+/// noise with the default Dopri5 at `1e-10` (a few `1e-9`).
+fn gait_newton() -> NewtonOptions {
+    NewtonOptions {
+        tol: 1e-8,
+        ..NewtonOptions::default()
+    }
+}
+
+/// The entrained gait (fixed point of [`KneedWalkerCpg::step_map`] on
+/// [`STEP_MAP_FREE`], just after heel strike) of `system`'s walker and CPG on `slope`,
+/// by continuation in the slope: from the stored gait nearest to `slope` (level ground
+/// or 0.0504 rad, [`KneedWalkerCpg::default_initial`]), the slope moves towards `slope`
+/// in steps of at most [`CONTINUATION_STEP`], each Newton solve started from the last
+/// fixed point with the swing leg placed on the new slope; a step whose solve fails is
+/// halved (down to 1/64 of the largest). Fails when a gait on the way is unstable or
+/// cannot be continued (the step map's fold or a fall).
+///
+/// ```no_run
+/// use moit_core::models::walker_actions::entrained_gait;
+/// use moit_core::models::KneedWalkerCpg;
+/// use moit_core::scenario::Scenario;
+/// use moit_core::sim::SimOptions;
+/// let s = Scenario::builtin("kneed-walker-cpg").unwrap();
+/// let m = KneedWalkerCpg::from_params(&s.params);
+/// let fp = entrained_gait(&m, 0.08, SimOptions::default()).unwrap();
+/// assert!(fp.is_stable());
+/// ```
+pub fn entrained_gait(
+    system: &KneedWalkerCpg,
+    slope: f64,
+    options: SimOptions,
+) -> Result<FixedPoint, AnalysisError> {
+    if !(slope.is_finite() && slope.abs() < 0.5) {
+        return Err(Error::OutOfRange {
+            field: "slope".into(),
+            value: slope,
+            range: "(-0.5, 0.5)".into(),
+        }
+        .into());
+    }
+    let at = |s: f64| {
+        system.with_walker(KneedWalker {
+            slope: s,
+            ..*system.walker()
+        })
+    };
+    // The stored gaits lie at 0 and 0.0504 rad: start from the nearer one.
+    let start = if slope > 0.5 * 0.0504 { 0.0504 } else { 0.0 };
+    let solve = |s: f64, guess: &[f64]| -> Result<FixedPoint, AnalysisError> {
+        let m = at(s);
+        let z = [guess[6], guess[7], guess[8], guess[9]];
+        let base = m.post_heel_strike_state(guess[0], guess[3], guess[4], &z);
+        let map = m.step_map(&base, options)?;
+        let y: Vec<f64> = STEP_MAP_FREE.iter().map(|&i| base[i]).collect();
+        let fp = map.fixed_point(&y, &gait_newton())?;
+        if fp.is_stable() {
+            Ok(fp)
+        } else {
+            Err(Error::Invalid {
+                field: "slope".into(),
+                message: format!(
+                    "the entrained gait on slope {s} is unstable (|lambda|max = {:.4})",
+                    fp.max_abs_multiplier()
+                ),
+            }
+            .into())
+        }
+    };
+    let (_, x0) = at(start).default_initial();
+    let guess: Vec<f64> = STEP_MAP_FREE.iter().map(|&i| x0[i]).collect();
+    let mut fp = solve(start, &guess)?;
+    let mut s = start;
+    let mut h = CONTINUATION_STEP;
+    while s != slope {
+        let next = if (slope - s).abs() <= h {
+            slope
+        } else {
+            s + h * (slope - s).signum()
+        };
+        match solve(next, &fp.y) {
+            Ok(f) => {
+                fp = f;
+                s = next;
+                h = (2.0 * h).min(CONTINUATION_STEP);
+            }
+            Err(e) if h <= CONTINUATION_STEP / 64.0 => return Err(e),
+            Err(_) => h *= 0.5,
+        }
+    }
+    Ok(fp)
+}
+
+/// The entrained walker on `ground_slope` under the offset `b = offset` and its gait:
+/// `system`'s walker put on the ground, wrapped in [`Symmetric`] with
+/// [`Action::offset`]`([b, b, b])`, and the fixed point of its step map (on
+/// [`STEP_MAP_FREE`]), which is the entrained gait of slope `ground_slope + offset`
+/// ([`entrained_gait`]) with every angle shifted by `b` ([`offset_gait`]).
+pub fn offset_entrained_gait(
+    system: &KneedWalkerCpg,
+    ground_slope: f64,
+    offset: f64,
+    options: SimOptions,
+) -> Result<(Symmetric<KneedWalkerCpg>, FixedPoint), AnalysisError> {
+    let gait = entrained_gait(system, ground_slope + offset, options)?;
+    offset_gait(system, ground_slope, offset, &gait, options)
+}
+
+/// [`offset_entrained_gait`] from the entrained gait `gait` of slope
+/// `ground_slope + offset` (found once, walked on several grounds): its angles shifted
+/// by `b = offset`, polished by Newton on the offset system (see the module docs: the
+/// shift is exact, so the polish moves it by the integrator's error only).
+pub fn offset_gait(
+    system: &KneedWalkerCpg,
+    ground_slope: f64,
+    offset: f64,
+    gait: &FixedPoint,
+    options: SimOptions,
+) -> Result<(Symmetric<KneedWalkerCpg>, FixedPoint), AnalysisError> {
+    let plant = system.with_walker(KneedWalker {
+        slope: ground_slope,
+        ..*system.walker()
+    });
+    let sys = Symmetric::new(plant, Action::offset(&[offset; 3]))?;
+    let mut x0 = gait.x.clone();
+    for q in &mut x0[..3] {
+        *q += offset;
+    }
+    x0[6] = 0.0;
+    x0[7] = 0.0;
+    let y: Vec<f64> = STEP_MAP_FREE.iter().map(|&i| x0[i]).collect();
+    let fp = PoincareMap::new(
+        &sys,
+        Section::Event {
+            mode: KneedWalker::KNEE_LOCKED,
+            guard: KneedWalker::HEEL_STRIKE,
+        },
+        KneedWalker::KNEE_FREE,
+        &x0,
+        &STEP_MAP_FREE,
+        options,
+    )?
+    .fixed_point(&y, &gait_newton())?;
+    Ok((sys, fp))
 }
