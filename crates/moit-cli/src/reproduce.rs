@@ -50,9 +50,9 @@ pub fn execute(args: &ReproduceArgs, out: &mut dyn Write) -> anyhow::Result<()> 
             }
             report.push_str(&format!(
                 "| {} | {} | {} | {} |\n",
-                r.quantity,
-                r.moit,
-                r.reference,
+                cell(&r.quantity),
+                cell(&r.moit),
+                cell(&r.reference),
                 if r.agrees { "yes" } else { "**no**" }
             ));
         }
@@ -86,4 +86,23 @@ pub fn execute(args: &ReproduceArgs, out: &mut dyn Write) -> anyhow::Result<()> 
     AtomicFile::create(&path)?.commit(|w| w.write_all(report.as_bytes()))?;
     writeln!(out, "report: {} ({failures} disagreements)", path.display())?;
     Ok(())
+}
+
+/// A Markdown table cell: `|` (as in `|λ|max`) escaped so it does not end the cell.
+fn cell(text: &str) -> String {
+    text.replace('|', "\\|")
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_pipe_in_a_cell_does_not_split_the_row() {
+        let row = format!("| {} | {} |", super::cell("|λ|max"), super::cell("0.876"));
+        // Two cells: three unescaped separators.
+        let separators = row
+            .char_indices()
+            .filter(|&(i, c)| c == '|' && (i == 0 || !row[..i].ends_with('\\')))
+            .count();
+        assert_eq!(separators, 3, "{row}");
+    }
 }

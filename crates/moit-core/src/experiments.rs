@@ -709,7 +709,8 @@ fn cost_table() -> Result<Experiment, Error> {
             "action cost against the offset: least-squares slope / intercept / largest residual"
                 .into(),
         moit: format!("{slope:.4} / {intercept:.5} / {residual:.5}"),
-        reference: "increases linearly with the offset (table: 1.01 / 0 / 0.001)".into(),
+        reference: "increases linearly with the offset (the table's: 1.014 / -0.0001 / 0.0003)"
+            .into(),
         agrees: fit.len() == TABLE_6_1.len() && (slope - 1.0).abs() < 0.05 && residual < 0.002,
     });
     let (lo, hi) = neural
@@ -718,12 +719,12 @@ fn cost_table() -> Result<Experiment, Error> {
     rows.push(Comparison {
         quantity: "neural cost over the rows: min / max (max / min)".into(),
         moit: format!("{lo:.4} / {hi:.4} ({:.2})", hi / lo),
-        reference: "relatively constant (table: 0.020 / 0.029 (1.45))".into(),
+        reference: "relatively constant (the table's: 0.020 / 0.029 (1.45))".into(),
         agrees: neural.len() == TABLE_6_1.len() && hi / lo < 1.5,
     });
     Ok(Experiment {
         section: "6.5.2",
-        claim: "cost of transport (eq. 6.7, per unit weight and distance) of the offset action, the CPG and both through one actuator: the action cost grows linearly with the offset, the neural cost stays about constant",
+        claim: "cost of transport (eq. 6.7, per unit weight and distance) of the offset action, the CPG and both through one actuator, for the gradients (the thesis's sign: negative downhill) and offsets of table 6.1: the action cost grows linearly with the offset, the neural cost stays about constant",
         rows,
         trace: None,
     })
