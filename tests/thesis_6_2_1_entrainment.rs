@@ -400,4 +400,14 @@ fn fig_6_12_to_6_15_the_rhythm_is_back_in_a_few_steps_the_stride_takes_longer() 
         assert_eq!(r.recovered_after, Some(stride.max(rhythm)));
         assert!(r.converged_after.unwrap() > stride);
     }
+    // Not pushed: never off the cycle, within tolerance from the first return.
+    let mut sim = Simulation::new(&m, KneedWalker::KNEE_FREE, &fp.x, opts()).unwrap();
+    let quiet = RecoveryTolerance { horizon: 10, ..tol };
+    let r = gait_recovery(&mut sim, &spec, &fp.y, step, fp.period, 0.0, &quiet);
+    assert_eq!(
+        (r.recovered_after, r.converged_after, r.step_lengths.len()),
+        (Some(0), Some(1), 10),
+        "{r:?}"
+    );
+    assert!(r.periods.iter().all(|t| (t - fp.period).abs() < 1e-8));
 }

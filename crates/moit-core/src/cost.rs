@@ -68,6 +68,8 @@ pub struct TransportCost {
     pub step_length: f64,
     /// Period (s).
     pub period: f64,
+    /// Largest modulus of the cycle's Floquet multipliers (of the step map).
+    pub max_abs_multiplier: f64,
 }
 
 /// Gauss–Legendre nodes on `[-1, 1]` and weights, three points.
@@ -157,6 +159,7 @@ pub fn cost_of_transport(
         neural_work,
         step_length,
         period,
+        max_abs_multiplier: cycle.max_abs_multiplier(),
     })
 }
 

@@ -675,7 +675,16 @@ fn cost_table() -> Result<Experiment, Error> {
                 neural.push(c.neural);
                 Comparison {
                     quantity,
-                    moit: format!("{:.4} / {:.4} / {:.4}", c.action, c.neural, c.net),
+                    moit: format!(
+                        "{:.4} / {:.4} / {:.4} (gait of slope {:.2}: step {:.4} m, period {:.4} s, |λ|max {:.3})",
+                        c.action,
+                        c.neural,
+                        c.net,
+                        t.slope() + t.offset,
+                        c.step_length,
+                        c.period,
+                        c.max_abs_multiplier
+                    ),
                     reference,
                     // The thesis's claims: the action cost is the offset (to its rounding),
                     // the neural cost of the same size everywhere.
