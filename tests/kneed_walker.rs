@@ -20,6 +20,8 @@ const KNEE_FREE: usize = KneedWalker::KNEE_FREE;
 const KNEE_LOCKED: usize = KneedWalker::KNEE_LOCKED;
 const KNEE_STRIKE: usize = KneedWalker::KNEE_STRIKE;
 const HEEL_STRIKE: usize = KneedWalker::HEEL_STRIKE;
+const KNEE_FREE_RIGHT: usize = KneedWalker::KNEE_FREE_RIGHT;
+const KNEE_LOCKED_RIGHT: usize = KneedWalker::KNEE_LOCKED_RIGHT;
 use moit::pose::Role;
 use moit::sim::{EventLog, Outcome, RowKind, SimOptions, Simulation, Trace};
 
@@ -108,6 +110,76 @@ const REFERENCE: &[Reference] = &[
         heel_strike: [-1.2658644150552618, -0.6300502923384779],
     },
 ];
+// (alpha_b = left/right leg mass, right leg in stance, the values as above with
+// the stance leg's masses k_st (m_t, m_s) and the swing leg's k_sw (m_t, m_s):
+// k_left = 2 alpha_b / (1 + alpha_b), k_right = 2 / (1 + alpha_b))
+#[rustfmt::skip]
+const REFERENCE_UNBALANCED: &[(f64, bool, Reference)] = &[
+    (1.3527691979752992, false,
+        Reference {
+            params: [1.815951980150951, 1.018956435909932, 0.36073226105658224, 0.35191527563400726, 0.2199189140607048, 0.18300676960181372, 0.4003572186957821, 8.504649451201804],
+            q: [0.04825907867477708, 0.3828429703142765, -0.7464552119898007],
+            qd: [-0.24303683002095866, 1.211965912597777, 0.8502845234800587],
+            u: [0.6822333915973955, -0.7491177707378083, 0.8139323564126713],
+            mass: [4.7074772447271505, -0.5735741115818952, -0.05457023977654891, -0.5735741115818952, 0.24319123696870804, 0.016809898425830073, -0.05457023977654891, 0.016809898425830073, 0.014830671604919007],
+            coriolis: [0.25270389986938085, 0.013936862747970036, -0.04896065022974649],
+            gravity: [-1.839261500008488, 1.6700336977438883, -0.38944893775550193],
+            qdd_free: [-0.5747657185736527, -18.500574714472425, 103.29738692222516],
+            qdd_locked: [-0.3697098534718375, -6.074907693013786],
+            energy: 34.03520544507654,
+            knee_strike: [-0.26990588778390345, 0.9504135540827964],
+            heel_strike: [-0.36398057389604127, -0.44807170706622074],
+        }
+    ),
+    (1.3612232477323287, true,
+        Reference {
+            params: [1.3150504313810216, 1.30383723228042, 0.7716286489199397, 0.4298548212509127, 0.4115315306046645, 0.2991790036135401, 0.2665886777685801, 13.24337784336955],
+            q: [-0.2630270712391748, 0.2788388940471773, -0.8369654203334828],
+            qd: [0.5915051341403719, -0.6197968308855706, 0.6673624630077866],
+            u: [-0.7672645889486396, 0.5074692828659262, -0.8522626102356852],
+            mass: [8.899628235700396, -1.0899750137384383, -0.4326486369057223, -1.0899750137384383, 0.3916171358369598, 0.09103039866893606, -0.4326486369057223, 0.09103039866893606, 0.150673500282495],
+            coriolis: [0.12746998603447574, -0.14669558527729348, 0.02639103868986724],
+            gravity: [23.271190861212972, 3.295577576324359, -3.6007734372636753],
+            qdd_free: [-4.788302698731827, -24.518788135407686, 19.130253203655233],
+            qdd_locked: [-4.9379902239719655, -12.768753684151546],
+            energy: 73.5232008124784,
+            knee_strike: [0.6185593864112985, -0.09537650155091769],
+            heel_strike: [0.6012883326046815, 0.4488356424249758],
+        }
+    ),
+    (0.6879155384439881, false,
+        Reference {
+            params: [1.161283521904108, 1.6738854284663833, 0.34870848853479747, 0.3936686298964186, 0.4773174526131282, 0.18916431836812278, 0.30449562550086073, 12.134215952419254],
+            q: [-0.1911088914942385, -0.19156164583037405, 0.08280838616918007],
+            qd: [-1.6934485625326103, 0.7699949551231411, -1.4968315573540356],
+            u: [0.24388662406222594, 0.45897627567914245, 0.8090559886032671],
+            mass: [8.203140574575297, -1.1024985786401815, -0.25910065758697987, -1.1024985786401815, 0.2845864240842631, 0.09371758590872394, -0.25910065758697987, 0.09371758590872394, 0.09413614995939798],
+            coriolis: [0.16281753827751863, -0.05766980844729162, -0.19313994213394214],
+            gravity: [14.782383500595895, -1.8664611539399407, 0.19794234113144382],
+            qdd_free: [-1.4625817705984339, 1.8151202236063348, 2.710850249224756],
+            qdd_locked: [-1.2098153695542755, 3.363759449897293],
+            energy: 77.02276160609038,
+            knee_strike: [-1.7904677431791656, -0.24406944009510861],
+            heel_strike: [-2.0666297242824982, -2.586072809342257],
+        }
+    ),
+    (1.6074978022704172, true,
+        Reference {
+            params: [0.8934470484146289, 1.3267965580024028, 0.1432569180779722, 0.2617939590677575, 0.2835790656939965, 0.33769731396279, 0.22433694526260264, 2.758150031999303],
+            q: [-0.16662266255415997, -0.45791326511911135, -0.6874920576638681],
+            qd: [-0.5999642764243216, 0.9665841782628073, -2.3142584141319515],
+            u: [-0.6138748101103417, -0.6672724456854731, -0.8069723442339671],
+            mass: [4.1196292436003885, -0.4945990608855036, -0.04811344136904597, -0.4945990608855036, 0.13812610669839415, 0.027413340758617618, -0.04811344136904597, 0.027413340758617618, 0.014204317489058036],
+            coriolis: [-0.2863837890693536, 0.0876898270134858, 0.003950601497497684],
+            gravity: [1.7950604292932595, -0.5685303231012894, -0.08767278495077364],
+            qdd_free: [0.5472777647469842, 16.771309982697932, -81.43132400054259],
+            qdd_locked: [-1.7258509999914267, -8.862658387201225],
+            energy: 10.415708255766438,
+            knee_strike: [-0.6773096938174844, 0.08779889978817552],
+            heel_strike: [-0.7535218623480887, -0.9338312779443967],
+        }
+    ),
+];
 // END GENERATED
 
 fn walker_of(p: &[f64; 8]) -> KneedWalker {
@@ -132,11 +204,11 @@ fn close(a: f64, b: f64, rel: f64, what: &str) {
     );
 }
 
-#[test]
-fn rust_model_matches_the_symbolic_derivation_at_random_states() {
-    for (k, r) in REFERENCE.iter().enumerate() {
-        let w = walker_of(&r.params);
-        let m = w.mass_matrix(&r.q);
+/// The model against one entry of the reference table, with the stance leg of `free`
+/// (a knee-free mode) and `locked` (the matching knee-locked one).
+fn check_reference(w: &KneedWalker, free: usize, locked: usize, r: &Reference, k: &str) {
+    {
+        let m = w.mass_matrix_in(free, &r.q);
         for i in 0..3 {
             for j in 0..3 {
                 close(
@@ -147,10 +219,10 @@ fn rust_model_matches_the_symbolic_derivation_at_random_states() {
                 );
             }
         }
-        let h = w.coriolis(&r.q, &r.qd);
-        let n = w.gravity(&r.q);
+        let h = w.coriolis_in(free, &r.q, &r.qd);
+        let n = w.gravity_in(free, &r.q);
         let mut grad = [0.0; 3];
-        w.potential_gradient(KNEE_FREE, &r.q, &mut grad);
+        w.potential_gradient(free, &r.q, &mut grad);
         for i in 0..3 {
             close(h[i], r.coriolis[i], 1e-12, &format!("#{k} Cqd{i}"));
             close(n[i], r.gravity[i], 1e-12, &format!("#{k} N{i}"));
@@ -159,7 +231,7 @@ fn rust_model_matches_the_symbolic_derivation_at_random_states() {
         // The flows, with torques.
         let x = [r.q[0], r.q[1], r.q[2], r.qd[0], r.qd[1], r.qd[2], 0.0, 0.0];
         let mut dx = [0.0; 8];
-        w.flow(KNEE_FREE, 0.0, &x, &r.u, &mut dx);
+        w.flow(free, 0.0, &x, &r.u, &mut dx);
         for i in 0..3 {
             assert_eq!(dx[i], x[3 + i]);
             close(
@@ -170,19 +242,14 @@ fn rust_model_matches_the_symbolic_derivation_at_random_states() {
             );
         }
         let xl = [r.q[0], r.q[1], r.q[1], r.qd[0], r.qd[1], r.qd[1], 0.0, 0.0];
-        w.flow(KNEE_LOCKED, 0.0, &xl, &r.u, &mut dx);
+        w.flow(locked, 0.0, &xl, &r.u, &mut dx);
         close(dx[3], r.qdd_locked[0], 1e-12, &format!("#{k} locked qdd1"));
         close(dx[4], r.qdd_locked[1], 1e-12, &format!("#{k} locked qdd2"));
         assert_eq!(dx[4], dx[5], "locked: qdd3 = qdd2");
         assert_eq!((dx[6], dx[7]), (0.0, 1.0), "foot fixed, step timer runs");
-        close(
-            w.energy(KNEE_FREE, &x),
-            r.energy,
-            1e-12,
-            &format!("#{k} energy"),
-        );
+        close(w.energy(free, &x), r.energy, 1e-12, &format!("#{k} energy"));
         // The strikes.
-        let ks = w.knee_strike_velocities(&r.q, &r.qd);
+        let ks = w.knee_strike_velocities_in(free, &r.q, &r.qd);
         close(
             ks[0],
             r.knee_strike[0],
@@ -195,7 +262,7 @@ fn rust_model_matches_the_symbolic_derivation_at_random_states() {
             1e-12,
             &format!("#{k} knee strike qd2+"),
         );
-        let hs = w.heel_strike_velocities(r.q[0], r.q[1], r.qd[0], r.qd[1]);
+        let hs = w.heel_strike_velocities_in(locked, r.q[0], r.q[1], r.qd[0], r.qd[1]);
         close(
             hs[0],
             r.heel_strike[0],
@@ -207,6 +274,52 @@ fn rust_model_matches_the_symbolic_derivation_at_random_states() {
             r.heel_strike[1],
             1e-12,
             &format!("#{k} heel strike qd2+"),
+        );
+    }
+}
+
+#[test]
+fn rust_model_matches_the_symbolic_derivation_at_random_states() {
+    for (k, r) in REFERENCE.iter().enumerate() {
+        let w = walker_of(&r.params);
+        check_reference(&w, KNEE_FREE, KNEE_LOCKED, r, &k.to_string());
+        // The mode-less methods are the left-stance (modes 0/1) ones.
+        assert_eq!(w.mass_matrix(&r.q), w.mass_matrix_in(KNEE_FREE, &r.q));
+        // With equal legs the right-stance modes are the same walker.
+        check_reference(
+            &w,
+            KNEE_FREE_RIGHT,
+            KNEE_LOCKED_RIGHT,
+            r,
+            &format!("{k} (right)"),
+        );
+    }
+}
+
+#[test]
+fn unbalanced_legs_match_the_symbolic_derivation_at_random_states() {
+    // α_b ≠ 1, either leg in stance: the flows, energy and both strikes with the stance
+    // leg's and the swing leg's masses apart (sympy, `tools/kneed_walker.py`).
+    for (k, (alpha_b, right, r)) in REFERENCE_UNBALANCED.iter().enumerate() {
+        let w = KneedWalker {
+            alpha_b: *alpha_b,
+            ..walker_of(&r.params)
+        };
+        let (free, locked) = if *right {
+            (KNEE_FREE_RIGHT, KNEE_LOCKED_RIGHT)
+        } else {
+            (KNEE_FREE, KNEE_LOCKED)
+        };
+        check_reference(&w, free, locked, r, &format!("unbalanced #{k}"));
+        let legs = w.leg_masses(free);
+        let ratio = legs.stance_thigh / legs.swing_thigh;
+        let want = if *right { 1.0 / alpha_b } else { *alpha_b };
+        close(ratio, want, 1e-14, "stance / swing leg mass");
+        close(
+            legs.stance_thigh + legs.swing_thigh,
+            2.0 * w.m_t,
+            1e-14,
+            "legs' sum kept",
         );
     }
 }
@@ -264,7 +377,15 @@ type Point = (f64, [f64; 2], [f64; 2]);
 
 /// Positions and velocities of the five point masses relative to the stance foot, in
 /// order: stance shank, stance thigh, hip, swing thigh, swing shank; also the swing foot.
-fn points(w: &KneedWalker, q: [f64; 3], qd: [f64; 3]) -> ([Point; 5], [f64; 2]) {
+fn points(w: &KneedWalker, mode: usize, q: [f64; 3], qd: [f64; 3]) -> ([Point; 5], [f64; 2]) {
+    // Each leg's masses from the parameters: the left leg carries 2 α_b / (1 + α_b) of the
+    // mean leg's, the right one 2 / (1 + α_b); modes 2 and 3 have the right leg in stance.
+    let (left, right) = (2.0 * w.alpha_b / (1.0 + w.alpha_b), 2.0 / (1.0 + w.alpha_b));
+    let (k_st, k_sw) = if mode >= 2 {
+        (right, left)
+    } else {
+        (left, right)
+    };
     let (ls, lt) = (w.a1 + w.b1, w.a2 + w.b2);
     let l = ls + lt;
     // up(θ) = (-sin θ, cos θ), d up/dθ = (-cos θ, -sin θ); down = -up.
@@ -279,16 +400,20 @@ fn points(w: &KneedWalker, q: [f64; 3], qd: [f64; 3]) -> ([Point; 5], [f64; 2]) 
     let foot = add(knee, neg(up(q[2], ls)));
     (
         [
-            (w.m_s, up(q[0], w.a1), vup(q[0], w.a1, qd[0])),
-            (w.m_t, up(q[0], ls + w.a2), vup(q[0], ls + w.a2, qd[0])),
+            (k_st * w.m_s, up(q[0], w.a1), vup(q[0], w.a1, qd[0])),
+            (
+                k_st * w.m_t,
+                up(q[0], ls + w.a2),
+                vup(q[0], ls + w.a2, qd[0]),
+            ),
             (w.m_h, hip, vhip),
             (
-                w.m_t,
+                k_sw * w.m_t,
                 add(hip, neg(up(q[1], w.b2))),
                 add(vhip, neg(vup(q[1], w.b2, qd[1]))),
             ),
             (
-                w.m_s,
+                k_sw * w.m_s,
                 add(knee, neg(up(q[2], w.b1))),
                 add(vknee, neg(vup(q[2], w.b1, qd[2]))),
             ),
@@ -343,12 +468,36 @@ const FIXED_POINT_MOIT: [f64; 6] = KneedWalker::PASSIVE_FIXED_POINT;
 
 #[test]
 fn energy_is_conserved_in_both_passive_swing_phases() {
-    let w = KneedWalker::default();
+    let phases = energy_drift_within_phases(&KneedWalker::default());
+    assert!(
+        phases[0] >= 5 && phases[1] >= 5 && phases[2] + phases[3] == 0,
+        "both phases seen, the stance leg not tracked: {phases:?}"
+    );
+}
+
+#[test]
+fn energy_is_conserved_in_every_swing_phase_with_unbalanced_legs() {
+    for alpha_b in [0.7, 1.3] {
+        let w = KneedWalker {
+            alpha_b,
+            ..KneedWalker::default()
+        };
+        let phases = energy_drift_within_phases(&w);
+        assert!(
+            phases.iter().all(|&n| n >= 2),
+            "alpha_b = {alpha_b}: both swing phases on either leg: {phases:?}"
+        );
+    }
+}
+
+/// Walks `w` for 3 s from its default initial state; asserts the energy is constant within
+/// every swing phase and returns how many phases of each mode it saw.
+fn energy_drift_within_phases(w: &KneedWalker) -> [usize; 4] {
     let (mode, x0) = w.default_initial();
-    let mut sim = Simulation::new(&w, mode, &x0, tight()).unwrap();
+    let mut sim = Simulation::new(w, mode, &x0, tight()).unwrap();
     let mut trace = Trace::every_step(&sim);
     assert!(sim.run_until(3.0, &mut trace).is_none(), "walks for 3 s");
-    let (mut seg, mut worst, mut phases) = (Vec::new(), 0.0f64, [0usize; 2]);
+    let (mut seg, mut worst, mut phases) = (Vec::new(), 0.0f64, [0usize; 4]);
     let mut flush = |seg: &mut Vec<(usize, f64)>| {
         if let Some(&(m, _)) = seg.first() {
             let (lo, hi) = seg
@@ -372,17 +521,26 @@ fn energy_is_conserved_in_both_passive_swing_phases() {
         worst < 1e-11 * e0,
         "energy drift within a phase {worst:e} (E = {e0})"
     );
-    assert!(
-        phases[0] >= 5 && phases[1] >= 5,
-        "both phases seen: {phases:?}"
-    );
+    phases
 }
 
 #[test]
 fn knee_strike_conserves_both_angular_momenta() {
-    let w = KneedWalker::default();
+    knee_strikes_conserve_both_angular_momenta(&KneedWalker::default());
+}
+
+#[test]
+fn knee_strike_conserves_both_angular_momenta_with_unbalanced_legs() {
+    let w = KneedWalker {
+        alpha_b: 1.3,
+        ..KneedWalker::default()
+    };
+    knee_strikes_conserve_both_angular_momenta(&w);
+}
+
+fn knee_strikes_conserve_both_angular_momenta(w: &KneedWalker) {
     let (mode, x0) = w.default_initial();
-    let mut sim = Simulation::new(&w, mode, &x0, tight()).unwrap();
+    let mut sim = Simulation::new(w, mode, &x0, tight()).unwrap();
     let mut log = EventLog::default();
     sim.run_until(2.0, &mut log);
     let strikes: Vec<_> = log
@@ -391,11 +549,17 @@ fn knee_strike_conserves_both_angular_momenta() {
         .filter(|e| e.guard_name == "knee-strike")
         .collect();
     assert!(strikes.len() >= 3);
+    let mut legs = [0usize; 2];
     for e in strikes {
-        assert_eq!(
-            (e.mode_before, e.mode_after),
+        // The stance leg is kept (tracked only when the legs differ).
+        let right = KneedWalker::is_right_stance(e.mode_before);
+        legs[right as usize] += 1;
+        let want = if right {
+            (KNEE_FREE_RIGHT, Some(KNEE_LOCKED_RIGHT))
+        } else {
             (KNEE_FREE, Some(KNEE_LOCKED))
-        );
+        };
+        assert_eq!((e.mode_before, e.mode_after), want);
         let (q, qd) = q_qd(&e.x_before);
         let (qp, qdp) = q_qd(&e.x_after);
         assert_eq!(
@@ -404,8 +568,8 @@ fn knee_strike_conserves_both_angular_momenta() {
             "knee locked after the strike"
         );
         assert!((q[1] - q[2]).abs() < 1e-10, "strike at full extension");
-        let (before, _) = points(&w, q, qd);
-        let (after, _) = points(&w, qp, qdp);
+        let (before, _) = points(w, e.mode_before, q, qd);
+        let (after, _) = points(w, want.1.unwrap(), qp, qdp);
         let all = [0, 1, 2, 3, 4];
         let swing = [3, 4];
         let hip = before[2].1;
@@ -420,18 +584,37 @@ fn knee_strike_conserves_both_angular_momenta() {
             );
         }
         assert!(
-            w.energy(KNEE_LOCKED, &e.x_after) < w.energy(KNEE_FREE, &e.x_before),
+            w.energy(want.1.unwrap(), &e.x_after) < w.energy(e.mode_before, &e.x_before),
             "a plastic impact loses energy"
         );
         assert_eq!(&e.x_after[..2], &e.x_before[..2], "positions unchanged");
     }
+    assert!(
+        (w.alpha_b == 1.0 && legs[1] == 0) || legs.iter().all(|&n| n >= 1),
+        "strikes on either stance leg: {legs:?}"
+    );
 }
 
 #[test]
 fn heel_strike_conserves_both_angular_momenta_and_swaps_the_legs() {
-    let w = KneedWalker::default();
+    heel_strikes_conserve_both_angular_momenta(&KneedWalker::default());
+}
+
+#[test]
+fn heel_strike_conserves_both_angular_momenta_with_unbalanced_legs() {
+    // The momenta before with the pre-impact mass layout, after with the legs swapped.
+    for alpha_b in [0.7, 1.3] {
+        let w = KneedWalker {
+            alpha_b,
+            ..KneedWalker::default()
+        };
+        heel_strikes_conserve_both_angular_momenta(&w);
+    }
+}
+
+fn heel_strikes_conserve_both_angular_momenta(w: &KneedWalker) {
     let (mode, x0) = w.default_initial();
-    let mut sim = Simulation::new(&w, mode, &x0, tight()).unwrap();
+    let mut sim = Simulation::new(w, mode, &x0, tight()).unwrap();
     let mut log = EventLog::default();
     sim.run_until(2.0, &mut log);
     let strikes: Vec<_> = log
@@ -441,10 +624,15 @@ fn heel_strike_conserves_both_angular_momenta_and_swaps_the_legs() {
         .collect();
     assert!(strikes.len() >= 3);
     for e in strikes {
-        assert_eq!(
-            (e.mode_before, e.mode_after),
-            (KNEE_LOCKED, Some(KNEE_FREE))
-        );
+        // The other leg stands after the strike (with equal legs, not tracked).
+        let right = KneedWalker::is_right_stance(e.mode_before);
+        let after_mode = if w.alpha_b == 1.0 || right {
+            KNEE_FREE
+        } else {
+            KNEE_FREE_RIGHT
+        };
+        assert!(KneedWalker::is_knee_locked(e.mode_before));
+        assert_eq!(e.mode_after, Some(after_mode));
         let (b, a) = (&e.x_before, &e.x_after);
         // Legs swap: the new stance leg is the old swing leg, the new swing leg (knee
         // straight) the old stance leg; the stance foot moves to the swing foot.
@@ -453,7 +641,7 @@ fn heel_strike_conserves_both_angular_momenta_and_swaps_the_legs() {
             a[5], a[4],
             "the new swing leg starts with its knee straight"
         );
-        let (s, h) = w.swing_foot(KNEE_LOCKED, b);
+        let (s, h) = w.swing_foot(e.mode_before, b);
         assert!(
             h.abs() < 1e-12 && s > 0.3,
             "foot on the slope in front: s {s}, h {h}"
@@ -469,9 +657,9 @@ fn heel_strike_conserves_both_angular_momenta_and_swaps_the_legs() {
         );
         // Momenta, computed from the point masses in the old and the new coordinates.
         let (q, qd) = q_qd(b);
-        let (before, foot) = points(&w, q, qd);
+        let (before, foot) = points(w, e.mode_before, q, qd);
         let (qp, qdp) = q_qd(a);
-        let (after_rel, _) = points(&w, qp, qdp); // relative to the new stance foot
+        let (after_rel, _) = points(w, after_mode, qp, qdp); // relative to the new stance foot
         let mut after = after_rel;
         for p in after.iter_mut() {
             p.1 = [p.1[0] + foot[0], p.1[1] + foot[1]];
@@ -483,6 +671,7 @@ fn heel_strike_conserves_both_angular_momenta_and_swaps_the_legs() {
                     && (before[i].1[1] - after[j].1[1]).abs() < 1e-12,
                 "mass {i} stays put"
             );
+            assert_eq!(before[i].0, after[j].0, "mass {i} is the same body");
         }
         let hip = before[2].1;
         let h_all = (
@@ -502,7 +691,7 @@ fn heel_strike_conserves_both_angular_momenta_and_swaps_the_legs() {
             "new swing leg about the hip: {h_leg:?}"
         );
         assert!(
-            w.energy(KNEE_FREE, a) < w.energy(KNEE_LOCKED, b),
+            w.energy(after_mode, a) < w.energy(e.mode_before, b),
             "the heel strike loses energy"
         );
     }
@@ -891,6 +1080,89 @@ fn parameters_build_the_walker() {
     let keys: Vec<_> = p.iter().map(|(k, _)| k).collect();
     assert_eq!(
         keys,
-        ["m_h", "m_t", "m_s", "a1", "b1", "a2", "b2", "slope", "g"]
+        [
+            "m_h", "m_t", "m_s", "a1", "b1", "a2", "b2", "slope", "g", "alpha_b"
+        ]
     );
+    // alpha_b: balanced by default, appended last (the others keep their places).
+    assert_eq!(w.alpha_b, 1.0);
+    let mut q = p.clone();
+    q.set("alpha_b", 1.3).unwrap();
+    assert_eq!(KneedWalker::from_params(&q).alpha_b, 1.3);
+    let e = q.set("alpha_b", 3.0).unwrap_err().to_string();
+    assert!(e.contains("alpha_b") && e.contains("[0.5, 2]"), "{e}");
+}
+
+/// `f64`s from their bit patterns.
+fn from_bits<const N: usize>(bits: [u64; N]) -> [f64; N] {
+    bits.map(f64::from_bits)
+}
+
+#[test]
+fn alpha_b_one_is_the_balanced_walker_bit_for_bit() {
+    // Bit patterns printed by the walker before legs of unequal mass were modelled
+    // (commit 64cadda): the flows, energies and strikes at fixed states, and four steps of
+    // the passive and the entrained walker (dop853, 1e-10). With α_b = 1 every leg factor
+    // is exactly 1, so the same floating-point operations run.
+    let w = KneedWalker::default();
+    assert_eq!(w.alpha_b, 1.0);
+    assert_eq!(w.leg_mass_factors(), (1.0, 1.0));
+    let xs = [0.2, -0.25, -0.6, -1.0, 0.7, 2.0, 0.3, 0.1];
+    let xl = [0.2, -0.25, -0.25, -1.0, 0.7, 0.7, 0.3, 0.1];
+    let u = [0.3, -0.2, 0.1];
+    let (mut d0, mut d1) = ([0.0; 8], [0.0; 8]);
+    w.flow(KNEE_FREE, 0.0, &xs, &u, &mut d0);
+    w.flow(KNEE_LOCKED, 0.0, &xl, &u, &mut d1);
+    #[rustfmt::skip]
+    let want_d0 = from_bits([0xbff0000000000000, 0x3fe6666666666666, 0x4000000000000000,
+        0x400c18e282c6bbb9, 0x400f81646d021b1e, 0x406580c6538208ac, 0, 0x3ff0000000000000]);
+    #[rustfmt::skip]
+    let want_d1 = from_bits([0xbff0000000000000, 0x3fe6666666666666, 0x3fe6666666666666,
+        0x401175745585474d, 0x402cf50a9f50f793, 0x402cf50a9f50f793, 0, 0x3ff0000000000000]);
+    assert_eq!((d0, d1), (want_d0, want_d1));
+    assert_eq!(
+        [w.energy(KNEE_FREE, &xs), w.energy(KNEE_LOCKED, &xl)],
+        from_bits([0x40287b8ac7cf5b4f, 0x40287292220a9f89])
+    );
+    assert_eq!(
+        w.knee_strike_velocities(&xs[..3], &xs[3..6]),
+        from_bits([0xbfefe1ecd21a078f, 0x3fe823d73a53735e])
+    );
+    assert_eq!(
+        w.heel_strike_velocities(0.2, -0.25, -1.0, 0.7),
+        from_bits([0xbff05e3ab0137b0d, 0xbfe93e51c23e8599])
+    );
+    let opts = SimOptions {
+        t_max: 20.0,
+        ..SimOptions::with_method(Method::dop853(1e-10))
+    };
+    let walk = |sys: &dyn HybridSystem, mode: usize, x0: &[f64]| {
+        let mut sim = Simulation::new(sys, mode, x0, opts).unwrap();
+        let mut t = 0.0;
+        for _ in 0..4 {
+            t = sim
+                .run_to_event(20.0, &mut (), |m, g| m == KNEE_LOCKED && g == HEEL_STRIKE)
+                .unwrap();
+        }
+        (t, sim.mode(), sim.state().to_vec())
+    };
+    let (m, x0) = w.default_initial();
+    let (t, mode, x) = walk(&w, m, &x0);
+    assert_eq!((t, mode), (f64::from_bits(0x40020ef9f11968c8), KNEE_FREE));
+    #[rustfmt::skip]
+    let want = from_bits([0x3fc816760eb03372, 0xbfd27ebcdf340e42, 0xbfd27ebcdf340e42,
+        0xbff1c0dea53841d5, 0xbfad42843fb9c799, 0xbfad42843fb9c799, 0x3ffe40023f4fd744, 0]);
+    assert_eq!(x, want);
+    let c = moit::models::KneedWalkerCpg::from_params(&moit::params::Params::defaults(
+        "kneed-walker-cpg",
+        moit::models::KNEED_WALKER_CPG_PARAMS,
+    ));
+    let (m, x0) = c.default_initial();
+    let (t, mode, x) = walk(&c, m, &x0);
+    assert_eq!((t, mode), (f64::from_bits(0x400030da602cb023), KNEE_FREE));
+    #[rustfmt::skip]
+    let want = from_bits([0x3fb1f4539dc9c70e, 0xbfb1f4539dc9c6c7, 0xbfb1f4539dc9c6c7,
+        0xbfd92d63821fb5af, 0xbfb0c82d1543f912, 0xbfb0c82d1543f912, 0x3fe1f08f3917de38, 0,
+        0x3fd2f247497483b4, 0x3fd6135441d9be51, 0x3fb28f0c61587371, 0x3fa9720c556eeea7]);
+    assert_eq!(x, want);
 }

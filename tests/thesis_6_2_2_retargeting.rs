@@ -3,7 +3,7 @@
 //! when its body changes: the mass distribution ratio `α_m = m_h / m_s` (0.3, 5, 14; the
 //! default is 10), the leg length ratio `α_l = l_t / l_s` (0.5, 0.7, 1.3; default 1), each
 //! keeping the total mass and the leg length, and the slope. The unbalanced ratio `α_b`
-//! (left/right leg mass) is not covered: the kneed walker has one set of leg masses.
+//! (left/right leg mass, a period-two gait) is in tests/thesis_6_2_2_unbalanced.rs.
 //!
 //! Each cycle: from the stored entrained cycle of the default body, returns until they
 //! settle, then Newton on the step map (10 free coordinates just after heel strike).

@@ -46,6 +46,11 @@ import sympy as sp
 q1, q2, q3 = sp.symbols("q1 q2 q3", real=True)
 d1, d2, d3 = sp.symbols("qd1 qd2 qd3", real=True)
 m_h, m_t, m_s, a1, b1, a2, b2, g = sp.symbols("m_h m_t m_s a1 b1 a2 b2 g", positive=True)
+# The legs may differ (thesis 6.2.2, the unbalanced ratio alpha_b): the stance leg carries
+# thigh and shank masses (m_t1, m_s1), the swing leg (m_t2, m_s2). EQUAL makes them the
+# legs of the balanced walker.
+m_t1, m_s1, m_t2, m_s2 = sp.symbols("m_t1 m_s1 m_t2 m_s2", positive=True)
+EQUAL = {m_t1: m_t, m_t2: m_t, m_s1: m_s, m_s2: m_s}
 l_s = a1 + b1
 l_t = a2 + b2
 L = l_s + l_t
@@ -76,11 +81,11 @@ hip = L * e(q1)
 knee = hip + l_t * d(q2)
 foot = knee + l_s * d(q3)
 masses = [  # (mass, position, leg)
-    (m_s, a1 * e(q1), "stance"),
-    (m_t, (l_s + a2) * e(q1), "stance"),
+    (m_s1, a1 * e(q1), "stance"),
+    (m_t1, (l_s + a2) * e(q1), "stance"),
     (m_h, hip, "hip"),
-    (m_t, hip + b2 * d(q2), "swing"),
-    (m_s, knee + b1 * d(q3), "swing"),
+    (m_t2, hip + b2 * d(q2), "swing"),
+    (m_s2, knee + b1 * d(q3), "swing"),
 ]
 
 T = sum(m * (vel(r).T * vel(r))[0] for m, r, _ in masses) / 2
@@ -110,12 +115,14 @@ VL = V.subs(lock)
 ML, hL, NL = lagrange(TL, VL, [q1, q2], [d1, d2])
 
 # ---- the closed forms used in Rust ----------------------------------------------------
-k12 = -(m_t * b2 + m_s * l_t) * L
-k13 = -m_s * b1 * L
-k23 = m_s * l_t * b1
-M11 = m_s * a1**2 + m_t * (l_s + a2) ** 2 + (m_h + m_t + m_s) * L**2
-M22 = m_t * b2**2 + m_s * l_t**2
-M33 = m_s * b1**2
+# Stance leg (m_t1, m_s1), swing leg (m_t2, m_s2); with EQUAL they are the module docs'
+# balanced-walker forms.
+k12 = -(m_t2 * b2 + m_s2 * l_t) * L
+k13 = -m_s2 * b1 * L
+k23 = m_s2 * l_t * b1
+M11 = m_s1 * a1**2 + m_t1 * (l_s + a2) ** 2 + (m_h + m_t2 + m_s2) * L**2
+M22 = m_t2 * b2**2 + m_s2 * l_t**2
+M33 = m_s2 * b1**2
 s = lambda i, j: sp.sin([q1, q2, q3][i] - [q1, q2, q3][j])  # noqa: E731
 c = lambda i, j: sp.cos([q1, q2, q3][i] - [q1, q2, q3][j])  # noqa: E731
 M_rust = sp.Matrix(
@@ -132,9 +139,9 @@ h_rust = sp.Matrix(
         -k13 * s(0, 2) * d1**2 - k23 * s(1, 2) * d2**2,
     ]
 )
-g1 = m_s * a1 + m_t * (l_s + a2) + (m_h + m_t + m_s) * L
-g2 = m_t * b2 + m_s * l_t
-g3 = m_s * b1
+g1 = m_s1 * a1 + m_t1 * (l_s + a2) + (m_h + m_t2 + m_s2) * L
+g2 = m_t2 * b2 + m_s2 * l_t
+g3 = m_s2 * b1
 N_rust = sp.Matrix([-g1 * g * sp.sin(q1), g2 * g * sp.sin(q2), g3 * g * sp.sin(q3)])
 V_rust = g * (g1 * sp.cos(q1) - g2 * sp.cos(q2) - g3 * sp.cos(q3))
 S = sp.Matrix([[1, 0], [0, 1], [0, 1]])  # qd = S qd_r in the locked phase
@@ -194,8 +201,9 @@ Jh_minus = sp.Matrix([coeffs(H_S_pre, [d1, d2]), coeffs(H_hipst_pre, [d1, d2])])
 U1, U2 = sp.symbols("U1 U2", real=True)
 E1, E2 = sp.symbols("E1 E2", real=True)  # their rates
 new_hip = P + L * e(U1)
-new_items_stance = [(m_s, P + a1 * e(U1)), (m_t, P + (l_s + a2) * e(U1))]
-new_items_swing = [(m_t, new_hip + b2 * d(U2)), (m_s, new_hip + (l_t + b1) * d(U2))]
+# the legs swap: the old swing leg (m_t2, m_s2) stands, the old stance leg (m_t1, m_s1) swings
+new_items_stance = [(m_s2, P + a1 * e(U1)), (m_t2, P + (l_s + a2) * e(U1))]
+new_items_swing = [(m_t1, new_hip + b2 * d(U2)), (m_s1, new_hip + (l_t + b1) * d(U2))]
 new_all = new_items_stance + [(m_h, new_hip)] + new_items_swing
 UC = sp.Matrix([U1, U2])
 UR = sp.Matrix([E1, E2])
@@ -227,18 +235,20 @@ def check_strike_forms():
     good &= all(is_zero(x) for x in (Jk_plus - (sp.Matrix([[1, 1], [0, 1]]) * (S.T * M_rust * S)).subs(q3, q2)))
     print(f"  {'knee strike = (p1+p2+p3, p2+p3)':34s} {'ok' if good else 'DIFFERS'}")
     ok &= good
-    # heel strike closed forms used in Rust
-    alpha = -m_s * a1 * (l_t + b1) - m_t * b2 * (l_s + a2)
+    # heel strike closed forms used in Rust: a1_ (a2_) is the old stance (swing) leg's
+    # moment about the hip, the legs swap so J+ is the knee-locked M with the legs exchanged
+    alpha1 = -m_s1 * a1 * (l_t + b1) - m_t1 * b2 * (l_s + a2)
+    alpha2 = -m_s2 * a1 * (l_t + b1) - m_t2 * b2 * (l_s + a2)
     cc = sp.cos(q1 - q2)
     jm = sp.Matrix(
         [
-            [alpha + (m_h * L + 2 * m_t * (l_s + a2) + 2 * m_s * a1) * L * cc, alpha],
-            [alpha, 0],
+            [alpha1 + (m_h * L + (m_t1 + m_t2) * (l_s + a2) + (m_s1 + m_s2) * a1) * L * cc, alpha2],
+            [alpha1, 0],
         ]
     )
-    ml11 = M11
-    ml12 = -(m_t * b2 + m_s * (l_t + b1)) * L * cc
-    ml22 = m_t * b2**2 + m_s * (l_t + b1) ** 2
+    ml11 = m_s2 * a1**2 + m_t2 * (l_s + a2) ** 2 + (m_h + m_t1 + m_s1) * L**2
+    ml12 = -(m_t1 * b2 + m_s1 * (l_t + b1)) * L * cc
+    ml22 = m_t1 * b2**2 + m_s1 * (l_t + b1) ** 2
     jp = sp.Matrix([[ml11 + ml12, ml12 + ml22], [ml12, ml22]])
     g1_ = all(is_zero(x) for x in (Jh_minus - jm))
     g2_ = all(is_zero(x) for x in (Jh_plus - jp))
@@ -321,7 +331,7 @@ def derived():
     D["ML11"], D["ML12"] = ML[0, 0], ML[0, 1]
     D["(CL qd)_1"], D["(CL qd)_2"] = hL[0], hL[1]
     D["NL1"], D["NL2"] = NL[0], NL[1]
-    return D
+    return {k: v.subs(EQUAL) for k, v in D.items()}
 
 
 DEFAULTS = {m_h: 0.5, m_t: 0.5, m_s: 0.05, a1: 0.375, b1: 0.125, a2: 0.175, b2: 0.325, g: 9.81}
@@ -351,31 +361,41 @@ def compare_appendix():
 
 
 # ---- reference table for the Rust tests -----------------------------------------------
-def reference_table(n_states=4):
-    rng = random.Random(20240607)
+def leg_factors(alpha_b, right_stance):
+    """(stance, swing) leg mass factors for alpha_b = left/right leg mass, the legs' sum
+    kept: left 2 alpha_b / (1 + alpha_b), right 2 / (1 + alpha_b)."""
+    left = 2 * alpha_b / (1 + alpha_b)
+    right = 2 / (1 + alpha_b)
+    return (right, left) if right_stance else (left, right)
+
+
+def reference_entries(n_states, unbalanced):
+    """Reference values at random states. Balanced (the first table): the legs are equal.
+    Unbalanced: each entry also draws alpha_b in [0.5, 2] and which leg stands."""
+    rng = random.Random(20240607 if not unbalanced else 6222)
     prec = 30
     out = []
-    out.append("// BEGIN GENERATED by tools/kneed_walker.py --table (do not edit by hand)")
-    out.append("// [params m_h m_t m_s a1 b1 a2 b2 g], [q1 q2 q3], [qd1 qd2 qd3], [u1 u2 u3],")
-    out.append("// M (row major), C(q,qd) qd, N, qdd free, qdd locked (q3 = q2), E_kin+V,")
-    out.append("// knee strike qd+ (2), heel strike qd+ (2, from the locked state q3 = q2)")
-    out.append("#[rustfmt::skip]")
-    out.append("const REFERENCE: &[Reference] = &[")
-    Mi = M
     for k in range(n_states):
-        if k == 0:
+        if k == 0 and not unbalanced:
             par = dict(DEFAULTS)
         else:
             par = {m_h: rng.uniform(0.3, 2), m_t: rng.uniform(0.3, 2), m_s: rng.uniform(0.05, 1),
                    a1: rng.uniform(0.1, 0.5), b1: rng.uniform(0.1, 0.5), a2: rng.uniform(0.1, 0.5),
                    b2: rng.uniform(0.1, 0.5), g: rng.uniform(1, 20)}
         par = {kk: sp.Float(v, prec) for kk, v in par.items()}
+        if unbalanced:
+            alpha_b = sp.Float(rng.uniform(0.5, 2.0), prec)
+            right = k % 2 == 1
+        else:
+            alpha_b, right = sp.Integer(1), False
+        ks, kw = leg_factors(alpha_b, right)
+        legs = {m_t1: ks * par[m_t], m_s1: ks * par[m_s], m_t2: kw * par[m_t], m_s2: kw * par[m_s]}
         st = {q1: rng.uniform(-0.6, 0.6), q2: rng.uniform(-0.6, 0.6), q3: rng.uniform(-0.9, 0.3),
               d1: rng.uniform(-2, 2), d2: rng.uniform(-2, 2), d3: rng.uniform(-3, 3)}
         st = {kk: sp.Float(v, prec) for kk, v in st.items()}
         u = [sp.Float(rng.uniform(-1, 1), prec) for _ in range(3)]
-        sub = {**par, **st}
-        Mv = Mi.subs(sub).evalf(prec)
+        sub = {**par, **legs, **st}
+        Mv = M.subs(sub).evalf(prec)
         hv = h.subs(sub).evalf(prec)
         Nv = N.subs(sub).evalf(prec)
         qdd = Mv.LUsolve(sp.Matrix(u) - hv - Nv)
@@ -396,20 +416,48 @@ def reference_table(n_states=4):
         def arr(vs):
             return "[" + ", ".join(f(v) for v in vs) + "]"
 
-        out.append("    Reference {")
-        out.append(f"        params: {arr([par[x] for x in (m_h, m_t, m_s, a1, b1, a2, b2, g)])},")
-        out.append(f"        q: {arr([st[q1], st[q2], st[q3]])},")
-        out.append(f"        qd: {arr([st[d1], st[d2], st[d3]])},")
-        out.append(f"        u: {arr(u)},")
-        out.append(f"        mass: {arr(list(Mv))},")
-        out.append(f"        coriolis: {arr(list(hv))},")
-        out.append(f"        gravity: {arr(list(Nv))},")
-        out.append(f"        qdd_free: {arr(list(qdd))},")
-        out.append(f"        qdd_locked: {arr(list(qddl))},")
-        out.append(f"        energy: {f(Ev)},")
-        out.append(f"        knee_strike: {arr(list(kp))},")
-        out.append(f"        heel_strike: {arr(list(hp))},")
-        out.append("    },")
+        ind = "        " if unbalanced else "    "
+        lines = []
+        lines.append(f"{ind}Reference {{")
+        lines.append(f"{ind}    params: {arr([par[x] for x in (m_h, m_t, m_s, a1, b1, a2, b2, g)])},")
+        lines.append(f"{ind}    q: {arr([st[q1], st[q2], st[q3]])},")
+        lines.append(f"{ind}    qd: {arr([st[d1], st[d2], st[d3]])},")
+        lines.append(f"{ind}    u: {arr(u)},")
+        lines.append(f"{ind}    mass: {arr(list(Mv))},")
+        lines.append(f"{ind}    coriolis: {arr(list(hv))},")
+        lines.append(f"{ind}    gravity: {arr(list(Nv))},")
+        lines.append(f"{ind}    qdd_free: {arr(list(qdd))},")
+        lines.append(f"{ind}    qdd_locked: {arr(list(qddl))},")
+        lines.append(f"{ind}    energy: {f(Ev)},")
+        lines.append(f"{ind}    knee_strike: {arr(list(kp))},")
+        lines.append(f"{ind}    heel_strike: {arr(list(hp))},")
+        lines.append(f"{ind}}}")
+        if unbalanced:
+            out.append(f"    ({f(alpha_b)}, {'true' if right else 'false'},")
+            out.extend(lines)
+            out.append("    ),")
+        else:
+            lines[-1] += ","
+            out.extend(lines)
+    return out
+
+
+def reference_table(n_states=4):
+    out = []
+    out.append("// BEGIN GENERATED by tools/kneed_walker.py --table (do not edit by hand)")
+    out.append("// [params m_h m_t m_s a1 b1 a2 b2 g], [q1 q2 q3], [qd1 qd2 qd3], [u1 u2 u3],")
+    out.append("// M (row major), C(q,qd) qd, N, qdd free, qdd locked (q3 = q2), E_kin+V,")
+    out.append("// knee strike qd+ (2), heel strike qd+ (2, from the locked state q3 = q2)")
+    out.append("#[rustfmt::skip]")
+    out.append("const REFERENCE: &[Reference] = &[")
+    out.extend(reference_entries(n_states, False))
+    out.append("];")
+    out.append("// (alpha_b = left/right leg mass, right leg in stance, the values as above with")
+    out.append("// the stance leg's masses k_st (m_t, m_s) and the swing leg's k_sw (m_t, m_s):")
+    out.append("// k_left = 2 alpha_b / (1 + alpha_b), k_right = 2 / (1 + alpha_b))")
+    out.append("#[rustfmt::skip]")
+    out.append("const REFERENCE_UNBALANCED: &[(f64, bool, Reference)] = &[")
+    out.extend(reference_entries(n_states, True))
     out.append("];")
     out.append("// END GENERATED")
     return "\n".join(out)

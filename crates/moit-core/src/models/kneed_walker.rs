@@ -146,10 +146,21 @@ pub const KNEED_WALKER_PARAMS: &[ParamSpec] = &[
         "slope angle gamma (> 0: downhill)",
     ),
     ParamSpec::new("g", "m/s^2", 9.81, 0.1, 100.0, "gravity"),
+    ParamSpec::new(
+        "alpha_b",
+        "1",
+        1.0,
+        0.5,
+        2.0,
+        "unbalanced mass ratio: left / right leg mass (thesis 6.2.2; the legs' sum, their \
+         thigh/shank ratio and the mass positions kept)",
+    ),
 ];
 
 const KNEE_FREE: Mode = KneedWalker::KNEE_FREE;
 const KNEE_LOCKED: Mode = KneedWalker::KNEE_LOCKED;
+const KNEE_FREE_RIGHT: Mode = KneedWalker::KNEE_FREE_RIGHT;
+const KNEE_LOCKED_RIGHT: Mode = KneedWalker::KNEE_LOCKED_RIGHT;
 const KNEE_TOLERANCE: f64 = KneedWalker::KNEE_TOLERANCE;
 
 const FREE_GUARDS: [GuardSpec; 3] = [
@@ -183,6 +194,10 @@ pub struct KneedWalker {
     pub slope: f64,
     /// Gravity (m/s²).
     pub g: f64,
+    /// Unbalanced mass ratio `α_b` = left leg mass / right leg mass (thesis 6.2.2); 1: the
+    /// legs are equal. `m_t`, `m_s` are the masses of the mean leg (see
+    /// [`Self::leg_mass_factors`]).
+    pub alpha_b: f64,
     /// A step that lasts longer than this (s) ends the run as a fall; `from_params` sets
     /// it to `30 √(L/g)` (the passive gait's step takes about `1.8 √(L/g)`).
     pub max_step_time: f64,
@@ -199,6 +214,11 @@ impl KneedWalker {
     pub const KNEE_FREE: Mode = 0;
     /// Mode index of the knee-locked swing phase (2 DOF, `q3 = q2`).
     pub const KNEE_LOCKED: Mode = 1;
+    /// [`Self::KNEE_FREE`] with the right leg in stance (only reached when `α_b ≠ 1`;
+    /// modes 0 and 1 then have the left leg in stance).
+    pub const KNEE_FREE_RIGHT: Mode = 2;
+    /// [`Self::KNEE_LOCKED`] with the right leg in stance (only reached when `α_b ≠ 1`).
+    pub const KNEE_LOCKED_RIGHT: Mode = 3;
     /// Guard index of the knee strike in [`Self::KNEE_FREE`].
     pub const KNEE_STRIKE: usize = 0;
     /// Guard index of the heel strike in [`Self::KNEE_LOCKED`] (the Poincaré section of
@@ -207,6 +227,24 @@ impl KneedWalker {
     /// How far (rad) the shank may pass ahead of the thigh in the knee-free phase before
     /// the run ends with a knee-hyperextension fall.
     pub const KNEE_TOLERANCE: f64 = 1e-6;
+
+    /// Whether `mode` is a knee-locked phase ([`Self::KNEE_LOCKED`] or
+    /// [`Self::KNEE_LOCKED_RIGHT`]).
+    pub const fn is_knee_locked(mode: Mode) -> bool {
+        mode == KNEE_LOCKED || mode == KNEE_LOCKED_RIGHT
+    }
+    /// Whether the right leg is the stance leg in `mode` (modes 2 and 3).
+    pub const fn is_right_stance(mode: Mode) -> bool {
+        mode == KNEE_FREE_RIGHT || mode == KNEE_LOCKED_RIGHT
+    }
+    /// Whether guard `guard` of `mode` is a heel strike (the end of a step).
+    pub const fn is_heel_strike(mode: Mode, guard: usize) -> bool {
+        Self::is_knee_locked(mode) && guard == Self::HEEL_STRIKE
+    }
+    /// Whether guard `guard` of `mode` is a knee strike.
+    pub const fn is_knee_strike(mode: Mode, guard: usize) -> bool {
+        !Self::is_knee_locked(mode) && guard == Self::KNEE_STRIKE
+    }
 
     /// From a validated parameter set.
     pub fn from_params(p: &Params) -> Self {
@@ -220,6 +258,7 @@ impl KneedWalker {
             b2: p.get("b2"),
             slope: p.get("slope"),
             g: p.get("g"),
+            alpha_b: p.get("alpha_b"),
             max_step_time: 0.0,
         };
         w.max_step_time = 30.0 * (w.leg_length() / w.g).sqrt();
@@ -243,56 +282,110 @@ impl KneedWalker {
         self.m_h + 2.0 * (self.m_t + self.m_s)
     }
 
-    /// Coefficients `(k12, k13, k23)` of the off-diagonal mass-matrix entries.
-    fn ks(&self) -> (f64, f64, f64) {
+    /// Mass factors `(k_left, k_right)` of the legs: the left leg's thigh and shank are
+    /// `k_left (m_t, m_s)`, the right leg's `k_right (m_t, m_s)`, with
+    /// `k_left = 2 α_b / (1 + α_b)`, `k_right = 2 / (1 + α_b)` (so `k_left / k_right = α_b`,
+    /// `k_left + k_right = 2`: the total mass is kept); exactly `(1, 1)` when `α_b = 1`.
+    pub fn leg_mass_factors(&self) -> (f64, f64) {
+        if self.alpha_b == 1.0 {
+            (1.0, 1.0)
+        } else {
+            let r = 2.0 / (1.0 + self.alpha_b);
+            (self.alpha_b * r, r)
+        }
+    }
+
+    /// The thigh and shank masses of the stance and the swing leg in `mode` (modes 0 and 1:
+    /// the left leg stands, 2 and 3: the right leg).
+    pub fn leg_masses(&self, mode: Mode) -> LegMasses {
+        let (left, right) = self.leg_mass_factors();
+        let (st, sw) = if Self::is_right_stance(mode) {
+            (right, left)
+        } else {
+            (left, right)
+        };
+        LegMasses {
+            stance_thigh: self.m_t * st,
+            stance_shank: self.m_s * st,
+            swing_thigh: self.m_t * sw,
+            swing_shank: self.m_s * sw,
+        }
+    }
+
+    /// Coefficients `(k12, k13, k23)` of the off-diagonal mass-matrix entries (they hold
+    /// the swing leg's masses only).
+    fn ks(&self, m: &LegMasses) -> (f64, f64, f64) {
         let (lt, l) = (self.thigh_length(), self.leg_length());
+        let (m_t, m_s) = (m.swing_thigh, m.swing_shank);
         (
-            -(self.m_t * self.b2 + self.m_s * lt) * l,
-            -self.m_s * self.b1 * l,
-            self.m_s * lt * self.b1,
+            -(m_t * self.b2 + m_s * lt) * l,
+            -m_s * self.b1 * l,
+            m_s * lt * self.b1,
         )
     }
 
-    fn m11(&self) -> f64 {
+    fn m11(&self, m: &LegMasses) -> f64 {
         let (ls, l) = (self.shank_length(), self.leg_length());
-        self.m_s * self.a1 * self.a1
-            + self.m_t * (ls + self.a2).powi(2)
-            + (self.m_h + self.m_t + self.m_s) * l * l
+        m.stance_shank * self.a1 * self.a1
+            + m.stance_thigh * (ls + self.a2).powi(2)
+            + (self.m_h + m.swing_thigh + m.swing_shank) * l * l
+    }
+
+    fn m22(&self, m: &LegMasses) -> f64 {
+        let lt = self.thigh_length();
+        m.swing_thigh * self.b2 * self.b2 + m.swing_shank * lt * lt
+    }
+
+    fn m33(&self, m: &LegMasses) -> f64 {
+        m.swing_shank * self.b1 * self.b1
     }
 
     /// Gravity coefficients: `N = g [-c1 sin q1, c2 sin q2, c3 sin q3]`.
-    fn gs(&self) -> (f64, f64, f64) {
+    fn gs(&self, m: &LegMasses) -> (f64, f64, f64) {
         let (ls, lt, l) = (self.shank_length(), self.thigh_length(), self.leg_length());
         (
-            self.m_s * self.a1 + self.m_t * (ls + self.a2) + (self.m_h + self.m_t + self.m_s) * l,
-            self.m_t * self.b2 + self.m_s * lt,
-            self.m_s * self.b1,
+            m.stance_shank * self.a1
+                + m.stance_thigh * (ls + self.a2)
+                + (self.m_h + m.swing_thigh + m.swing_shank) * l,
+            m.swing_thigh * self.b2 + m.swing_shank * lt,
+            m.swing_shank * self.b1,
         )
     }
 
-    /// The knee-free mass matrix `M(q)`.
+    /// The knee-free mass matrix `M(q)` with the left leg in stance (modes 0 and 1; for
+    /// either leg, [`Self::mass_matrix_in`]).
     pub fn mass_matrix(&self, q: &[f64]) -> Matrix3<f64> {
-        let (k12, k13, k23) = self.ks();
-        let lt = self.thigh_length();
+        self.mass_matrix_in(KNEE_FREE, q)
+    }
+
+    /// The knee-free mass matrix `M(q)` with the stance leg of `mode`.
+    pub fn mass_matrix_in(&self, mode: Mode, q: &[f64]) -> Matrix3<f64> {
+        let legs = self.leg_masses(mode);
+        let (k12, k13, k23) = self.ks(&legs);
         let m12 = k12 * (q[0] - q[1]).cos();
         let m13 = k13 * (q[0] - q[2]).cos();
         let m23 = k23 * (q[1] - q[2]).cos();
         Matrix3::new(
-            self.m11(),
+            self.m11(&legs),
             m12,
             m13,
             m12,
-            self.m_t * self.b2 * self.b2 + self.m_s * lt * lt,
+            self.m22(&legs),
             m23,
             m13,
             m23,
-            self.m_s * self.b1 * self.b1,
+            self.m33(&legs),
         )
     }
 
-    /// The Coriolis and centrifugal vector `C(q, q̇) q̇`.
+    /// The Coriolis and centrifugal vector `C(q, q̇) q̇` (left leg in stance).
     pub fn coriolis(&self, q: &[f64], qd: &[f64]) -> Vector3<f64> {
-        let (k12, k13, k23) = self.ks();
+        self.coriolis_in(KNEE_FREE, q, qd)
+    }
+
+    /// The Coriolis and centrifugal vector `C(q, q̇) q̇` with the stance leg of `mode`.
+    pub fn coriolis_in(&self, mode: Mode, q: &[f64], qd: &[f64]) -> Vector3<f64> {
+        let (k12, k13, k23) = self.ks(&self.leg_masses(mode));
         let s12 = (q[0] - q[1]).sin();
         let s13 = (q[0] - q[2]).sin();
         let s23 = (q[1] - q[2]).sin();
@@ -304,9 +397,14 @@ impl KneedWalker {
         )
     }
 
-    /// The gravity vector `N(q) = ∂V/∂q`.
+    /// The gravity vector `N(q) = ∂V/∂q` (left leg in stance).
     pub fn gravity(&self, q: &[f64]) -> Vector3<f64> {
-        let (c1, c2, c3) = self.gs();
+        self.gravity_in(KNEE_FREE, q)
+    }
+
+    /// The gravity vector `N(q) = ∂V/∂q` with the stance leg of `mode`.
+    pub fn gravity_in(&self, mode: Mode, q: &[f64]) -> Vector3<f64> {
+        let (c1, c2, c3) = self.gs(&self.leg_masses(mode));
         Vector3::new(
             -c1 * self.g * q[0].sin(),
             c2 * self.g * q[1].sin(),
@@ -314,26 +412,32 @@ impl KneedWalker {
         )
     }
 
-    /// Potential energy `V(q)` relative to the stance foot (J).
+    /// Potential energy `V(q)` relative to the stance foot (J), left leg in stance.
     pub fn potential_energy(&self, q: &[f64]) -> f64 {
-        let (c1, c2, c3) = self.gs();
+        self.potential_energy_in(KNEE_FREE, q)
+    }
+
+    /// Potential energy `V(q)` relative to the stance foot (J) with the stance leg of `mode`.
+    pub fn potential_energy_in(&self, mode: Mode, q: &[f64]) -> f64 {
+        let (c1, c2, c3) = self.gs(&self.leg_masses(mode));
         self.g * (c1 * q[0].cos() - c2 * q[1].cos() - c3 * q[2].cos())
     }
 
-    /// The parameter products of the flow, formed once per evaluation (the walker's fields
-    /// are public and callers build walkers on the fly, so nothing is cached in `self`).
+    /// The parameter products of the flow in `mode`, formed once per evaluation (the
+    /// walker's fields are public and callers build walkers on the fly, so nothing is
+    /// cached in `self`).
     #[inline(always)]
-    fn coeffs(&self) -> Coeffs {
-        let (k12, k13, k23) = self.ks();
-        let (c1, c2, c3) = self.gs();
-        let lt = self.thigh_length();
+    fn coeffs(&self, mode: Mode) -> Coeffs {
+        let legs = self.leg_masses(mode);
+        let (k12, k13, k23) = self.ks(&legs);
+        let (c1, c2, c3) = self.gs(&legs);
         Coeffs {
             k12,
             k13,
             k23,
-            m11: self.m11(),
-            m22: self.m_t * self.b2 * self.b2 + self.m_s * lt * lt,
-            m33: self.m_s * self.b1 * self.b1,
+            m11: self.m11(&legs),
+            m22: self.m22(&legs),
+            m33: self.m33(&legs),
             g1: c1 * self.g,
             g2: c2 * self.g,
             g3: c3 * self.g,
@@ -345,8 +449,8 @@ impl KneedWalker {
     /// same terms one by one). Three `sin_cos` (of `q1, q2, q3`; the differences by the
     /// angle-sum identities) and one division (Cramer's rule on the symmetric `M`).
     #[inline(always)]
-    fn qdd_free(&self, q: [f64; 3], qd: [f64; 3], u: [f64; 3]) -> [f64; 3] {
-        let k = self.coeffs();
+    fn qdd_free(&self, mode: Mode, q: [f64; 3], qd: [f64; 3], u: [f64; 3]) -> [f64; 3] {
+        let k = self.coeffs(mode);
         let (s1, c1) = sin_cos(q[0]);
         let (s2, c2) = sin_cos(q[1]);
         let (s3, c3) = sin_cos(q[2]);
@@ -376,8 +480,8 @@ impl KneedWalker {
     /// `[q̈1, q̈2]` of the knee-locked phase (`q3 = q2`): `(Sᵀ M S) q̈_r = Sᵀ (u - C q̇ - N)`
     /// with `S = [[1,0],[0,1],[0,1]]`; two `sin_cos`, one division.
     #[inline(always)]
-    fn qdd_locked(&self, q: [f64; 2], qd: [f64; 2], u: [f64; 3]) -> [f64; 2] {
-        let k = self.coeffs();
+    fn qdd_locked(&self, mode: Mode, q: [f64; 2], qd: [f64; 2], u: [f64; 3]) -> [f64; 2] {
+        let k = self.coeffs(mode);
         let (s1, c1) = sin_cos(q[0]);
         let (s2, c2) = sin_cos(q[1]);
         // q3 = q2: s13 = s12, c13 = c12, s23 = 0, c23 = 1.
@@ -396,7 +500,7 @@ impl KneedWalker {
     }
 
     /// Generalised accelerations `q̈` in `mode` at state `x` with torques `u` (missing
-    /// entries of `u` are zero). In [`Self::KNEE_LOCKED`], `q̈3 = q̈2` and the locked pair of
+    /// entries of `u` are zero). In the knee-locked modes, `q̈3 = q̈2` and the locked pair of
     /// coordinates feels `u2 + u3` (the projection `Sᵀ u`).
     pub fn accelerations(&self, mode: Mode, x: &[f64], u: &[f64]) -> Vector3<f64> {
         let a = self.qdd(mode, x, u);
@@ -407,20 +511,28 @@ impl KneedWalker {
     fn qdd(&self, mode: Mode, x: &[f64], u: &[f64]) -> [f64; 3] {
         let uu = |i: usize| u.get(i).copied().unwrap_or(0.0);
         let u = [uu(0), uu(1), uu(2)];
-        if mode == KNEE_LOCKED {
-            let [r1, r2] = self.qdd_locked([x[0], x[1]], [x[3], x[4]], u);
+        if Self::is_knee_locked(mode) {
+            let [r1, r2] = self.qdd_locked(mode, [x[0], x[1]], [x[3], x[4]], u);
             [r1, r2, r2]
         } else {
-            self.qdd_free([x[0], x[1], x[2]], [x[3], x[4], x[5]], u)
+            self.qdd_free(mode, [x[0], x[1], x[2]], [x[3], x[4], x[5]], u)
         }
     }
 
     /// Velocities `[q̇1⁺, q̇2⁺]` (with `q̇3⁺ = q̇2⁺`) just after a knee strike from the
-    /// knee-free state `(q, qd)`: the momenta `Sᵀ M(q) q̇⁻` before, `Sᵀ M S q̇_r⁺` after
-    /// with the knee straight (`q3 = q2`, which it is to the event tolerance).
+    /// knee-free state `(q, qd)`, left leg in stance (for either leg,
+    /// [`Self::knee_strike_velocities_in`]).
     pub fn knee_strike_velocities(&self, q: &[f64], qd: &[f64]) -> [f64; 2] {
-        let p = self.mass_matrix(q) * Vector3::new(qd[0], qd[1], qd[2]);
-        let m = self.mass_matrix(&[q[0], q[1], q[1]]);
+        self.knee_strike_velocities_in(KNEE_FREE, q, qd)
+    }
+
+    /// Velocities `[q̇1⁺, q̇2⁺]` (with `q̇3⁺ = q̇2⁺`) just after a knee strike from the
+    /// knee-free state `(q, qd)` with the stance leg of `mode`: the momenta `Sᵀ M(q) q̇⁻`
+    /// before, `Sᵀ M S q̇_r⁺` after with the knee straight (`q3 = q2`, which it is to the
+    /// event tolerance). The legs do not swap, so both sides have the same mass layout.
+    pub fn knee_strike_velocities_in(&self, mode: Mode, q: &[f64], qd: &[f64]) -> [f64; 2] {
+        let p = self.mass_matrix_in(mode, q) * Vector3::new(qd[0], qd[1], qd[2]);
+        let m = self.mass_matrix_in(mode, &[q[0], q[1], q[1]]);
         let a = Matrix2::new(
             m[(0, 0)],
             m[(0, 1)] + m[(0, 2)],
@@ -432,34 +544,74 @@ impl KneedWalker {
         [v[0], v[1]]
     }
 
-    /// The heel-strike matrices `(J⁻, J⁺)` at the pre-impact angles `(q1, q2)`.
+    /// The heel-strike matrices `(J⁻, J⁺)` at the pre-impact angles `(q1, q2)`, left leg in
+    /// stance before the strike (for either leg, [`Self::heel_strike_matrices_in`]).
     pub fn heel_strike_matrices(&self, q1: f64, q2: f64) -> (Matrix2<f64>, Matrix2<f64>) {
+        self.heel_strike_matrices_in(KNEE_LOCKED, q1, q2)
+    }
+
+    /// The heel-strike matrices `(J⁻, J⁺)` at the pre-impact angles `(q1, q2)` with the
+    /// stance leg of `mode` before the strike: `J⁻` with the pre-impact mass layout (the
+    /// stance leg's masses on the old stance leg), `J⁺` with the post-impact one (the legs
+    /// swapped: the old swing leg stands).
+    pub fn heel_strike_matrices_in(
+        &self,
+        mode: Mode,
+        q1: f64,
+        q2: f64,
+    ) -> (Matrix2<f64>, Matrix2<f64>) {
         let (ls, lt, l) = (self.shank_length(), self.thigh_length(), self.leg_length());
-        let (m_h, m_t, m_s) = (self.m_h, self.m_t, self.m_s);
+        let legs = self.leg_masses(mode);
+        let (t1, s1) = (legs.stance_thigh, legs.stance_shank);
+        let (t2, s2) = (legs.swing_thigh, legs.swing_shank);
         let c = (q1 - q2).cos();
-        let alpha = -m_s * self.a1 * (lt + self.b1) - m_t * self.b2 * (ls + self.a2);
+        // α1 (α2): the old stance (swing) leg's masses times their distances from the foot
+        // and from the hip (the old stance leg's in row 2 and column 1, the old swing
+        // leg's in column 2; equal when the legs are).
+        let alpha1 = -s1 * self.a1 * (lt + self.b1) - t1 * self.b2 * (ls + self.a2);
+        let alpha2 = -s2 * self.a1 * (lt + self.b1) - t2 * self.b2 * (ls + self.a2);
         let j_minus = Matrix2::new(
-            alpha + (m_h * l + 2.0 * m_t * (ls + self.a2) + 2.0 * m_s * self.a1) * l * c,
-            alpha,
-            alpha,
+            alpha1 + (self.m_h * l + (t1 + t2) * (ls + self.a2) + (s1 + s2) * self.a1) * l * c,
+            alpha2,
+            alpha1,
             0.0,
         );
-        let m12 = -(m_t * self.b2 + m_s * (lt + self.b1)) * l * c;
-        let m22 = m_t * self.b2 * self.b2 + m_s * (lt + self.b1).powi(2);
-        let j_plus = Matrix2::new(self.m11() + m12, m12 + m22, m12, m22);
+        // After: the knee-locked mass matrix with the legs swapped.
+        let after = LegMasses {
+            stance_thigh: t2,
+            stance_shank: s2,
+            swing_thigh: t1,
+            swing_shank: s1,
+        };
+        let m12 = -(t1 * self.b2 + s1 * (lt + self.b1)) * l * c;
+        let m22 = t1 * self.b2 * self.b2 + s1 * (lt + self.b1).powi(2);
+        let j_plus = Matrix2::new(self.m11(&after) + m12, m12 + m22, m12, m22);
         (j_minus, j_plus)
     }
 
     /// Velocities `[q̇1⁺, q̇2⁺]` in the new coordinates (`q̇3⁺ = q̇2⁺`) just after a heel
-    /// strike at the knee-locked state `(q1, q2, q̇1, q̇2)`.
+    /// strike at the knee-locked state `(q1, q2, q̇1, q̇2)`, left leg in stance before it.
     pub fn heel_strike_velocities(&self, q1: f64, q2: f64, qd1: f64, qd2: f64) -> [f64; 2] {
-        let (jm, jp) = self.heel_strike_matrices(q1, q2);
+        self.heel_strike_velocities_in(KNEE_LOCKED, q1, q2, qd1, qd2)
+    }
+
+    /// Velocities `[q̇1⁺, q̇2⁺]` in the new coordinates just after a heel strike at the
+    /// knee-locked state `(q1, q2, q̇1, q̇2)` with the stance leg of `mode` before it.
+    pub fn heel_strike_velocities_in(
+        &self,
+        mode: Mode,
+        q1: f64,
+        q2: f64,
+        qd1: f64,
+        qd2: f64,
+    ) -> [f64; 2] {
+        let (jm, jp) = self.heel_strike_matrices_in(mode, q1, q2);
         let v = solve2(&jp, &(jm * Vector2::new(qd1, qd2)));
         [v[0], v[1]]
     }
 
     /// Swing foot relative to the stance foot, `(s, h)`: distance ahead along the slope
-    /// and height above it (m). In [`Self::KNEE_LOCKED`] the shank angle is `q2`.
+    /// and height above it (m). In the knee-locked modes the shank angle is `q2`.
     pub fn swing_foot(&self, mode: Mode, x: &[f64]) -> (f64, f64) {
         // Each segment's vector turned into the slope's frame: a segment at angle θ from
         // the vertical is at θ + γ from the slope's normal (three `sin_cos`, two when the
@@ -467,7 +619,7 @@ impl KneedWalker {
         let (l, lt, ls) = (self.leg_length(), self.thigh_length(), self.shank_length());
         let (s1, c1) = sin_cos(x[0] + self.slope);
         let (s2, c2) = sin_cos(x[1] + self.slope);
-        let (s3, c3) = if mode == KNEE_LOCKED {
+        let (s3, c3) = if Self::is_knee_locked(mode) {
             (s2, c2)
         } else {
             sin_cos(x[2] + self.slope)
@@ -517,7 +669,9 @@ impl KneedWalker {
     /// just after the next one, acting on the six angles and rates (`x_foot` and
     /// `step_time` are neutral and left out). Its image lies on the section
     /// `q1 + q2 = -2γ, q3 = q2, q̇3 = q̇2`, so three of its six multipliers vanish and the
-    /// other three are those of the gait.
+    /// other three are those of the gait. With `α_b ≠ 1` the image is a state with the
+    /// other leg in stance ([`Self::KNEE_FREE_RIGHT`]), so iterating this map is not the
+    /// gait: use [`Self::two_step_map`].
     pub fn step_map(
         &self,
         base: &[f64],
@@ -534,6 +688,49 @@ impl KneedWalker {
             &[0, 1, 2, 3, 4, 5],
             options,
         )
+    }
+
+    /// The two-step map: from just after a heel strike with the left leg in stance (`base`,
+    /// [`Self::KNEE_FREE`]) to just after the second heel strike, when the left leg stands
+    /// again, on the same six coordinates as [`Self::step_map`]. Its fixed points are the
+    /// period-two gaits of the unbalanced walker (`α_b ≠ 1`: the section is the heel
+    /// strike in [`Self::KNEE_LOCKED_RIGHT`]); with equal legs it is the step map applied
+    /// twice.
+    pub fn two_step_map(
+        &self,
+        base: &[f64],
+        options: crate::sim::SimOptions,
+    ) -> Result<crate::analysis::PoincareMap<&Self>, crate::analysis::AnalysisError> {
+        Self::two_step_map_of(self, self.alpha_b, base, &[0, 1, 2, 3, 4, 5], options)
+    }
+
+    /// [`Self::two_step_map`] of a system built on a kneed walker with ratio `alpha_b`
+    /// (the walker itself, the entrained walker), acting on `free`.
+    pub(crate) fn two_step_map_of<S: HybridSystem>(
+        system: S,
+        alpha_b: f64,
+        base: &[f64],
+        free: &[usize],
+        options: crate::sim::SimOptions,
+    ) -> Result<crate::analysis::PoincareMap<S>, crate::analysis::AnalysisError> {
+        let (mode, returns) = if alpha_b == 1.0 {
+            (Self::KNEE_LOCKED, 2)
+        } else {
+            (Self::KNEE_LOCKED_RIGHT, 1)
+        };
+        let mut map = crate::analysis::PoincareMap::new(
+            system,
+            crate::analysis::Section::Event {
+                mode,
+                guard: Self::HEEL_STRIKE,
+            },
+            Self::KNEE_FREE,
+            base,
+            free,
+            options,
+        )?;
+        map.returns = returns;
+        Ok(map)
     }
 
     /// Check that `(mode, x)` is a valid initial state (for `Model::check_state`).
@@ -557,20 +754,24 @@ impl KneedWalker {
             });
         }
         match mode {
-            KNEE_FREE if x[2] - x[1] > KNEE_TOLERANCE => Err(crate::Error::OutOfRange {
-                field: "initial.q3".into(),
-                value: x[2],
-                range: format!("(-inf, q2 = {}] rad (the knee cannot hyperextend)", x[1]),
-            }),
-            KNEE_LOCKED if x[2] != x[1] || x[5] != x[4] => Err(crate::Error::Invalid {
-                field: "initial.q3".into(),
-                message: "in the knee-locked mode q3 = q2 and q3_dot = q2_dot".into(),
-            }),
-            KNEE_FREE | KNEE_LOCKED => Ok(()),
+            KNEE_FREE | KNEE_FREE_RIGHT if x[2] - x[1] > KNEE_TOLERANCE => {
+                Err(crate::Error::OutOfRange {
+                    field: "initial.q3".into(),
+                    value: x[2],
+                    range: format!("(-inf, q2 = {}] rad (the knee cannot hyperextend)", x[1]),
+                })
+            }
+            KNEE_LOCKED | KNEE_LOCKED_RIGHT if x[2] != x[1] || x[5] != x[4] => {
+                Err(crate::Error::Invalid {
+                    field: "initial.q3".into(),
+                    message: "in the knee-locked mode q3 = q2 and q3_dot = q2_dot".into(),
+                })
+            }
+            KNEE_FREE | KNEE_LOCKED | KNEE_FREE_RIGHT | KNEE_LOCKED_RIGHT => Ok(()),
             _ => Err(crate::Error::OutOfRange {
                 field: "mode".into(),
                 value: mode as f64,
-                range: "[0, 1]".into(),
+                range: "[0, 3]".into(),
             }),
         }
     }
@@ -581,12 +782,18 @@ impl KneedWalker {
     }
 
     /// The configuration in world coordinates (Y up): the slope, the stance leg, the
-    /// swing thigh and shank, the point masses; the focus is the hip.
+    /// swing thigh and shank, the point masses (with unequal legs, each leg's discs scaled
+    /// by the cube root of its mass factor, so the heavier leg is seen in either stance);
+    /// the focus is the hip.
     pub fn draw_at(&self, mode: Mode, x: &[f64]) -> Drawing {
         let mut d = Drawing::default();
         let (sg, cg) = self.slope.sin_cos();
         let (l, lt, ls) = (self.leg_length(), self.thigh_length(), self.shank_length());
-        let q3 = if mode == KNEE_LOCKED { x[1] } else { x[2] };
+        let q3 = if Self::is_knee_locked(mode) {
+            x[1]
+        } else {
+            x[2]
+        };
         let foot = (x[6] * cg, -x[6] * sg);
         d.line(
             v2(foot.0 - 4.0 * l * cg, foot.1 + 4.0 * l * sg),
@@ -606,14 +813,35 @@ impl KneedWalker {
         d.line(p(hip), p(knee), Role::Swing);
         d.line(p(knee), p(swing_foot), Role::Swing);
         let r = (0.04 * l) as f32;
+        let (left, right) = self.leg_mass_factors();
+        let (st, sw) = if Self::is_right_stance(mode) {
+            (right, left)
+        } else {
+            (left, right)
+        };
+        let (rs, rw) = (r * st.cbrt() as f32, r * sw.cbrt() as f32);
         d.disc(p(hip), 1.5 * r, Role::Body);
-        d.disc(p(up(x[0], self.a1, foot)), 0.5 * r, Role::Stance);
-        d.disc(p(up(x[0], ls + self.a2, foot)), 0.7 * r, Role::Stance);
-        d.disc(p(down(x[1], self.b2, hip)), 0.7 * r, Role::Swing);
-        d.disc(p(down(q3, self.b1, knee)), 0.5 * r, Role::Swing);
+        d.disc(p(up(x[0], self.a1, foot)), 0.5 * rs, Role::Stance);
+        d.disc(p(up(x[0], ls + self.a2, foot)), 0.7 * rs, Role::Stance);
+        d.disc(p(down(x[1], self.b2, hip)), 0.7 * rw, Role::Swing);
+        d.disc(p(down(q3, self.b1, knee)), 0.5 * rw, Role::Swing);
         d.focus = p(hip);
         d
     }
+}
+
+/// Thigh and shank point masses of the stance and the swing leg in one mode
+/// ([`KneedWalker::leg_masses`]), kg.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LegMasses {
+    /// Stance leg's thigh mass.
+    pub stance_thigh: f64,
+    /// Stance leg's shank mass.
+    pub stance_shank: f64,
+    /// Swing leg's thigh mass.
+    pub swing_thigh: f64,
+    /// Swing leg's shank mass.
+    pub swing_shank: f64,
 }
 
 /// Parameter products of the flow (see [`KneedWalker::coeffs`]): the mass-matrix
@@ -701,20 +929,26 @@ impl HybridSystem for KneedWalker {
         ["u1", "u2", "u3"][i].into()
     }
     fn mode_count(&self) -> usize {
-        2
+        4
     }
     fn mode_name(&self, mode: Mode) -> Cow<'static, str> {
-        if mode == KNEE_LOCKED {
-            "knee-locked".into()
-        } else {
-            "knee-free".into()
+        match mode {
+            KNEE_LOCKED => "knee-locked",
+            KNEE_FREE_RIGHT => "knee-free-right",
+            KNEE_LOCKED_RIGHT => "knee-locked-right",
+            _ => "knee-free",
         }
+        .into()
     }
     fn flow(&self, mode: Mode, _t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
         let a = self.qdd(mode, x, u);
         dx[0] = x[3];
         dx[1] = x[4];
-        dx[2] = if mode == KNEE_LOCKED { x[4] } else { x[5] };
+        dx[2] = if Self::is_knee_locked(mode) {
+            x[4]
+        } else {
+            x[5]
+        };
         dx[3] = a[0];
         dx[4] = a[1];
         dx[5] = a[2];
@@ -722,16 +956,16 @@ impl HybridSystem for KneedWalker {
         dx[7] = 1.0;
     }
     fn guards(&self, mode: Mode) -> &[GuardSpec] {
-        if mode == KNEE_LOCKED {
+        if Self::is_knee_locked(mode) {
             &LOCKED_GUARDS
         } else {
             &FREE_GUARDS
         }
     }
     fn guard(&self, mode: Mode, index: usize, _t: f64, x: &[f64], _u: &[f64]) -> f64 {
-        match (mode, index) {
-            (KNEE_FREE, 0) => x[1] - x[2],
-            (KNEE_FREE, 1) | (KNEE_LOCKED, 0) => {
+        match (Self::is_knee_locked(mode), index) {
+            (false, 0) => x[1] - x[2],
+            (false, 1) | (true, 0) => {
                 let (s, h) = self.swing_foot(mode, x);
                 h.max(-s)
             }
@@ -748,19 +982,24 @@ impl HybridSystem for KneedWalker {
         xp: &mut [f64],
     ) -> Jump {
         xp.copy_from_slice(x);
-        match (mode, index) {
-            (KNEE_FREE, 0) => {
-                let v = self.knee_strike_velocities(&x[0..3], &x[3..6]);
+        let right = Self::is_right_stance(mode);
+        match (Self::is_knee_locked(mode), index) {
+            (false, 0) => {
+                let v = self.knee_strike_velocities_in(mode, &x[0..3], &x[3..6]);
                 xp[2] = x[1];
                 xp[3] = v[0];
                 xp[4] = v[1];
                 xp[5] = v[1];
-                Jump::To(KNEE_LOCKED)
+                Jump::To(if right {
+                    KNEE_LOCKED_RIGHT
+                } else {
+                    KNEE_LOCKED
+                })
             }
-            (KNEE_FREE, 1) => Jump::Terminal(Termination::fall(
+            (false, 1) => Jump::Terminal(Termination::fall(
                 "the swing foot struck the ground before the knee locked",
             )),
-            (KNEE_LOCKED, 0) => {
+            (true, 0) => {
                 let (s, h) = self.swing_foot(mode, x);
                 let tol = 1e-9 * self.leg_length();
                 if h < -tol || s <= tol {
@@ -768,7 +1007,7 @@ impl HybridSystem for KneedWalker {
                         "the swing foot passed under the stance foot (scuffing)",
                     ));
                 }
-                let v = self.heel_strike_velocities(x[0], x[1], x[3], x[4]);
+                let v = self.heel_strike_velocities_in(mode, x[0], x[1], x[3], x[4]);
                 xp[0] = x[1];
                 xp[1] = x[0];
                 xp[2] = x[0];
@@ -777,13 +1016,18 @@ impl HybridSystem for KneedWalker {
                 xp[5] = v[1];
                 xp[6] = x[6] + s;
                 xp[7] = 0.0;
-                Jump::To(KNEE_FREE)
+                // The other leg stands now; with equal legs which one is not tracked.
+                Jump::To(if right || self.alpha_b == 1.0 {
+                    KNEE_FREE
+                } else {
+                    KNEE_FREE_RIGHT
+                })
             }
             _ => Jump::Terminal(Termination::fall("the hip hit the ground")),
         }
     }
     fn check(&self, mode: Mode, _t: f64, x: &[f64], _u: &[f64]) -> Option<Termination> {
-        if mode == KNEE_FREE && x[2] - x[1] > KNEE_TOLERANCE {
+        if !Self::is_knee_locked(mode) && x[2] - x[1] > KNEE_TOLERANCE {
             return Some(Termination::fall("the knee hyperextended"));
         }
         if x[7] > self.max_step_time {
@@ -801,11 +1045,11 @@ impl crate::actions::Mechanical for KneedWalker {
     fn dof(&self) -> usize {
         3
     }
-    fn potential(&self, _mode: Mode, q: &[f64]) -> f64 {
-        self.potential_energy(q)
+    fn potential(&self, mode: Mode, q: &[f64]) -> f64 {
+        self.potential_energy_in(mode, q)
     }
-    fn potential_gradient(&self, _mode: Mode, q: &[f64], out: &mut [f64]) {
-        let n = self.gravity(q);
+    fn potential_gradient(&self, mode: Mode, q: &[f64], out: &mut [f64]) {
+        let n = self.gravity_in(mode, q);
         out[..3].copy_from_slice(n.as_slice());
     }
     fn force_input(&self, k: usize) -> Option<usize> {
@@ -817,13 +1061,13 @@ impl Invariants for KneedWalker {
     /// `½ q̇ᵀ M q̇ + V(q) - M_tot g x_foot sin γ` (J): constant in the passive swing
     /// phases, dropping at the strikes.
     fn energy(&self, mode: Mode, x: &[f64]) -> f64 {
-        let (q, qd) = if mode == KNEE_LOCKED {
+        let (q, qd) = if Self::is_knee_locked(mode) {
             ([x[0], x[1], x[1]], [x[3], x[4], x[4]])
         } else {
             ([x[0], x[1], x[2]], [x[3], x[4], x[5]])
         };
         let v = Vector3::from(qd);
-        0.5 * v.dot(&(self.mass_matrix(&q) * v)) + self.potential_energy(&q)
+        0.5 * v.dot(&(self.mass_matrix_in(mode, &q) * v)) + self.potential_energy_in(mode, &q)
             - self.total_mass() * self.g * x[6] * self.slope.sin()
     }
 }

@@ -29,7 +29,7 @@ pub use ball_cpg::{BALL_CPG_PARAMS, BallCpg, BallCpgSystem};
 pub use bouncing_ball::{BOUNCING_BALL_PARAMS, BouncingBall};
 pub use compass_gait::{ARC_FOOT_WALKER_PARAMS, COMPASS_GAIT_PARAMS, CompassGait};
 pub use duffing::{DUFFING_PARAMS, Duffing};
-pub use kneed_walker::{KNEED_WALKER_PARAMS, KneedWalker};
+pub use kneed_walker::{KNEED_WALKER_PARAMS, KneedWalker, LegMasses};
 pub use rimless_wheel::{RIMLESS_WHEEL_PARAMS, RimlessWheel, WheelFate};
 pub use ship::{SHIP_PARAMS, Ship};
 pub use simplest_walker::{SIMPLEST_WALKER_PARAMS, SimplestWalker};

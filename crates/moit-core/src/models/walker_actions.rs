@@ -129,13 +129,13 @@ pub fn walker_fixed_point<S: HybridSystem>(
 
 /// Kinetic energy `½ q̇ᵀ M q̇` of a walker state (J) in `mode`.
 pub fn kinetic_energy(walker: &KneedWalker, mode: Mode, x: &[f64]) -> f64 {
-    let (q, qd) = if mode == KneedWalker::KNEE_LOCKED {
+    let (q, qd) = if KneedWalker::is_knee_locked(mode) {
         ([x[0], x[1], x[1]], [x[3], x[4], x[4]])
     } else {
         ([x[0], x[1], x[2]], [x[3], x[4], x[5]])
     };
     let v = nalgebra::Vector3::from(qd);
-    0.5 * v.dot(&(walker.mass_matrix(&q) * v))
+    0.5 * v.dot(&(walker.mass_matrix_in(mode, &q) * v))
 }
 
 /// The thesis's approximate energy scaling of a gait (6.3.1, 6.4.1): a slope and an offset.

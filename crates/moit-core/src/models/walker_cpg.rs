@@ -43,8 +43,12 @@
 //! mass distribution ratio `α_m = m_h / m_s` and the leg length ratio `α_l = l_t / l_s`
 //! to masses and lengths keeping the total mass `m_h + 2 m_t + 2 m_s`, the leg length
 //! `L`, the thigh/shank mass ratio `m_t / m_s` and where the masses sit along each
-//! segment (as fractions of its length). The unbalanced ratio `α_b` (left/right leg mass)
-//! needs legs with different masses, which [`KneedWalker`] does not model.
+//! segment (as fractions of its length). The unbalanced ratio `α_b` = left/right leg mass
+//! is the walker's parameter `alpha_b` ([`with_unbalance_ratio`]; the legs' summed mass,
+//! each leg's thigh/shank ratio and the mass positions kept). With `α_b ≠ 1` the legs
+//! swing differently, the gait has period two (thesis 6.2.2: "the limit cycle is split
+//! into two"), and its return map is [`KneedWalkerCpg::two_step_map`]
+//! (tests/thesis_6_2_2_unbalanced.rs).
 
 use crate::Error;
 use crate::analysis::{AnalysisError, PoincareMap, Section};
@@ -102,6 +106,8 @@ pub const KNEED_WALKER_CPG_PARAMS: &[ParamSpec] = &[
         doc: "output gain: hip torque u_o = h_o ([s1]+ - [s2]+) (N m)",
         ..MATSUOKA_PARAMS[6]
     },
+    // Appended last so the earlier entries keep their places.
+    KNEED_WALKER_PARAMS[9],
 ];
 
 /// The coupled system this model is.
@@ -192,7 +198,8 @@ impl KneedWalkerCpg {
 
     /// The step map on [`STEP_MAP_FREE`], from just after a heel strike to just after the
     /// next (`base` gives `x_foot = step_time = 0`). Its image lies on the section
-    /// `q1 + q2 = -2γ, q3 = q2, q̇3 = q̇2`, so three of its ten multipliers vanish.
+    /// `q1 + q2 = -2γ, q3 = q2, q̇3 = q̇2`, so three of its ten multipliers vanish. With
+    /// `α_b ≠ 1` its image has the other leg in stance: use [`Self::two_step_map`].
     pub fn step_map(
         &self,
         base: &[f64],
@@ -209,6 +216,18 @@ impl KneedWalkerCpg {
             &STEP_MAP_FREE,
             options,
         )
+    }
+
+    /// The two-step map on [`STEP_MAP_FREE`]: from just after a heel strike with the left
+    /// leg in stance to just after the second heel strike (see
+    /// [`KneedWalker::two_step_map`]); its fixed points are the period-two gaits of the
+    /// unbalanced walker.
+    pub fn two_step_map(
+        &self,
+        base: &[f64],
+        options: SimOptions,
+    ) -> Result<PoincareMap<&Self>, AnalysisError> {
+        KneedWalker::two_step_map_of(self, self.walker().alpha_b, base, &STEP_MAP_FREE, options)
     }
 
     /// A sensible initial `(mode, state)`: just after heel strike on the entrained cycle
@@ -289,7 +308,7 @@ pub fn push<S: HybridSystem>(
         x[3 + k] += dv;
     }
     let mode = sim.mode();
-    if mode == KneedWalker::KNEE_LOCKED {
+    if KneedWalker::is_knee_locked(mode) {
         x[5] = x[4];
     }
     sim.set_state(mode, &x)
@@ -303,6 +322,31 @@ pub fn mass_ratio(w: &KneedWalker) -> f64 {
 /// The thesis's leg length ratio `α_l = l_t / l_s` (6.2.2).
 pub fn length_ratio(w: &KneedWalker) -> f64 {
     w.thigh_length() / w.shank_length()
+}
+
+/// The thesis's unbalanced mass ratio `α_b` = left leg mass / right leg mass (6.2.2).
+pub fn unbalance_ratio(w: &KneedWalker) -> f64 {
+    w.alpha_b
+}
+
+/// `w` with the unbalanced mass ratio `α_b` = left / right leg mass (thesis 6.2.2): the
+/// left leg's thigh and shank become `2 α_b / (1 + α_b) (m_t, m_s)`, the right leg's
+/// `2 / (1 + α_b) (m_t, m_s)`, keeping the total mass, each leg's thigh/shank ratio and
+/// where the masses sit ([`KneedWalker::leg_mass_factors`]).
+///
+/// ```
+/// use moit_core::models::{KneedWalker, walker_cpg::with_unbalance_ratio};
+/// let w = KneedWalker::default();
+/// let u = with_unbalance_ratio(&w, 1.3);
+/// let (left, right) = u.leg_mass_factors();
+/// assert!((left / right - 1.3).abs() < 1e-12 && (left + right - 2.0).abs() < 1e-12);
+/// assert_eq!(u.total_mass(), w.total_mass());
+/// // Modes 0 and 1: the left leg stands.
+/// let legs = u.leg_masses(KneedWalker::KNEE_FREE);
+/// assert!((legs.stance_thigh / legs.swing_thigh - 1.3).abs() < 1e-12);
+/// ```
+pub fn with_unbalance_ratio(w: &KneedWalker, alpha_b: f64) -> KneedWalker {
+    KneedWalker { alpha_b, ..*w }
 }
 
 /// `w` with the mass distribution ratio `α_m = m_h / m_s` (thesis 6.2.2), keeping the
