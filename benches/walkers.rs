@@ -47,7 +47,7 @@ fn one_step(c: &mut Criterion) {
         let opts = SimOptions::with_method(method);
         let mut sim = Simulation::new(&w, KneedWalker::KNEE_FREE, &x0, opts).unwrap();
         let t = sim
-            .run_to_event(10.0, &mut (), |m, j| m == LOCKED && j == HEEL)
+            .run_to_event(10.0, &mut (), KneedWalker::is_heel_strike)
             .unwrap();
         let err = (0..6)
             .map(|i| (sim.state()[i] - KneedWalker::PASSIVE_FIXED_POINT[i]).abs())
@@ -64,7 +64,7 @@ fn one_step(c: &mut Criterion) {
                 let mut sim =
                     Simulation::new(&w, KneedWalker::KNEE_FREE, black_box(&x0), opts).unwrap();
                 black_box(
-                    sim.run_to_event(10.0, &mut (), |m, j| m == LOCKED && j == HEEL)
+                    sim.run_to_event(10.0, &mut (), KneedWalker::is_heel_strike)
                         .unwrap(),
                 )
             })
@@ -111,7 +111,7 @@ impl HybridSystem for Counting<'_> {
         u: &[f64],
         xp: &mut [f64],
     ) -> Jump {
-        if (mode, index) == (LOCKED, HEEL) {
+        if KneedWalker::is_heel_strike(mode, index) {
             self.heel_strikes.set(self.heel_strikes.get() + 1);
         }
         self.inner.reset(mode, index, t, x, u, xp)

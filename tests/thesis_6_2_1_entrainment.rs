@@ -288,10 +288,8 @@ fn fig_6_12_to_6_15_a_push_and_a_pull_are_recovered() {
     let (mode, x0) = m.default_initial();
     let mut sim = Simulation::new(&m, mode, &x0, opts()).unwrap();
     push(&mut sim, &[-0.1, 0.0, 0.0]).unwrap();
-    sim.run_to_event(5.0, &mut EventLog::default(), |mo, g| {
-        mo == KneedWalker::KNEE_LOCKED && g == KneedWalker::HEEL_STRIKE
-    })
-    .unwrap();
+    sim.run_to_event(5.0, &mut EventLog::default(), KneedWalker::is_heel_strike)
+        .unwrap();
     let mut y = fp.to_vec();
     y[3] -= 0.1;
     let r = map(&m).apply(&y).unwrap();

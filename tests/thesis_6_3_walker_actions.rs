@@ -58,10 +58,8 @@ fn same_multipliers(a: &FixedPoint, b: &FixedPoint, tol: f64) {
 fn peak_joint_torques(sys: &Symmetric<KneedWalker>, x0: &[f64]) -> [f64; 3] {
     let mut sim = Simulation::new(sys, KneedWalker::KNEE_FREE, x0, opts()).unwrap();
     let mut trace = Trace::sampled(&sim, 1e-3);
-    sim.run_to_event(5.0, &mut trace, |m, g| {
-        m == KneedWalker::KNEE_LOCKED && g == KneedWalker::HEEL_STRIKE
-    })
-    .unwrap();
+    sim.run_to_event(5.0, &mut trace, KneedWalker::is_heel_strike)
+        .unwrap();
     let mut peak = [0.0f64; 3];
     for row in &trace.rows {
         let u = sys.control(row.mode, &row.x);

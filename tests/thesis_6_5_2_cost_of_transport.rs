@@ -103,10 +103,8 @@ fn cost(gradient: f64, offset: f64) -> Option<(f64, f64, f64)> {
         action: 0.0,
         net: 0.0,
     };
-    sim.run_to_event(5.0, &mut c, |m, g| {
-        m == KneedWalker::KNEE_LOCKED && g == KneedWalker::HEEL_STRIKE
-    })
-    .ok()?;
+    sim.run_to_event(5.0, &mut c, KneedWalker::is_heel_strike)
+        .ok()?;
     let d = sim.state()[6] - fp.x[6];
     let w = sys.plant.walker().total_mass() * sys.plant.walker().g * d;
     Some((c.action / w, c.neural / w, c.net / w))

@@ -24,6 +24,11 @@ slope that descends towards +x):
 so a1 is foot -> shank mass, b1 shank mass -> knee, a2 knee -> thigh mass, b2 thigh mass ->
 hip, on either leg (the appendix's N and M11 fix this reading).
 
+The legs may differ in mass (thesis 6.2.2, the unbalanced ratio alpha_b): the stance leg
+carries (m_t1, m_s1), the swing leg (m_t2, m_s2); the heel strike's post-impact side has
+them swapped (the old swing leg stands). EQUAL = {m_t1: m_t, m_t2: m_t, ...} gives the
+balanced walker, whose forms are checked against Appendix A.
+
 What the script does:
   1. Lagrange: M(q), the Coriolis/centrifugal vector h(q, qd) = C(q, qd) qd and N(q) = dV/dq,
      for the knee-free (3 DOF) and knee-locked (2 DOF, q3 = q2) phases, and checks them
@@ -35,7 +40,9 @@ What the script does:
        collision (qd3+ = qd2+, Chen 2007 sec. 3.2.2).
   3. Compares every printed Appendix A entry with the derivation at random states and
      lists the entries that differ (the typos).
-  4. Prints reference values at random states as a Rust table for tests/kneed_walker.rs.
+  4. Prints reference values at random states as Rust tables for tests/kneed_walker.rs:
+     REFERENCE (equal legs) and REFERENCE_UNBALANCED (alpha_b in [0.5, 2], either leg in
+     stance: left leg factor 2 alpha_b / (1 + alpha_b), right 2 / (1 + alpha_b)).
 """
 
 import random

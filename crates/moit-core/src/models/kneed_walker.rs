@@ -67,6 +67,40 @@
 //!
 //! The other printed entries agree with the derivation.
 //!
+//! **Unbalanced legs** (thesis 6.2.2, parameter `alpha_b`). The legs may differ in mass:
+//! the left leg's thigh and shank are `k_L (m_t, m_s)`, the right leg's `k_R (m_t, m_s)`
+//! with `k_L = 2 α_b / (1 + α_b)`, `k_R = 2 / (1 + α_b)` (so `α_b` = left/right leg mass;
+//! the legs' summed mass, each leg's thigh/shank ratio and the mass positions are kept).
+//! The mode says which leg stands: [`KneedWalker::KNEE_FREE`] / [`KneedWalker::KNEE_LOCKED`]
+//! (0, 1) the left, [`KneedWalker::KNEE_FREE_RIGHT`] / [`KneedWalker::KNEE_LOCKED_RIGHT`]
+//! (2, 3) the right; a heel strike goes 1 → 2 and 3 → 0. With `α_b = 1` the walker stays in
+//! modes 0 and 1 (heel strike 1 → 0) and computes bit for bit what it did before legs of
+//! unequal mass were modelled (the leg factors are exactly 1; tests/kneed_walker.rs). With
+//! the stance leg's masses `(m_t1, m_s1)` and the swing leg's `(m_t2, m_s2)`:
+//!
+//! ```text
+//!   M11 = m_s1 a1² + m_t1 (l_s + a2)² + (m_h + m_t2 + m_s2) L²
+//!   N1 = -g (m_s1 a1 + m_t1 (l_s + a2) + (m_h + m_t2 + m_s2) L) sin q1
+//!   every other entry of M, C q̇, N (and k12, k13, k23): the swing leg's (m_t2, m_s2)
+//!   knee strike: the same form (the legs keep their roles; one mass layout both sides)
+//!   heel strike: α1 = -m_s1 a1 (l_t + b1) - m_t1 b2 (l_s + a2),  α2 the same with (m_t2, m_s2)
+//!     J⁻ = [[α1 + (m_h L + (m_t1 + m_t2) (l_s + a2) + (m_s1 + m_s2) a1) L c,  α2], [α1, 0]]
+//!     J⁺ = [[M11' + m12, m12 + m22], [m12, m22]]  with the legs swapped (the old swing leg
+//!          stands): M11' = m_s2 a1² + m_t2 (l_s + a2)² + (m_h + m_t1 + m_s1) L²,
+//!          m12 = -(m_t1 b2 + m_s1 (l_t + b1)) L c,  m22 = m_t1 b2² + m_s1 (l_t + b1)²
+//! ```
+//!
+//! (`tools/kneed_walker.py` derives these with separate leg masses and checks them; the
+//! tests compare against its reference values for either stance leg.) The methods that
+//! take no mode ([`KneedWalker::mass_matrix`], [`KneedWalker::heel_strike_matrices`], ...)
+//! are those with the left leg in stance; the `_in(mode, ...)` forms take the stance leg
+//! from the mode. With `α_b ≠ 1` the legs swing differently and the gait has period two
+//! (the thesis's "limit cycle split into two"): [`KneedWalker::two_step_map`] maps just
+//! after a heel strike on the left leg to just after the next one. The passive gait on
+//! 0.0504 rad stays stable (tests/thesis_6_2_2_unbalanced.rs): at `α_b` = 1.1, 1.2, 1.3 the
+//! left-stance / right-stance steps are 0.4809 / 0.4630, 0.4856 / 0.4550, 0.4870 / 0.4496 m
+//! (two-step period 1.1249, 1.1156, 1.1030 s; `|λ|max` 0.436, 0.457, 0.494).
+//!
 //! **Events and falls.** Guards follow Drake's compass-gait witness functions: the foot
 //! contact guard is `max(h, -s)` with `h` the swing foot's height above the slope and `s`
 //! its distance ahead of the stance foot along it. It is continuous, positive while the
