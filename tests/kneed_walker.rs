@@ -1166,3 +1166,41 @@ fn alpha_b_one_is_the_balanced_walker_bit_for_bit() {
         0x3fd2f247497483b4, 0x3fd6135441d9be51, 0x3fb28f0c61587371, 0x3fa9720c556eeea7]);
     assert_eq!(x, want);
 }
+
+#[test]
+fn drawing_shows_which_leg_is_heavier_in_either_stance() {
+    // α_b = 1.3: the left leg is heavier. Its thigh disc is drawn larger: on the stance
+    // leg in modes 0/1, on the swing leg in modes 2/3; the geometry does not change.
+    let w = KneedWalker {
+        alpha_b: 1.3,
+        ..KneedWalker::default()
+    };
+    let x = w.post_heel_strike_state(0.18, -1.1, -0.05);
+    let radius = |mode: usize, role: Role| {
+        w.draw_at(mode, &x)
+            .discs
+            .iter()
+            .filter(|d| d.role == role)
+            .map(|d| d.radius)
+            .fold(0.0f32, f32::max)
+    };
+    let (left, right) = w.leg_mass_factors();
+    let want = (left / right).cbrt() as f32;
+    for (mode, heavy, light) in [
+        (KNEE_FREE, Role::Stance, Role::Swing),
+        (KNEE_FREE_RIGHT, Role::Swing, Role::Stance),
+    ] {
+        let ratio = radius(mode, heavy) / radius(mode, light);
+        assert!(
+            (ratio - want).abs() < 1e-5,
+            "mode {mode}: {ratio} vs {want}"
+        );
+    }
+    let (a, b) = (w.draw_at(KNEE_FREE, &x), w.draw_at(KNEE_FREE_RIGHT, &x));
+    assert_eq!(a.segments, b.segments);
+    // Equal legs: the right-stance modes draw the same picture.
+    let v = KneedWalker::default();
+    assert_eq!(v.draw_at(KNEE_FREE, &x), v.draw_at(KNEE_FREE_RIGHT, &x));
+    assert_eq!(v.mode_name(KNEE_LOCKED_RIGHT), "knee-locked-right");
+    assert_eq!(v.mode_count(), 4);
+}
