@@ -91,7 +91,7 @@ struct Powers<'a> {
 impl Powers<'_> {
     /// `(p_1, p_o)`: the action's and the CPG's power at `(mode, x)`.
     fn powers(&self, mode: Mode, x: &[f64]) -> (f64, f64) {
-        let w = if mode == KneedWalker::KNEE_LOCKED {
+        let w = if KneedWalker::is_knee_locked(mode) {
             [x[3], x[4], x[4]]
         } else {
             [x[3], x[4], x[5]]
@@ -144,7 +144,7 @@ pub fn cost_of_transport(
     };
     let period = sim
         .run_to_event(2.0 * cycle.period + 1.0, &mut powers, |m, g| {
-            m == KneedWalker::KNEE_LOCKED && g == KneedWalker::HEEL_STRIKE
+            KneedWalker::is_heel_strike(m, g)
         })
         .map_err(AnalysisError::LeftDomain)?;
     let step_length = sim.state()[6] - cycle.x[6];

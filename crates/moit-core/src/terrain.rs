@@ -413,9 +413,7 @@ impl<S: TerrainPlant> TerrainWalker<S> {
         let mut before = x0.to_vec();
         while records.len() < steps {
             let t_limit = sim.time() + self.walker.walker().max_step_time + 1.0;
-            match sim.run_to_event(t_limit, &mut (), |m, g| {
-                m == KneedWalker::KNEE_LOCKED && g == KneedWalker::HEEL_STRIKE
-            }) {
+            match sim.run_to_event(t_limit, &mut (), KneedWalker::is_heel_strike) {
                 Ok(t) => {
                     let x = sim.state();
                     records.push(StepRecord {
@@ -534,8 +532,8 @@ impl<S: TerrainPlant> HybridSystem for TerrainWalker<S> {
             // The offset action u = N(q) - N(q - b) (crate::models::walker_actions);
             // gravity is in world angles, so it does not depend on the step's slope.
             let w = self.walker.walker();
-            let g = w.gravity(&x[..3]);
-            let gb = w.gravity(&[x[0] - b, x[1] - b, x[2] - b]);
+            let g = w.gravity_in(mode, &x[..3]);
+            let gb = w.gravity_in(mode, &[x[0] - b, x[1] - b, x[2] - b]);
             for k in 0..3 {
                 v[k] += g[k] - gb[k];
             }
@@ -566,10 +564,7 @@ impl<S: TerrainPlant> HybridSystem for TerrainWalker<S> {
         xp.copy_from_slice(x);
         let v = self.walker_input(t, x, u);
         let jump = self.at(x).reset(mode, index, t, &x[..8], &v, &mut xp[..8]);
-        if mode == KneedWalker::KNEE_LOCKED
-            && index == KneedWalker::HEEL_STRIKE
-            && matches!(jump, Jump::To(_))
-        {
+        if KneedWalker::is_heel_strike(mode, index) && matches!(jump, Jump::To(_)) {
             let n = self.walker.dim();
             xp[n] = self.terrain.slope_at(xp[6]);
             xp[n + 1] = self.policy.offset(&self.terrain, xp[6]);
@@ -601,6 +596,7 @@ pub const KNEED_WALKER_TERRAIN_PARAMS: &[ParamSpec] = &[
     KNEED_WALKER_CPG_PARAMS[13],
     KNEED_WALKER_CPG_PARAMS[14],
     KNEED_WALKER_CPG_PARAMS[15],
+    KNEED_WALKER_CPG_PARAMS[16],
     ParamSpec::new(
         "look_ahead",
         "on/off",
@@ -685,9 +681,9 @@ impl TerrainWalker<KneedWalkerCpg> {
     pub fn from_params(p: &Params, terrain: Terrain) -> Self {
         let mut cpg = Params::defaults("kneed-walker-cpg", KNEED_WALKER_CPG_PARAMS);
         for spec in KNEED_WALKER_CPG_PARAMS {
-            if spec.key != "slope" {
-                // Same table entries, so the value is in range.
-                let _ = cpg.set(spec.key, p.get(spec.key));
+            // The same table entries (but the slope), so the values are in range.
+            if let Ok(v) = p.try_get(spec.key) {
+                let _ = cpg.set(spec.key, v);
             }
         }
         let policy = if p.get("look_ahead") >= 0.5 {
