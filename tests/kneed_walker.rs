@@ -1081,7 +1081,8 @@ fn parameters_build_the_walker() {
     assert_eq!(
         keys,
         [
-            "m_h", "m_t", "m_s", "a1", "b1", "a2", "b2", "slope", "g", "alpha_b"
+            "m_h", "m_t", "m_s", "a1", "b1", "a2", "b2", "slope", "g", "alpha_b", "alpha_m",
+            "alpha_l"
         ]
     );
     // alpha_b: balanced by default, appended last (the others keep their places).
@@ -1091,6 +1092,30 @@ fn parameters_build_the_walker() {
     assert_eq!(KneedWalker::from_params(&q).alpha_b, 1.3);
     let e = q.set("alpha_b", 3.0).unwrap_err().to_string();
     assert!(e.contains("alpha_b") && e.contains("[0.5, 2]"), "{e}");
+}
+
+/// The retargeting ratios as parameters: 0 leaves the masses and lengths as given; a
+/// value applies `with_mass_ratio` / `with_length_ratio` to them (total mass, leg length
+/// and the mass positions kept).
+#[test]
+fn ratio_parameters_retarget_the_walker() {
+    use moit::models::walker_cpg::{length_ratio, mass_ratio, with_length_ratio, with_mass_ratio};
+    let p = moit::params::Params::defaults("kneed-walker", moit::models::KNEED_WALKER_PARAMS);
+    let mut q = p.clone();
+    q.set("alpha_m", 5.0).unwrap();
+    q.set("alpha_l", 0.7).unwrap();
+    let w = KneedWalker::from_params(&q);
+    let d = KneedWalker::default();
+    assert_eq!(w, with_length_ratio(&with_mass_ratio(&d, 5.0), 0.7));
+    assert!((mass_ratio(&w) - 5.0).abs() < 1e-12 && (length_ratio(&w) - 0.7).abs() < 1e-12);
+    assert!((w.total_mass() - d.total_mass()).abs() < 1e-12);
+    assert!((w.leg_length() - d.leg_length()).abs() < 1e-12);
+    assert!((w.m_t / w.m_s - d.m_t / d.m_s).abs() < 1e-12);
+    // Set on other masses, the ratio keeps their total.
+    q.set("m_h", 2.0).unwrap();
+    let w2 = KneedWalker::from_params(&q);
+    assert!((w2.total_mass() - (2.0 + 2.0 * (d.m_t + d.m_s))).abs() < 1e-12);
+    assert!((mass_ratio(&w2) - 5.0).abs() < 1e-12);
 }
 
 /// `f64`s from their bit patterns.

@@ -58,11 +58,12 @@ pub enum CycleStatus {
 
 /// Compute the limit cycle of `scenario` (on the calling thread).
 pub fn compute(scenario: &Scenario) -> Result<LimitCycle, String> {
-    let spec =
-        cycle_spec(scenario.model).ok_or_else(|| metrics::no_cycle(scenario.model).to_string())?;
+    let model = scenario.build().map_err(|e| e.to_string())?;
+    let spec = model
+        .cycle_spec()
+        .ok_or_else(|| metrics::no_cycle(scenario.model).to_string())?;
     let cycle =
         metrics::scenario_cycle(scenario, &MetricsOptions::default()).map_err(|e| e.to_string())?;
-    let model = scenario.build().map_err(|e| e.to_string())?;
     let period = cycle.period();
     let mut sim =
         Simulation::new(model, spec.mode, &cycle.state, scenario.sim).map_err(|e| e.to_string())?;

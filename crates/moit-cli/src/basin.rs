@@ -151,7 +151,7 @@ pub fn execute(args: &BasinArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let file = AtomicFile::create(&args.output)?;
 
     let targets = [tx.clone(), ty.clone()];
-    let spec = metrics::cycle_spec(base.model);
+    let spec = base.build()?.cycle_spec();
     let both_states = matches!((&tx, &ty), (Target::State(..), Target::State(..)));
     // The cycle every cell is measured against, when the keys are initial states.
     let cycle = match (&spec, both_states) {

@@ -68,7 +68,7 @@ pub fn velocity_basin(
         return None;
     }
     let model = scenario.build().ok()?;
-    let spec = crate::metrics::cycle_spec(scenario.model)?;
+    let spec = model.cycle_spec()?;
     velocity_basin_of(
         model.as_ref(),
         &spec,
@@ -413,8 +413,9 @@ pub fn run(section: &str) -> Result<Experiment, Error> {
 /// after a heel strike, and how the gait recovers ([`gait_recovery`]).
 fn push_recovery(s: &Scenario, c: &Cycle, dv: f64, at: f64) -> Result<GaitRecovery, AnalysisError> {
     let model = s.build()?;
-    let spec =
-        crate::metrics::cycle_spec(s.model).ok_or_else(|| crate::metrics::no_cycle(s.model))?;
+    let spec = model
+        .cycle_spec()
+        .ok_or_else(|| crate::metrics::no_cycle(s.model))?;
     let tol = RecoveryTolerance::default();
     let o = SimOptions {
         t_max: 1e4,

@@ -22,9 +22,10 @@
 //! Models without a cycle (a ball on a fixed paddle, the springs) get the outcome of a
 //! plain run ([`Outcome::code`]) and no cycle metrics.
 //!
-//! Until the [`Model`] trait can say where its cycle lives, [`cycle_spec`] is the one
-//! place that maps a [`ModelKind`] to its spec; a trait method
-//! `fn cycle_spec(&self) -> Option<CycleSpec>` (default `None`) would replace it.
+//! [`Model::cycle_spec`] says where a built model's cycle lives; its default is
+//! [`cycle_spec`], the table by [`ModelKind`] (a kneed walker with unbalanced legs moves
+//! the section to the right leg's heel strike, so its cycle is two steps: the period
+//! and the step length are then those of the two steps).
 //!
 //! Everything here is deterministic: the same scenario gives bit-identical metrics on
 //! any thread, so sweeps are reproducible for any thread count and sharding.
@@ -547,7 +548,7 @@ pub fn evaluate_scenario(scenario: &Scenario, opts: &MetricsOptions) -> PointMet
     if let Err(e) = model.check_state(scenario.initial_mode, &scenario.initial) {
         return PointMetrics::ended("failed", e.to_string());
     }
-    let spec = cycle_spec(scenario.model);
+    let spec = model.cycle_spec();
     evaluate(
         model.as_ref(),
         spec.as_ref(),
@@ -561,8 +562,8 @@ pub fn evaluate_scenario(scenario: &Scenario, opts: &MetricsOptions) -> PointMet
 
 /// [`find_cycle`] for a scenario; an error naming the model when it has no cycle.
 pub fn scenario_cycle(scenario: &Scenario, opts: &MetricsOptions) -> Result<Cycle, AnalysisError> {
-    let spec = cycle_spec(scenario.model).ok_or_else(|| no_cycle(scenario.model))?;
     let model = scenario.build()?;
+    let spec = model.cycle_spec().ok_or_else(|| no_cycle(scenario.model))?;
     model.check_state(scenario.initial_mode, &scenario.initial)?;
     find_cycle(
         model.as_ref(),

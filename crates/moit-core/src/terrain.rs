@@ -597,6 +597,8 @@ pub const KNEED_WALKER_TERRAIN_PARAMS: &[ParamSpec] = &[
     KNEED_WALKER_CPG_PARAMS[14],
     KNEED_WALKER_CPG_PARAMS[15],
     KNEED_WALKER_CPG_PARAMS[16],
+    KNEED_WALKER_CPG_PARAMS[17],
+    KNEED_WALKER_CPG_PARAMS[18],
     ParamSpec::new(
         "look_ahead",
         "on/off",

@@ -189,6 +189,24 @@ pub const KNEED_WALKER_PARAMS: &[ParamSpec] = &[
         "unbalanced mass ratio: left / right leg mass (thesis 6.2.2; the legs' sum, their \
          thigh/shank ratio and the mass positions kept)",
     ),
+    ParamSpec::new(
+        "alpha_m",
+        "1",
+        0.0,
+        0.0,
+        100.0,
+        "mass distribution ratio m_h / m_s (thesis 6.2.2): redistributes the masses keeping \
+         their total and m_t / m_s; 0 = the masses as given",
+    ),
+    ParamSpec::new(
+        "alpha_l",
+        "1",
+        0.0,
+        0.0,
+        10.0,
+        "leg length ratio l_t / l_s (thesis 6.2.2): moves the knee keeping the leg length \
+         and where each mass sits along its segment; 0 = the lengths as given",
+    ),
 ];
 
 const KNEE_FREE: Mode = KneedWalker::KNEE_FREE;
@@ -295,6 +313,15 @@ impl KneedWalker {
             alpha_b: p.get("alpha_b"),
             max_step_time: 0.0,
         };
+        // The thesis's retargeting ratios, when set, act on the masses and lengths given.
+        let alpha_m = p.try_get("alpha_m").unwrap_or(0.0);
+        if alpha_m > 0.0 {
+            w = crate::models::walker_cpg::with_mass_ratio(&w, alpha_m);
+        }
+        let alpha_l = p.try_get("alpha_l").unwrap_or(0.0);
+        if alpha_l > 0.0 {
+            w = crate::models::walker_cpg::with_length_ratio(&w, alpha_l);
+        }
         w.max_step_time = 30.0 * (w.leg_length() / w.g).sqrt();
         w
     }

@@ -77,6 +77,12 @@ pub trait Model: HybridSystem + Send + Sync {
     fn terrain(&self) -> Option<&Terrain> {
         None
     }
+    /// Where this model's limit cycle is sampled ([`crate::metrics::CycleSpec`]): the
+    /// kind's ([`crate::metrics::cycle_spec`]) unless the parameters change it (a kneed
+    /// walker with unbalanced legs returns after two steps).
+    fn cycle_spec(&self) -> Option<crate::metrics::CycleSpec> {
+        crate::metrics::cycle_spec(self.kind())
+    }
     /// The state after a push (a pull: negative entries) that adds `delta_velocity` to
     /// the generalised velocities of `(mode, x)` (the components `dof..2 dof`). Modes
     /// with constraints keep them: in a kneed walker's knee-locked mode the shank moves
@@ -129,6 +135,22 @@ fn add_velocity<M: Model + ?Sized>(model: &M, x: &[f64], dv: &[f64]) -> Result<V
         y[dof + k] += v;
     }
     Ok(y)
+}
+
+/// The kind's spec, with the section moved to the right leg's heel strike when the legs
+/// differ: the cycle then starts and ends with the left leg in stance (two steps).
+fn kneed_cycle_spec(
+    w: &KneedWalker,
+    spec: Option<crate::metrics::CycleSpec>,
+) -> Option<crate::metrics::CycleSpec> {
+    let mut spec = spec?;
+    if w.alpha_b != 1.0 {
+        spec.section = crate::analysis::Section::Event {
+            mode: KneedWalker::KNEE_LOCKED_RIGHT,
+            guard: KneedWalker::HEEL_STRIKE,
+        };
+    }
+    Some(spec)
 }
 
 /// [`add_velocity`] for the kneed walkers: in the knee-locked mode the knee stays locked.
@@ -617,6 +639,9 @@ impl Model for SimplestWalker {
 }
 
 impl Model for KneedWalker {
+    fn cycle_spec(&self) -> Option<crate::metrics::CycleSpec> {
+        kneed_cycle_spec(self, crate::metrics::cycle_spec(self.kind()))
+    }
     fn pushed(&self, mode: Mode, x: &[f64], delta_velocity: &[f64]) -> Result<Vec<f64>, Error> {
         kneed_pushed(self, mode, x, delta_velocity)
     }
@@ -641,6 +666,9 @@ impl Model for KneedWalker {
 }
 
 impl Model for KneedWalkerCpg {
+    fn cycle_spec(&self) -> Option<crate::metrics::CycleSpec> {
+        kneed_cycle_spec(self.walker(), crate::metrics::cycle_spec(self.kind()))
+    }
     fn pushed(&self, mode: Mode, x: &[f64], delta_velocity: &[f64]) -> Result<Vec<f64>, Error> {
         kneed_pushed(self, mode, x, delta_velocity)
     }

@@ -108,6 +108,8 @@ pub const KNEED_WALKER_CPG_PARAMS: &[ParamSpec] = &[
     },
     // Appended last so the earlier entries keep their places.
     KNEED_WALKER_PARAMS[9],
+    KNEED_WALKER_PARAMS[10],
+    KNEED_WALKER_PARAMS[11],
 ];
 
 /// The coupled system this model is.
