@@ -8,7 +8,17 @@
 ///   within 2% in at most 5 steps, but its step length needs 6-17 steps to stay within
 ///   5% (the level gait's slow speed mode, |λ| = 0.876); the thesis sees the whole gait
 ///   back "within next a few period".
-const KNOWN: &[(&str, &str)] = &[("6.2.1", "steps until the step length stays within")];
+/// - 6.4.2: on the thesis's terrain walked from 0.08 to 0.4 rad (each change 0.09-0.12
+///   rad steeper) the entrained walker falls at the first corner: moit's CPG absorbs
+///   0.052 rad towards steeper (the passive walker 0.026), the thesis's never let the
+///   state escape.
+const KNOWN: &[(&str, &str)] = &[
+    ("6.2.1", "steps until the step length stays within"),
+    (
+        "6.4.2",
+        "entrained + look-ahead, slopes 0.08, 0.17, 0.28, 0.4",
+    ),
+];
 
 #[test]
 fn every_reproduced_experiment_agrees() {
@@ -47,7 +57,7 @@ fn every_reproduced_experiment_agrees() {
         }
     }
     assert_eq!(known_seen, KNOWN.len());
-    for s in ["6.2.1", "6.5.1", "6.5.2"] {
+    for s in ["6.2.1", "6.4.2", "6.5.1", "6.5.2"] {
         assert!(moit::experiments::SECTIONS.contains(&s), "{s}");
     }
     assert!(moit::experiments::run("9.9").is_err());

@@ -55,7 +55,7 @@ fn look_ahead() -> OffsetPolicy {
 /// Whether `walker` takes `steps` steps on `terrain` from `gait`.
 fn crosses<S: TerrainPlant>(walker: S, gait: &[f64], terrain: Terrain, steps: usize) -> bool {
     let tw = TerrainWalker::new(walker, terrain, look_ahead());
-    !tw.walk(&tw.start(gait, 0.0), steps, opts()).unwrap().fell()
+    tw.crosses(&tw.start(gait, 0.0), steps, opts())
 }
 
 /// On a constant slope of -0.2 rad (uphill) the entrained terrain walker is the entrained
@@ -90,20 +90,8 @@ fn constant_slope_is_the_rotated_entrained_gait() {
     assert!(walk.steps.iter().all(|st| (st.length - l).abs() < 1e-7));
 }
 
-/// The largest slope change (rad) a walker absorbs at a corner 2.5 m in, walking 30 steps
-/// past it (bisection to 1 mrad): towards steeper (`sign = 1`) or shallower (-1).
 fn largest_change<S: TerrainPlant + Clone>(walker: &S, gait: &[f64], sign: f64) -> f64 {
-    let (mut ok, mut bad) = (0.0, 0.3);
-    while bad - ok > 1e-3 {
-        let d = 0.5 * (ok + bad);
-        let t = Terrain::steps(&[0.0504, 0.0504 + sign * d], 2.5).unwrap();
-        if crosses(walker.clone(), gait, t, 36) {
-            ok = d;
-        } else {
-            bad = d;
-        }
-    }
-    ok
+    moit::terrain::largest_slope_change(walker, gait, 0.0504, sign, opts())
 }
 
 /// The entrainment's larger basin, measured as the slope change at a corner that each

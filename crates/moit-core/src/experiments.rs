@@ -49,7 +49,7 @@ pub struct Experiment {
 
 /// The sections [`run`] knows, in order.
 pub const SECTIONS: &[&str] = &[
-    "1.3.3", "1.3.5", "3.4", "4.3", "5.1.3", "6.1", "6.2.1", "6.5.1", "6.5.2", "8.2.1",
+    "1.3.3", "1.3.5", "3.4", "4.3", "5.1.3", "6.1", "6.2.1", "6.4.2", "6.5.1", "6.5.2", "8.2.1",
 ];
 
 /// The basin of fig. 6.46: the range of factors `k` on the cycle's post-strike stance
@@ -370,6 +370,7 @@ pub fn run(section: &str) -> Result<Experiment, Error> {
         "6.2.1" => entrainment(&opts).map_err(analysis)?,
         "6.5.1" => basins()?,
         "6.5.2" => cost_table()?,
+        "6.4.2" => terrain_experiment()?,
         "8.2.1" => {
             let s = Scenario::builtin("simplest-walker")?;
             let c = scenario_cycle(&s, &opts).map_err(analysis)?;
@@ -737,5 +738,117 @@ fn cost_table() -> Result<Experiment, Error> {
         claim: "cost of transport (eq. 6.7, per unit weight and distance) of the offset action, the CPG and both through one actuator, for the gradients (the thesis's sign: negative downhill) and offsets of table 6.1: the action cost grows linearly with the offset, the neural cost stays about constant",
         rows,
         trace: None,
+    })
+}
+
+/// Thesis 6.4.2 (fig. 6.44): the entrained walker with the look-ahead offset on the
+/// non-smooth terrain, against the passive walker with the same controller, and the
+/// slope change each survives at a corner.
+fn terrain_experiment() -> Result<Experiment, Error> {
+    use crate::models::walker_actions::walker_fixed_point;
+    use crate::models::{KneedWalker, KneedWalkerCpg, ModelKind};
+    use crate::terrain::{OffsetPolicy, Terrain, TerrainWalker, largest_slope_change};
+
+    let analysis = |e: AnalysisError| Error::Invalid {
+        field: "experiment 6.4.2".into(),
+        message: e.to_string(),
+    };
+    let s = Scenario::builtin("kneed-walker-terrain-steps")?;
+    let opts = SimOptions {
+        t_max: 1e4,
+        ..SimOptions::with_method(crate::integrate::Method::dop853(1e-9))
+    };
+    let gait_slope = 0.0504;
+    let policy = OffsetPolicy::LookAhead {
+        gait_slope,
+        distance: 0.0,
+    };
+    let cpg = KneedWalkerCpg::from_params(&ModelKind::KneedWalkerCpg.default_params());
+    let mut gs = Scenario::builtin("kneed-walker-cpg")?;
+    gs.set(&format!("slope={gait_slope}"))?;
+    let entrained = scenario_cycle(&gs, &MetricsOptions::default())
+        .map_err(analysis)?
+        .state;
+    let w = KneedWalker {
+        slope: gait_slope,
+        ..KneedWalker::default()
+    };
+    let passive = walker_fixed_point(w, gait_slope, &KneedWalker::PASSIVE_FIXED_POINT, opts)
+        .map_err(analysis)?
+        .y;
+    let terrain = s.terrain.clone().unwrap_or_else(Terrain::hills);
+    let walk_text = |walk: &crate::terrain::Walk| match &walk.outcome {
+        None => format!(
+            "crossed: {} steps to x = {:.1} m",
+            walk.steps.len(),
+            walk.end[6]
+        ),
+        Some(o) => format!(
+            "fell after {} steps at x = {:.2} m ({})",
+            walk.steps.len(),
+            walk.end[6],
+            o.code()
+        ),
+    };
+    let tw = TerrainWalker::new(cpg.clone(), terrain.clone(), policy);
+    let cw = tw.walk(&tw.start(&entrained, 0.0), 60, opts)?;
+    let pw_sys = TerrainWalker::new(KneedWalker::default(), terrain.clone(), policy);
+    let pw = pw_sys.walk(&pw_sys.start(&passive, 0.0), 60, opts)?;
+    let mut steeper = terrain.clone();
+    steeper.segments.reverse();
+    let sw = TerrainWalker::new(cpg.clone(), steeper, policy);
+    let rw = sw.walk(&sw.start(&entrained, 0.0), 60, opts)?;
+    let change = |sign: f64| {
+        (
+            largest_slope_change(&KneedWalker::default(), &passive, gait_slope, sign, opts),
+            largest_slope_change(&cpg, &entrained, gait_slope, sign, opts),
+        )
+    };
+    let (st, sh) = (change(1.0), change(-1.0));
+    let mut sim = s.simulation()?;
+    let mut trace = Trace::sampled(&sim, 0.01);
+    sim.run_until(20.0, &mut trace);
+    trace.close(&sim);
+    Ok(Experiment {
+        section: "6.4.2",
+        claim: "with the CPG and the look-ahead offset the walker crosses terrain of varying slopes (0.08, 0.17, 0.28, 0.4 rad); without the CPG it fails",
+        rows: vec![
+            Comparison {
+                quantity: "entrained + look-ahead, slopes 0.4, 0.28, 0.17, 0.08 (3 m each)".into(),
+                moit: walk_text(&cw),
+                reference: "walks on (the state never escaped the basin)".into(),
+                agrees: !cw.fell(),
+            },
+            Comparison {
+                quantity: "passive + look-ahead, the same terrain".into(),
+                moit: walk_text(&pw),
+                reference: "varying the slope results in walking failure".into(),
+                agrees: pw.fell(),
+            },
+            Comparison {
+                quantity: "entrained + look-ahead, slopes 0.08, 0.17, 0.28, 0.4 (each change steeper)".into(),
+                moit: walk_text(&rw),
+                reference: "walks on".into(),
+                agrees: !rw.fell(),
+            },
+            Comparison {
+                quantity: "largest slope change survived at a corner, towards steeper: passive / entrained".into(),
+                moit: format!("{:.3} / {:.3} rad", st.0, st.1),
+                reference: "entrainment's basin larger".into(),
+                agrees: st.1 > 1.5 * st.0,
+            },
+            Comparison {
+                quantity: "the same towards shallower: passive / entrained".into(),
+                moit: format!("{:.3} / {:.3} rad", sh.0, sh.1),
+                reference: "entrainment's basin larger".into(),
+                agrees: sh.1 > 1.5 * sh.0,
+            },
+        ],
+        trace: Some((
+            "kneed-walker-terrain-steps".into(),
+            trace,
+            "q1".into(),
+            "q1_dot".into(),
+        )),
     })
 }

@@ -444,6 +444,12 @@ impl<S: TerrainPlant> TerrainWalker<S> {
         })
     }
 
+    /// Whether the walker takes `steps` steps from `x0` without falling (a failed start
+    /// counts as a fall).
+    pub fn crosses(&self, x0: &[f64], steps: usize, options: SimOptions) -> bool {
+        self.walk(x0, steps, options).is_ok_and(|w| !w.fell())
+    }
+
     /// The configuration in world coordinates: the walker drawn with its stance foot on
     /// the terrain at `x_foot`, and the terrain's segments near it.
     pub fn draw_at(&self, mode: Mode, x: &[f64]) -> Drawing {
@@ -714,4 +720,40 @@ impl TerrainWalker<KneedWalkerCpg> {
         let (mode, gait) = on_gait.default_initial();
         (mode, self.start(&gait, 0.0))
     }
+}
+
+/// The largest slope change (rad, to 1 mrad) at a corner that `walker` survives with the
+/// look-ahead offset of `gait_slope`, starting on `gait` (its cycle just after a heel
+/// strike on that slope, see [`TerrainWalker::start`]): two segments of 2.5 m, the second
+/// `sign · d` steeper (`sign = 1`) or shallower (`-1`) than `gait_slope`, walked for 36
+/// steps; bisection on `d` in `[0, 0.3]`. A measure of the basin the offset leaves the
+/// walker at a slope change (thesis 6.4.2: "the basins of attraction provided by
+/// entrainment is already big enough").
+pub fn largest_slope_change<S: TerrainPlant + Clone>(
+    walker: &S,
+    gait: &[f64],
+    gait_slope: f64,
+    sign: f64,
+    options: SimOptions,
+) -> f64 {
+    let policy = OffsetPolicy::LookAhead {
+        gait_slope,
+        distance: 0.0,
+    };
+    let (mut ok, mut bad) = (0.0, 0.3);
+    while bad - ok > 1e-3 {
+        let d = 0.5 * (ok + bad);
+        let crosses = Terrain::steps(&[gait_slope, gait_slope + sign * d], 2.5)
+            .map(|t| {
+                let tw = TerrainWalker::new(walker.clone(), t, policy);
+                tw.crosses(&tw.start(gait, 0.0), 36, options)
+            })
+            .unwrap_or(false);
+        if crosses {
+            ok = d;
+        } else {
+            bad = d;
+        }
+    }
+    ok
 }
