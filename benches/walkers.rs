@@ -39,25 +39,45 @@ fn step_methods() -> [(&'static str, Method); 4] {
     ]
 }
 
+/// One step from `x0`: the state just after the next heel strike and its time.
+fn step_once<'a>(
+    w: &'a KneedWalker,
+    x0: &[f64],
+    opts: SimOptions,
+) -> (Simulation<&'a KneedWalker>, f64) {
+    let mut sim = Simulation::new(w, KneedWalker::KNEE_FREE, x0, opts).unwrap();
+    let t = sim
+        .run_to_event(10.0, &mut (), |m, j| m == LOCKED && j == HEEL)
+        .unwrap();
+    (sim, t)
+}
+
+/// The settings are the library's (`Method::dopri5(rtol)` / `dop853(rtol)`: `atol = rtol`,
+/// `h_max = 0.05 s`; default guard sampling). `h_max` never binds for Dopri5 (its largest
+/// step here is about 0.022 s at 1e-8); it caps four knee-locked steps of Dop853 at 1e-8.
+/// Each step's error is printed against a Dop853 rtol 1e-13 reference step.
 fn one_step(c: &mut Criterion) {
     let w = KneedWalker::default();
     let x0 = start(&w);
+    let (reference, t_ref) = step_once(&w, &x0, SimOptions::with_method(Method::dop853(1e-13)));
     let mut g = c.benchmark_group("kneed-walker step");
     for (name, method) in step_methods() {
         let opts = SimOptions::with_method(method);
-        let mut sim = Simulation::new(&w, KneedWalker::KNEE_FREE, &x0, opts).unwrap();
-        let t = sim
-            .run_to_event(10.0, &mut (), |m, j| m == LOCKED && j == HEEL)
-            .unwrap();
+        let (sim, t) = step_once(&w, &x0, opts);
         let err = (0..6)
             .map(|i| (sim.state()[i] - KneedWalker::PASSIVE_FIXED_POINT[i]).abs())
             .fold(0.0, f64::max);
+        let err_ref = (0..6)
+            .map(|i| (sim.state()[i] - reference.state()[i]).abs())
+            .fold(0.0, f64::max);
         eprintln!(
             "kneed-walker step {name}: {} steps, {} rhs evaluations, {} events, period {t:.9} s, \
-             |P(y*) - y*| {err:.1e}",
+             |P(y*) - y*| {err:.1e}; against the rtol 1e-13 step: state {err_ref:.1e}, \
+             period {:.1e} s",
             sim.steps(),
             sim.rhs_evals(),
             sim.events(),
+            (t - t_ref).abs(),
         );
         g.bench_function(name, |b| {
             b.iter(|| {

@@ -314,10 +314,22 @@ pub trait Observer {
     fn on_step(&mut self, _step: &StepView<'_>, _x: &[f64]) {}
     /// A guard fired.
     fn on_event(&mut self, _event: &Event<'_>) {}
+    /// Whether [`Self::on_step`] reads states inside the step ([`StepView::state_at`]).
+    /// The dense output of a step is built only when something interpolates it (a guard
+    /// to sample or locate, or an observer that says yes here), which saves Dop853 its
+    /// three extra stages per step; an observer that answers `false` must not call
+    /// `state_at`. The default is `true`.
+    fn uses_dense_output(&self) -> bool {
+        true
+    }
 }
 
 /// An observer that keeps nothing.
-impl Observer for () {}
+impl Observer for () {
+    fn uses_dense_output(&self) -> bool {
+        false
+    }
+}
 
 /// What one call to [`Simulation::step`] did.
 #[derive(Debug, Clone, PartialEq)]
@@ -358,6 +370,19 @@ pub struct Simulation<S: HybridSystem> {
     sample_x: Vec<f64>,
     /// Bit `s - 1` set: row `s - 1` of `sample_x` holds the state at sample `s`.
     sample_filled: u64,
+    /// `sample_theta[s - 1] = s / (guard_samples + 1)`: where in the step sample `s` lies
+    /// (the last entry is the step's end, 1).
+    sample_theta: Vec<f64>,
+    /// Per guard: its value at the end of the step just taken, when event location
+    /// evaluated it there (NaN otherwise), so arming after the step need not evaluate it
+    /// again.
+    g_end: Vec<f64>,
+    /// Size of the step just accepted (the one event location and the dense output
+    /// describe).
+    step_h: f64,
+    /// Whether the stepper's dense output describes the step just accepted (it is built
+    /// on first use, see [`Observer::uses_dense_output`]).
+    dense_ready: bool,
     /// Per guard: 0 = disarmed (at zero or past its threshold), ±1 = armed with this
     /// safe side.
     armed: Vec<f64>,
@@ -437,6 +462,12 @@ impl<S: HybridSystem> Simulation<S> {
             xe: z.clone(),
             sample_x: vec![0.0; n * options.guard_samples],
             sample_filled: 0,
+            sample_theta: (1..=options.guard_samples + 1)
+                .map(|s| s as f64 / (options.guard_samples + 1) as f64)
+                .collect(),
+            g_end: vec![f64::NAN; max_guards],
+            step_h: 0.0,
+            dense_ready: false,
             xp: z,
             armed: vec![0.0; max_guards],
             stepper,
@@ -718,6 +749,8 @@ impl<S: HybridSystem> Simulation<S> {
             });
         }
         self.steps += 1;
+        self.step_h = h_try;
+        self.dense_ready = false;
         // Next step size proposal (a clipped final step keeps the previous proposal).
         if fixed.is_none() && !clipped {
             // No growth right after a rejection (Hairer's rule against reject cycles).
@@ -741,6 +774,9 @@ impl<S: HybridSystem> Simulation<S> {
             Some((theta, j)) => self.apply_event(theta, j, h_try, obs),
             None => {
                 let t1 = if clipped { t_stop } else { self.t + h_try };
+                if obs.uses_dense_output() {
+                    self.ensure_dense();
+                }
                 {
                     let view = StepView {
                         t0: self.t,
@@ -752,6 +788,9 @@ impl<S: HybridSystem> Simulation<S> {
                     };
                     obs.on_step(&view, &self.x1);
                 }
+                // Guard values event location took at the step's end hold at `t1` only
+                // when `t1` is that end to the bit (a clipped step may round differently).
+                let ends_agree = t1 == self.t + h_try;
                 self.t = t1;
                 std::mem::swap(&mut self.x, &mut self.x1);
                 std::mem::swap(&mut self.f0, &mut self.f1);
@@ -761,7 +800,11 @@ impl<S: HybridSystem> Simulation<S> {
                     if self.armed[j] != 0.0 {
                         continue;
                     }
-                    let g = self.system.guard(mode, j, self.t, &self.x, &self.u);
+                    let g = if ends_agree && !self.g_end[j].is_nan() {
+                        self.g_end[j]
+                    } else {
+                        self.system.guard(mode, j, self.t, &self.x, &self.u)
+                    };
                     let want = match spec.direction {
                         Direction::Falling => 1.0,
                         Direction::Rising => -1.0,
@@ -786,6 +829,31 @@ impl<S: HybridSystem> Simulation<S> {
         }
     }
 
+    /// Build the dense output of the step just accepted if it is not built yet (Dop853
+    /// evaluates its three extra stages here).
+    fn ensure_dense(&mut self) {
+        if self.dense_ready {
+            return;
+        }
+        let (sys, u, mode) = (&self.system, &self.u, self.mode);
+        let mut evals = 0u64;
+        let mut f = |t: f64, x: &[f64], dx: &mut [f64]| {
+            evals += 1;
+            sys.flow(mode, t, x, u, dx)
+        };
+        self.stepper.build_dense(
+            &mut f,
+            self.t,
+            &self.x,
+            &self.f0,
+            self.step_h,
+            &self.x1,
+            &self.f1,
+        );
+        self.rhs_evals += evals;
+        self.dense_ready = true;
+    }
+
     /// Guard value at `theta` of the current step, from the dense output.
     fn guard_at(&mut self, j: usize, theta: f64, h: f64) -> f64 {
         if theta >= 1.0 {
@@ -793,18 +861,23 @@ impl<S: HybridSystem> Simulation<S> {
                 .system
                 .guard(self.mode, j, self.t + h, &self.x1, &self.u);
         }
+        self.ensure_dense();
         self.stepper.dense(theta, &mut self.xe);
         self.system
             .guard(self.mode, j, self.t + theta * h, &self.xe, &self.u)
     }
 
-    /// Guard value at interior sample `s` (of `samples + 1`) of the current step: the
-    /// dense output there is evaluated once per step and shared by the mode's guards.
+    /// Guard value at sample `s` (of `samples + 1`, the last being the step's end) of the
+    /// current step: the dense output at an interior sample is evaluated once per step and
+    /// shared by the mode's guards.
     fn guard_at_sample(&mut self, j: usize, s: usize, samples: usize, h: f64) -> f64 {
-        let theta = s as f64 / (samples + 1) as f64;
+        let theta = self.sample_theta[s - 1];
         if s > samples {
-            return self.guard_at(j, theta, h);
+            let g = self.guard_at(j, theta, h);
+            self.g_end[j] = g;
+            return g;
         }
+        self.ensure_dense();
         let n = self.x.len();
         let row = &mut self.sample_x[(s - 1) * n..s * n];
         if self.sample_filled & (1 << (s - 1)) == 0 {
@@ -825,16 +898,20 @@ impl<S: HybridSystem> Simulation<S> {
         self.sample_filled = 0;
         let samples = self.options.guard_samples;
         let zero_tol = self.options.zero_tol;
+        let dtheta = 1.0 / (samples + 1) as f64;
         let mut best: Option<(f64, usize)> = None;
         for j in 0..n_guards {
+            self.g_end[j] = f64::NAN;
             let direction = self.system.guards(mode)[j].direction;
             let mut side = self.armed[j];
-            // (theta, signed value) of the last point seen on the safe side.
-            let mut safe: Option<f64> = if side != 0.0 { Some(0.0) } else { None };
-            let mut bracket: Option<(f64, f64)> = None;
+            // (theta, side · g) of the last point seen on the safe side; the start of an
+            // armed guard's step is safe by definition and its value is not known here.
+            let mut safe: Option<(f64, Option<f64>)> =
+                if side != 0.0 { Some((0.0, None)) } else { None };
+            let mut bracket: Option<(f64, Option<f64>, f64, f64)> = None;
             for s in 1..=samples + 1 {
-                let theta = s as f64 / (samples + 1) as f64;
-                if best.is_some_and(|(b, _)| theta > b + 1.0 / (samples + 1) as f64) {
+                let theta = self.sample_theta[s - 1];
+                if best.is_some_and(|(b, _)| theta > b + dtheta) {
                     break; // cannot beat the earliest event found so far
                 }
                 let g = self.guard_at_sample(j, s, samples, h);
@@ -851,20 +928,21 @@ impl<S: HybridSystem> Simulation<S> {
                         };
                         if want * g > 0.0 {
                             side = want;
-                            safe = Some(theta);
+                            safe = Some((theta, Some(want * g)));
                             continue;
                         }
                     }
                     continue;
                 }
                 if side * g <= 0.0 {
-                    bracket = Some((safe.unwrap_or(0.0), theta));
+                    let (a, fa) = safe.unwrap_or((0.0, None));
+                    bracket = Some((a, fa, theta, side * g));
                     break;
                 }
-                safe = Some(theta);
+                safe = Some((theta, Some(side * g)));
             }
-            if let Some((a, b)) = bracket {
-                let root = self.refine(j, side, a, b, h);
+            if let Some((a, fa, b, fb)) = bracket {
+                let root = self.refine(j, side, (a, fa), (b, fb), h);
                 if best.is_none_or(|(bt, _)| root < bt) {
                     best = Some((root, j));
                 }
@@ -874,15 +952,26 @@ impl<S: HybridSystem> Simulation<S> {
     }
 
     /// Illinois regula falsi on `side · g(θ)` in `[a, b]` where it is `> 0` at `a` and
-    /// `<= 0` at `b`; returns a `θ` at or just past the crossing.
-    fn refine(&mut self, j: usize, side: f64, mut a: f64, mut b: f64, h: f64) -> f64 {
+    /// `<= 0` at `b`; returns a `θ` at or just past the crossing. The values at the ends
+    /// come from the sampling that found the bracket (`fa` is evaluated here when the
+    /// bracket starts at the step's start, where sampling did not look).
+    fn refine(
+        &mut self,
+        j: usize,
+        side: f64,
+        (mut a, fa): (f64, Option<f64>),
+        (mut b, mut fb): (f64, f64),
+        h: f64,
+    ) -> f64 {
         let tol_t = self
             .options
             .event_tol
             .max(4.0 * f64::EPSILON * self.t.abs().max(1.0));
         let tol = tol_t / h;
-        let mut fa = side * self.guard_at(j, a, h);
-        let mut fb = side * self.guard_at(j, b, h);
+        let mut fa = match fa {
+            Some(v) => v,
+            None => side * self.guard_at(j, a, h),
+        };
         if fa <= 0.0 {
             // The safe point was the start where the guard was exactly zero.
             fa = f64::MIN_POSITIVE;
@@ -936,6 +1025,9 @@ impl<S: HybridSystem> Simulation<S> {
     ) -> StepResult {
         let mode = self.mode;
         let te = self.t + theta * h;
+        if theta < 1.0 || obs.uses_dense_output() {
+            self.ensure_dense();
+        }
         if theta >= 1.0 {
             self.xe.copy_from_slice(&self.x1);
         } else {
@@ -1315,6 +1407,11 @@ impl Trace {
 }
 
 impl Observer for Trace {
+    /// Only a uniformly sampled trace reads the dense output.
+    fn uses_dense_output(&self) -> bool {
+        self.sample_dt.is_some_and(f64::is_finite)
+    }
+
     fn on_step(&mut self, step: &StepView<'_>, x: &[f64]) {
         match self.sample_dt {
             // The event's BeforeJump row records this state.
@@ -1382,6 +1479,10 @@ pub struct EventLog {
 }
 
 impl Observer for EventLog {
+    fn uses_dense_output(&self) -> bool {
+        false
+    }
+
     fn on_event(&mut self, e: &Event<'_>) {
         self.events.push(EventRecord {
             t: e.t,
@@ -1392,5 +1493,71 @@ impl Observer for EventLog {
             x_before: e.x_before.to_vec(),
             x_after: e.x_after.to_vec(),
         });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::models::{BouncingBall, MassSpring};
+
+    /// The dense output is built only when something interpolates it; building it or not
+    /// must not change a single bit of the trajectory, and a Dop853 step with nothing to
+    /// interpolate saves exactly its three extra stages.
+    #[test]
+    fn lazy_dense_output_changes_cost_not_trajectory() {
+        let spring = MassSpring { m: 1.0, k: 4.0 };
+        let opts = SimOptions::with_method(Method::dop853(1e-10));
+        let mut plain = Simulation::new(&spring, 0, &[1.0, 0.0], opts).unwrap();
+        assert!(plain.run_until(3.0, &mut ()).is_none());
+        let mut sampled = Simulation::new(&spring, 0, &[1.0, 0.0], opts).unwrap();
+        let mut trace = Trace::sampled(&sampled, 0.01);
+        assert!(sampled.run_until(3.0, &mut trace).is_none());
+        assert_eq!(plain.steps(), sampled.steps());
+        let bits = |s: &[f64]| s.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(plain.state()), bits(sampled.state()));
+        assert_eq!(
+            sampled.rhs_evals() - plain.rhs_evals(),
+            3 * sampled.steps() as u64,
+            "three dense-output stages per kept step, and only when sampled"
+        );
+        // The samples are the exact motion x = cos(2t) to the tolerance.
+        for row in &trace.rows {
+            assert!(
+                (row.x[0] - (2.0 * row.t).cos()).abs() < 1e-8,
+                "t = {}",
+                row.t
+            );
+        }
+    }
+
+    /// With guards, events are located on the dense output whatever the observer: a
+    /// ball dropped from 5 m bounces first at t = sqrt(2 h / g), with or without a
+    /// sampled trace, to the same bit.
+    #[test]
+    fn events_do_not_depend_on_the_observer() {
+        let ball = BouncingBall {
+            g: 9.81,
+            restitution: 0.8,
+        };
+        let opts = SimOptions::with_method(Method::dop853(1e-10));
+        let first_bounce = |sampled: bool| {
+            let mut sim = Simulation::new(&ball, 0, &[5.0, 0.0], opts).unwrap();
+            let mut trace = Trace::sampled(&sim, 0.05);
+            let t = if sampled {
+                sim.run_to_event(10.0, &mut trace, |_, _| true)
+            } else {
+                sim.run_to_event(10.0, &mut (), |_, _| true)
+            };
+            (t.unwrap(), sim.state().to_vec())
+        };
+        let (t0, x0) = first_bounce(false);
+        let (t1, x1) = first_bounce(true);
+        assert!(
+            (t0 - (2.0 * 5.0 / 9.81f64).sqrt()).abs() < 1e-12,
+            "t = {t0}"
+        );
+        assert_eq!(t0.to_bits(), t1.to_bits());
+        assert_eq!(x0, x1);
     }
 }

@@ -16,11 +16,14 @@
 //! the eighth-order error `O(h⁸)`, hence the controller exponent `1/8`.
 //!
 //! **Lazy dense output.** The three extra stages of the continuous extension are only
-//! needed on steps the driver keeps, and the driver accepts a step exactly when the norm
-//! returned by [`Dop853::attempt`] is `<= 1`. So `attempt` evaluates stages 14–16 and builds
-//! the interpolant only when the norm is `<= 1`; a rejected attempt costs 12 evaluations
-//! (stages 2–13), an accepted one 15. After a rejected attempt [`Dop853::dense`] still
-//! describes the last accepted step. (A NaN norm counts as rejected.)
+//! needed on steps the driver keeps and interpolates. The unit tests' `Dop853::attempt`
+//! evaluates them and builds the interpolant only when the norm is `<= 1` (the driver
+//! accepts a step exactly then); a rejected attempt costs 12 evaluations (stages 2–13), an
+//! accepted one 15. The driver itself uses [`Dop853::attempt_step`], which never builds it, and calls
+//! [`Dop853::build_dense`] on a kept step only when something interpolates it (a guard to
+//! sample, an observer that asks for states inside the step), so a step with nothing to
+//! interpolate costs 12. After a rejected attempt [`Dop853::dense`] still describes the
+//! last step it was built for. (A NaN norm counts as rejected.)
 
 // The literals keep the published digits (30 significant) so they can be checked against
 // the DOP853 source; the compiler rounds them to the nearest f64.
@@ -347,8 +350,33 @@ impl Dop853 {
     /// as the next `k1`). Returns the combined 5th/3rd-order error norm of `DOP853`
     /// (`<= 1` means accept). When the norm is `<= 1` the step is taken as accepted and the
     /// three extra stages of the dense output are evaluated here (see the module docs).
+    /// The tests' one-call step; the driver uses [`Self::attempt_step`].
+    #[cfg(test)]
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn attempt<F: FnMut(f64, &[f64], &mut [f64])>(
+        &mut self,
+        f: &mut F,
+        t: f64,
+        x: &[f64],
+        k1: &[f64],
+        h: f64,
+        x1: &mut [f64],
+        k_last: &mut [f64],
+        rtol: f64,
+        atol: f64,
+    ) -> f64 {
+        let norm = self.attempt_step(f, t, x, k1, h, x1, k_last, rtol, atol);
+        // NaN compares false, so a non-finite step never builds a dense output.
+        if norm <= 1.0 {
+            self.build_dense(f, t, x, x1, k1, k_last, h);
+        }
+        norm
+    }
+
+    /// [`Self::attempt`] without the dense output: stages 2–13, the solution, `k_last` and
+    /// the error norm.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn attempt_step<F: FnMut(f64, &[f64], &mut [f64])>(
         &mut self,
         f: &mut F,
         t: f64,
@@ -377,22 +405,17 @@ impl Dop853 {
         let e5 = super::error_norm(&self.err5, x, x1, rtol, atol);
         let e3 = super::error_norm(&self.err3, x, x1, rtol, atol);
         let deno = (e5 * e5 + 0.01 * e3 * e3).sqrt();
-        let norm = if deno > 0.0 {
+        if deno > 0.0 {
             h.abs() * e5 * e5 / deno
         } else {
             0.0
-        };
-        // NaN compares false, so a non-finite step never builds a dense output.
-        if norm <= 1.0 {
-            self.k[12].copy_from_slice(k_last);
-            self.build_dense(f, t, x, x1, k1, k_last, h);
         }
-        norm
     }
 
-    /// Stages 14–16 and the coefficients of the order-7 interpolant (HNW `DOP853`).
+    /// Stages 14–16 and the coefficients of the order-7 interpolant (HNW `DOP853`) of the
+    /// last attempted step, from `(t, x, k1)` at its start and `(x1, k13)` at its end.
     #[allow(clippy::too_many_arguments)]
-    fn build_dense<F: FnMut(f64, &[f64], &mut [f64])>(
+    pub(crate) fn build_dense<F: FnMut(f64, &[f64], &mut [f64])>(
         &mut self,
         f: &mut F,
         t: f64,
@@ -402,6 +425,7 @@ impl Dop853 {
         k13: &[f64],
         h: f64,
     ) {
+        self.k[12].copy_from_slice(k13);
         for (s, row) in DENSE_ROWS.iter().enumerate() {
             self.stage(f, t, x, h, s + 14, row);
         }

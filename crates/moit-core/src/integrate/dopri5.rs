@@ -41,7 +41,8 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
-/// Stages and the dense-output coefficients of the last attempted step.
+/// Stages of the last attempt and the dense-output coefficients of the last step for
+/// which [`Dopri5::build_dense`] ran.
 #[derive(Debug, Clone)]
 pub(crate) struct Dopri5 {
     k2: Vec<f64>,
@@ -50,7 +51,6 @@ pub(crate) struct Dopri5 {
     k5: Vec<f64>,
     k6: Vec<f64>,
     tmp: Vec<f64>,
-    err: Vec<f64>,
     r1: Vec<f64>,
     r2: Vec<f64>,
     r3: Vec<f64>,
@@ -68,7 +68,6 @@ impl Dopri5 {
             k5: z.clone(),
             k6: z.clone(),
             tmp: z.clone(),
-            err: z.clone(),
             r1: z.clone(),
             r2: z.clone(),
             r3: z.clone(),
@@ -77,7 +76,10 @@ impl Dopri5 {
         }
     }
 
-    /// One attempted step; `f1` receives the FSAL stage `k7 = f(t + h, x1)`.
+    /// One attempted step; `f1` receives the FSAL stage `k7 = f(t + h, x1)`. Returns the
+    /// weighted RMS error norm ([`super::error_norm`], fused into the loop that forms the
+    /// error estimate). The dense output is not touched: the driver calls
+    /// [`Self::build_dense`] for the steps it keeps and needs to interpolate.
     ///
     /// Every buffer is re-sliced to the state's length `n` first, so the stage loops run
     /// without bounds checks (the arithmetic, and so every bit of the result, is the
@@ -104,59 +106,68 @@ impl Dopri5 {
             k5,
             k6,
             tmp,
-            err,
-            r1,
-            r2,
-            r3,
-            r4,
-            r5,
+            ..
         } = self;
-        let (k2, k3, k4, k5, k6) = (
+        let (k2, k3, k4, k5, k6, tmp) = (
             &mut k2[..n],
             &mut k3[..n],
             &mut k4[..n],
             &mut k5[..n],
             &mut k6[..n],
-        );
-        let (tmp, err) = (&mut tmp[..n], &mut err[..n]);
-        let (r1, r2, r3, r4, r5) = (
-            &mut r1[..n],
-            &mut r2[..n],
-            &mut r3[..n],
-            &mut r4[..n],
-            &mut r5[..n],
+            &mut tmp[..n],
         );
         for i in 0..n {
             tmp[i] = x[i] + h * A21 * k1[i];
         }
         f(t + C2 * h, tmp, k2);
-        for i in 0..n {
-            tmp[i] = x[i] + h * (A31 * k1[i] + A32 * k2[i]);
-        }
+        stage(tmp, x, h, [A31, A32], [k1, k2]);
         f(t + C3 * h, tmp, k3);
-        for i in 0..n {
-            tmp[i] = x[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
-        }
+        stage(tmp, x, h, [A41, A42, A43], [k1, k2, k3]);
         f(t + C4 * h, tmp, k4);
-        for i in 0..n {
-            tmp[i] = x[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
-        }
+        stage(tmp, x, h, [A51, A52, A53, A54], [k1, k2, k3, k4]);
         f(t + C5 * h, tmp, k5);
-        for i in 0..n {
-            tmp[i] =
-                x[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
-        }
+        stage(tmp, x, h, [A61, A62, A63, A64, A65], [k1, k2, k3, k4, k5]);
         f(t + h, tmp, k6);
-        for i in 0..n {
-            x1[i] =
-                x[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
-        }
+        stage(x1, x, h, [A71, A73, A74, A75, A76], [k1, k3, k4, k5, k6]);
         f(t + h, x1, k7);
-        for i in 0..n {
-            err[i] =
-                h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+        // The error estimate and its norm in one pass (the terms and their order are
+        // those of `error_norm`, so the norm is bit-identical to it).
+        let e = [E1, E3, E4, E5, E6, E7];
+        let ks = [&*k1, &*k3, &*k4, &*k5, &*k6, &*k7];
+        let mut sum = 0.0;
+        let mut i = 0;
+        while i + 1 < n {
+            let s = pair(i, &e, &ks);
+            let r0 = h * s[0] / (atol + rtol * x[i].abs().max(x1[i].abs()));
+            let r1 = h * s[1] / (atol + rtol * x[i + 1].abs().max(x1[i + 1].abs()));
+            sum += r0 * r0;
+            sum += r1 * r1;
+            i += 2;
         }
-        // Dense output (HNW CONTD5): x(t0 + θh) = r1 + θ(r2 + (1-θ)(r3 + θ(r4 + (1-θ) r5))).
+        if i < n {
+            let s = one(i, &e, &ks);
+            let r = h * s / (atol + rtol * x[i].abs().max(x1[i].abs()));
+            sum += r * r;
+        }
+        (sum / n.max(1) as f64).sqrt()
+    }
+
+    /// The dense-output coefficients of the last attempted step from `(x, k1)` at its
+    /// start, `(x1, k7)` at its end and its stages (HNW `CONTD5`): a step the driver keeps
+    /// and needs to interpolate (guards to sample, an observer that asks for states
+    /// inside the step).
+    pub(crate) fn build_dense(&mut self, x: &[f64], k1: &[f64], x1: &[f64], k7: &[f64], h: f64) {
+        let n = x.len();
+        let (x, k1, x1, k7) = (&x[..n], &k1[..n], &x1[..n], &k7[..n]);
+        let (k3, k4, k5, k6) = (&self.k3[..n], &self.k4[..n], &self.k5[..n], &self.k6[..n]);
+        let (r1, r2, r3, r4, r5) = (
+            &mut self.r1[..n],
+            &mut self.r2[..n],
+            &mut self.r3[..n],
+            &mut self.r4[..n],
+            &mut self.r5[..n],
+        );
+        // x(t0 + θh) = r1 + θ(r2 + (1-θ)(r3 + θ(r4 + (1-θ) r5))).
         for i in 0..n {
             let ydiff = x1[i] - x[i];
             let bspl = h * k1[i] - ydiff;
@@ -164,10 +175,19 @@ impl Dopri5 {
             r2[i] = ydiff;
             r3[i] = bspl;
             r4[i] = ydiff - h * k7[i] - bspl;
-            r5[i] =
-                h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
         }
-        super::error_norm(err, x, x1, rtol, atol)
+        let d = [D1, D3, D4, D5, D6, D7];
+        let ks = [k1, k3, k4, k5, k6, k7];
+        let mut i = 0;
+        while i + 1 < n {
+            let s = pair(i, &d, &ks);
+            r5[i] = h * s[0];
+            r5[i + 1] = h * s[1];
+            i += 2;
+        }
+        if i < n {
+            r5[i] = h * one(i, &d, &ks);
+        }
     }
 
     pub(crate) fn dense(&self, theta: f64, out: &mut [f64]) {
@@ -185,4 +205,48 @@ impl Dopri5 {
             out[i] = r1[i] + theta * (r2[i] + t1 * (r3[i] + theta * (r4[i] + t1 * r5[i])));
         }
     }
+}
+
+/// `out[i] = x[i] + h·(a[0]·k[0][i] + a[1]·k[1][i] + …)` (summed left to right, as the
+/// written-out stage formulas are), two components at a time: the pair's loads all come
+/// before its stores, so the compiler can pack each pair into one vector operation even
+/// though it cannot prove the buffers apart (a plain loop over the state would only
+/// vectorise for long states, behind run-time overlap checks).
+#[inline(always)]
+fn stage<const K: usize>(out: &mut [f64], x: &[f64], h: f64, a: [f64; K], k: [&[f64]; K]) {
+    let n = out.len();
+    let x = &x[..n];
+    let k = k.map(|k| &k[..n]);
+    let mut i = 0;
+    while i + 1 < n {
+        let s = pair(i, &a, &k);
+        let v = [x[i] + h * s[0], x[i + 1] + h * s[1]];
+        out[i] = v[0];
+        out[i + 1] = v[1];
+        i += 2;
+    }
+    if i < n {
+        out[i] = x[i] + h * one(i, &a, &k);
+    }
+}
+
+/// `a[0]·k[0][j] + a[1]·k[1][j] + …` for `j = i, i + 1`, summed left to right.
+#[inline(always)]
+fn pair<const K: usize>(i: usize, a: &[f64; K], k: &[&[f64]; K]) -> [f64; 2] {
+    let mut s = [a[0] * k[0][i], a[0] * k[0][i + 1]];
+    for m in 1..K {
+        s[0] += a[m] * k[m][i];
+        s[1] += a[m] * k[m][i + 1];
+    }
+    s
+}
+
+/// `a[0]·k[0][i] + a[1]·k[1][i] + …`, summed left to right.
+#[inline(always)]
+fn one<const K: usize>(i: usize, a: &[f64; K], k: &[&[f64]; K]) -> f64 {
+    let mut s = a[0] * k[0][i];
+    for m in 1..K {
+        s += a[m] * k[m][i];
+    }
+    s
 }

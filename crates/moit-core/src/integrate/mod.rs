@@ -211,6 +211,7 @@ impl Stepper {
 
     /// Try a step of size `h` from `(t, x)` with `f0 = f(t, x)`; write the candidate to `x1`
     /// and its derivative to `f1`. Returns the weighted error norm (0 for fixed-step).
+    /// The dense output is left alone: [`Self::build_dense`] makes it for a kept step.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn attempt<F: FnMut(f64, &[f64], &mut [f64])>(
         &mut self,
@@ -230,11 +231,33 @@ impl Stepper {
                 0.0
             }
             Stepper::Dopri5(s) => s.attempt(f, t, x, f0, h, x1, f1, rtol, atol),
-            Stepper::Dop853(s) => s.attempt(f, t, x, f0, h, x1, f1, rtol, atol),
+            Stepper::Dop853(s) => s.attempt_step(f, t, x, f0, h, x1, f1, rtol, atol),
         }
     }
 
-    /// Dense output at `t0 + theta·h` of the last attempted step, `theta ∈ [0, 1]`.
+    /// Build the dense output of the step just attempted from `(t, x, f0)` to `(x1, f1)`
+    /// with size `h` (Dop853 evaluates its three extra stages with `f` here). Call it
+    /// before [`Self::dense`], and only for the last attempt.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn build_dense<F: FnMut(f64, &[f64], &mut [f64])>(
+        &mut self,
+        f: &mut F,
+        t: f64,
+        x: &[f64],
+        f0: &[f64],
+        h: f64,
+        x1: &[f64],
+        f1: &[f64],
+    ) {
+        match self {
+            Stepper::Rk4(s) => s.build_dense(x, f0, x1, f1, h),
+            Stepper::Dopri5(s) => s.build_dense(x, f0, x1, f1, h),
+            Stepper::Dop853(s) => s.build_dense(f, t, x, x1, f0, f1, h),
+        }
+    }
+
+    /// Dense output at `t0 + theta·h` of the last step [`Self::build_dense`] ran for,
+    /// `theta ∈ [0, 1]`.
     pub(crate) fn dense(&self, theta: f64, out: &mut [f64]) {
         match self {
             Stepper::Rk4(s) => s.dense(theta, out),

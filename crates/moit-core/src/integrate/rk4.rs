@@ -31,7 +31,7 @@ impl Rk4 {
     }
 
     /// One RK4 step; `f1 = f(t + h, x1)` is evaluated so the next step (FSAL-like) and
-    /// the Hermite interpolant can use it.
+    /// the Hermite interpolant ([`Self::build_dense`]) can use it.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn attempt<F: FnMut(f64, &[f64], &mut [f64])>(
         &mut self,
@@ -60,6 +60,10 @@ impl Rk4 {
             x1[i] = x[i] + h / 6.0 * (f0[i] + 2.0 * (self.k2[i] + self.k3[i]) + self.k4[i]);
         }
         f(t + h, x1, f1);
+    }
+
+    /// Keep the endpoints of a step for the Hermite interpolant.
+    pub(crate) fn build_dense(&mut self, x: &[f64], f0: &[f64], x1: &[f64], f1: &[f64], h: f64) {
         self.x0.copy_from_slice(x);
         self.f0.copy_from_slice(f0);
         self.x1.copy_from_slice(x1);
