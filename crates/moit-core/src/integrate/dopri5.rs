@@ -133,7 +133,7 @@ impl Dopri5 {
         // The error estimate and its norm in one pass (the terms and their order are
         // those of `error_norm`, so the norm is bit-identical to it).
         let e = [E1, E3, E4, E5, E6, E7];
-        let ks = [&*k1, &*k3, &*k4, &*k5, &*k6, &*k7];
+        let ks = [k1, &*k3, &*k4, &*k5, &*k6, &*k7];
         let mut sum = 0.0;
         let mut i = 0;
         while i + 1 < n {
