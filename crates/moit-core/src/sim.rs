@@ -855,6 +855,7 @@ impl<S: HybridSystem> Simulation<S> {
     }
 
     /// Guard value at `theta` of the current step, from the dense output.
+    #[inline]
     fn guard_at(&mut self, j: usize, theta: f64, h: f64) -> f64 {
         if theta >= 1.0 {
             return self

@@ -120,33 +120,35 @@ impl Dopri5 {
             tmp[i] = x[i] + h * A21 * k1[i];
         }
         f(t + C2 * h, tmp, k2);
-        stage(tmp, x, h, [A31, A32], [k1, k2]);
+        for i in 0..n {
+            tmp[i] = x[i] + h * (A31 * k1[i] + A32 * k2[i]);
+        }
         f(t + C3 * h, tmp, k3);
-        stage(tmp, x, h, [A41, A42, A43], [k1, k2, k3]);
+        for i in 0..n {
+            tmp[i] = x[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+        }
         f(t + C4 * h, tmp, k4);
-        stage(tmp, x, h, [A51, A52, A53, A54], [k1, k2, k3, k4]);
+        for i in 0..n {
+            tmp[i] = x[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+        }
         f(t + C5 * h, tmp, k5);
-        stage(tmp, x, h, [A61, A62, A63, A64, A65], [k1, k2, k3, k4, k5]);
+        for i in 0..n {
+            tmp[i] =
+                x[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+        }
         f(t + h, tmp, k6);
-        stage(x1, x, h, [A71, A73, A74, A75, A76], [k1, k3, k4, k5, k6]);
+        for i in 0..n {
+            x1[i] =
+                x[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
+        }
         f(t + h, x1, k7);
         // The error estimate and its norm in one pass (the terms and their order are
         // those of `error_norm`, so the norm is bit-identical to it).
-        let e = [E1, E3, E4, E5, E6, E7];
-        let ks = [k1, &*k3, &*k4, &*k5, &*k6, &*k7];
         let mut sum = 0.0;
-        let mut i = 0;
-        while i + 1 < n {
-            let s = pair(i, &e, &ks);
-            let r0 = h * s[0] / (atol + rtol * x[i].abs().max(x1[i].abs()));
-            let r1 = h * s[1] / (atol + rtol * x[i + 1].abs().max(x1[i + 1].abs()));
-            sum += r0 * r0;
-            sum += r1 * r1;
-            i += 2;
-        }
-        if i < n {
-            let s = one(i, &e, &ks);
-            let r = h * s / (atol + rtol * x[i].abs().max(x1[i].abs()));
+        for i in 0..n {
+            let err =
+                h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            let r = err / (atol + rtol * x[i].abs().max(x1[i].abs()));
             sum += r * r;
         }
         (sum / n.max(1) as f64).sqrt()
@@ -156,6 +158,7 @@ impl Dopri5 {
     /// start, `(x1, k7)` at its end and its stages (HNW `CONTD5`): a step the driver keeps
     /// and needs to interpolate (guards to sample, an observer that asks for states
     /// inside the step).
+    #[inline]
     pub(crate) fn build_dense(&mut self, x: &[f64], k1: &[f64], x1: &[f64], k7: &[f64], h: f64) {
         let n = x.len();
         let (x, k1, x1, k7) = (&x[..n], &k1[..n], &x1[..n], &k7[..n]);
@@ -175,18 +178,8 @@ impl Dopri5 {
             r2[i] = ydiff;
             r3[i] = bspl;
             r4[i] = ydiff - h * k7[i] - bspl;
-        }
-        let d = [D1, D3, D4, D5, D6, D7];
-        let ks = [k1, k3, k4, k5, k6, k7];
-        let mut i = 0;
-        while i + 1 < n {
-            let s = pair(i, &d, &ks);
-            r5[i] = h * s[0];
-            r5[i + 1] = h * s[1];
-            i += 2;
-        }
-        if i < n {
-            r5[i] = h * one(i, &d, &ks);
+            r5[i] =
+                h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
         }
     }
 
@@ -205,48 +198,4 @@ impl Dopri5 {
             out[i] = r1[i] + theta * (r2[i] + t1 * (r3[i] + theta * (r4[i] + t1 * r5[i])));
         }
     }
-}
-
-/// `out[i] = x[i] + h·(a[0]·k[0][i] + a[1]·k[1][i] + …)` (summed left to right, as the
-/// written-out stage formulas are), two components at a time: the pair's loads all come
-/// before its stores, so the compiler can pack each pair into one vector operation even
-/// though it cannot prove the buffers apart (a plain loop over the state would only
-/// vectorise for long states, behind run-time overlap checks).
-#[inline(always)]
-fn stage<const K: usize>(out: &mut [f64], x: &[f64], h: f64, a: [f64; K], k: [&[f64]; K]) {
-    let n = out.len();
-    let x = &x[..n];
-    let k = k.map(|k| &k[..n]);
-    let mut i = 0;
-    while i + 1 < n {
-        let s = pair(i, &a, &k);
-        let v = [x[i] + h * s[0], x[i + 1] + h * s[1]];
-        out[i] = v[0];
-        out[i + 1] = v[1];
-        i += 2;
-    }
-    if i < n {
-        out[i] = x[i] + h * one(i, &a, &k);
-    }
-}
-
-/// `a[0]·k[0][j] + a[1]·k[1][j] + …` for `j = i, i + 1`, summed left to right.
-#[inline(always)]
-fn pair<const K: usize>(i: usize, a: &[f64; K], k: &[&[f64]; K]) -> [f64; 2] {
-    let mut s = [a[0] * k[0][i], a[0] * k[0][i + 1]];
-    for m in 1..K {
-        s[0] += a[m] * k[m][i];
-        s[1] += a[m] * k[m][i + 1];
-    }
-    s
-}
-
-/// `a[0]·k[0][i] + a[1]·k[1][i] + …`, summed left to right.
-#[inline(always)]
-fn one<const K: usize>(i: usize, a: &[f64; K], k: &[&[f64]; K]) -> f64 {
-    let mut s = a[0] * k[0][i];
-    for m in 1..K {
-        s += a[m] * k[m][i];
-    }
-    s
 }

@@ -239,6 +239,7 @@ impl Stepper {
     /// with size `h` (Dop853 evaluates its three extra stages with `f` here). Call it
     /// before [`Self::dense`], and only for the last attempt.
     #[allow(clippy::too_many_arguments)]
+    #[inline]
     pub(crate) fn build_dense<F: FnMut(f64, &[f64], &mut [f64])>(
         &mut self,
         f: &mut F,
