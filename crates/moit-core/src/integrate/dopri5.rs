@@ -41,8 +41,7 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
-/// Stages of the last attempt and the dense-output coefficients of the last step for
-/// which [`Dopri5::build_dense`] ran.
+/// Stages and the dense-output coefficients of the last attempted step.
 #[derive(Debug, Clone)]
 pub(crate) struct Dopri5 {
     k2: Vec<f64>,
@@ -51,6 +50,7 @@ pub(crate) struct Dopri5 {
     k5: Vec<f64>,
     k6: Vec<f64>,
     tmp: Vec<f64>,
+    err: Vec<f64>,
     r1: Vec<f64>,
     r2: Vec<f64>,
     r3: Vec<f64>,
@@ -68,6 +68,7 @@ impl Dopri5 {
             k5: z.clone(),
             k6: z.clone(),
             tmp: z.clone(),
+            err: z.clone(),
             r1: z.clone(),
             r2: z.clone(),
             r3: z.clone(),
@@ -76,10 +77,7 @@ impl Dopri5 {
         }
     }
 
-    /// One attempted step; `f1` receives the FSAL stage `k7 = f(t + h, x1)`. Returns the
-    /// weighted RMS error norm ([`super::error_norm`], fused into the loop that forms the
-    /// error estimate). The dense output is not touched: the driver calls
-    /// [`Self::build_dense`] for the steps it keeps and needs to interpolate.
+    /// One attempted step; `f1` receives the FSAL stage `k7 = f(t + h, x1)`.
     ///
     /// Every buffer is re-sliced to the state's length `n` first, so the stage loops run
     /// without bounds checks (the arithmetic, and so every bit of the result, is the
@@ -106,15 +104,27 @@ impl Dopri5 {
             k5,
             k6,
             tmp,
-            ..
+            err,
+            r1,
+            r2,
+            r3,
+            r4,
+            r5,
         } = self;
-        let (k2, k3, k4, k5, k6, tmp) = (
+        let (k2, k3, k4, k5, k6) = (
             &mut k2[..n],
             &mut k3[..n],
             &mut k4[..n],
             &mut k5[..n],
             &mut k6[..n],
-            &mut tmp[..n],
+        );
+        let (tmp, err) = (&mut tmp[..n], &mut err[..n]);
+        let (r1, r2, r3, r4, r5) = (
+            &mut r1[..n],
+            &mut r2[..n],
+            &mut r3[..n],
+            &mut r4[..n],
+            &mut r5[..n],
         );
         for i in 0..n {
             tmp[i] = x[i] + h * A21 * k1[i];
@@ -142,35 +152,11 @@ impl Dopri5 {
                 x[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
         }
         f(t + h, x1, k7);
-        // The error estimate and its norm in one pass (the terms and their order are
-        // those of `error_norm`, so the norm is bit-identical to it).
-        let mut sum = 0.0;
         for i in 0..n {
-            let err =
+            err[i] =
                 h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-            let r = err / (atol + rtol * x[i].abs().max(x1[i].abs()));
-            sum += r * r;
         }
-        (sum / n.max(1) as f64).sqrt()
-    }
-
-    /// The dense-output coefficients of the last attempted step from `(x, k1)` at its
-    /// start, `(x1, k7)` at its end and its stages (HNW `CONTD5`): a step the driver keeps
-    /// and needs to interpolate (guards to sample, an observer that asks for states
-    /// inside the step).
-    #[inline]
-    pub(crate) fn build_dense(&mut self, x: &[f64], k1: &[f64], x1: &[f64], k7: &[f64], h: f64) {
-        let n = x.len();
-        let (x, k1, x1, k7) = (&x[..n], &k1[..n], &x1[..n], &k7[..n]);
-        let (k3, k4, k5, k6) = (&self.k3[..n], &self.k4[..n], &self.k5[..n], &self.k6[..n]);
-        let (r1, r2, r3, r4, r5) = (
-            &mut self.r1[..n],
-            &mut self.r2[..n],
-            &mut self.r3[..n],
-            &mut self.r4[..n],
-            &mut self.r5[..n],
-        );
-        // x(t0 + θh) = r1 + θ(r2 + (1-θ)(r3 + θ(r4 + (1-θ) r5))).
+        // Dense output (HNW CONTD5): x(t0 + θh) = r1 + θ(r2 + (1-θ)(r3 + θ(r4 + (1-θ) r5))).
         for i in 0..n {
             let ydiff = x1[i] - x[i];
             let bspl = h * k1[i] - ydiff;
@@ -181,6 +167,7 @@ impl Dopri5 {
             r5[i] =
                 h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
         }
+        super::error_norm(err, x, x1, rtol, atol)
     }
 
     pub(crate) fn dense(&self, theta: f64, out: &mut [f64]) {

@@ -211,7 +211,9 @@ impl Stepper {
 
     /// Try a step of size `h` from `(t, x)` with `f0 = f(t, x)`; write the candidate to `x1`
     /// and its derivative to `f1`. Returns the weighted error norm (0 for fixed-step).
-    /// The dense output is left alone: [`Self::build_dense`] makes it for a kept step.
+    /// Dopri5 forms its interpolant with every attempt (it costs no evaluation); RK4 and
+    /// Dop853 leave theirs to [`Self::build_dense`], called for a kept step when
+    /// something interpolates it.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn attempt<F: FnMut(f64, &[f64], &mut [f64])>(
         &mut self,
@@ -236,8 +238,9 @@ impl Stepper {
     }
 
     /// Build the dense output of the step just attempted from `(t, x, f0)` to `(x1, f1)`
-    /// with size `h` (Dop853 evaluates its three extra stages with `f` here). Call it
-    /// before [`Self::dense`], and only for the last attempt.
+    /// with size `h` (Dop853 evaluates its three extra stages with `f` here; RK4 keeps the
+    /// endpoints; Dopri5 has nothing left to do). Call it before [`Self::dense`], and only
+    /// for the last attempt.
     #[allow(clippy::too_many_arguments)]
     #[inline]
     pub(crate) fn build_dense<F: FnMut(f64, &[f64], &mut [f64])>(
@@ -252,7 +255,8 @@ impl Stepper {
     ) {
         match self {
             Stepper::Rk4(s) => s.build_dense(x, f0, x1, f1, h),
-            Stepper::Dopri5(s) => s.build_dense(x, f0, x1, f1, h),
+            // Dopri5 builds its interpolant with every attempt: it costs no evaluation.
+            Stepper::Dopri5(_) => {}
             Stepper::Dop853(s) => s.build_dense(f, t, x, x1, f0, f1, h),
         }
     }
