@@ -417,6 +417,16 @@ impl AppState {
                     _ => simulation_for(&mut scenario).map(|sim| (sim, true)),
                 }
             });
+        self.adopt(scenario, result)
+    }
+
+    /// Take a changed scenario and its simulation (`restarted`: a new run; else the run
+    /// goes on under the new model), or keep everything and show the error.
+    fn adopt(
+        &mut self,
+        scenario: Scenario,
+        result: Result<(Simulation<Box<dyn Model>>, bool), String>,
+    ) -> Result<(), String> {
         match result {
             Ok((sim, restarted)) => {
                 self.scenario = scenario;
@@ -450,21 +460,9 @@ impl AppState {
         let result = Terrain::new(terrain)
             .and_then(|t| scenario.set_terrain(Some(t)))
             .map_err(|e| e.to_string())
-            .and_then(|()| simulation_for(&mut scenario));
-        match result {
-            Ok(sim) => {
-                self.scenario = scenario;
-                self.sim = sim;
-                self.restarted();
-                self.error = None;
-                self.cycle.request(&self.scenario);
-                Ok(())
-            }
-            Err(message) => {
-                self.error = Some(message.clone());
-                Err(message)
-            }
-        }
+            .and_then(|()| simulation_for(&mut scenario))
+            .map(|sim| (sim, true));
+        self.adopt(scenario, result)
     }
 
     /// Restart the run from the scenario's initial state.
