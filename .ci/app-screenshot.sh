@@ -11,7 +11,9 @@
 #   libxkbcommon-x11-0 libx11-xcb1 libxcursor1 libxi6 libxrandr2 imagemagick
 # Environment: WAIT (seconds before the shot, default 9), DISPLAY_NUM (default 99),
 # MIN_STDDEV (blank threshold, default 0.02). The app's stderr (with its frame-time log,
-# MOIT_APP_FRAME_LOG=1) goes to SHOT.log.
+# MOIT_APP_FRAME_LOG=1: every 2 s the mean, p50 and p95 frame time, fps, ui() time and
+# the process's CPU time per frame) goes to SHOT.log; the last summary is printed. It
+# fails only for a crash or a blank screenshot, never for a slow frame rate.
 set -u
 
 BIN=${1:-target/release/moit-app}
@@ -75,8 +77,15 @@ kill -0 "$APP_PID" 2>/dev/null || fail "moit-app died while the screenshot was t
 stddev=$(convert "$SHOT" -format '%[fx:standard_deviation]' info:) || fail "convert could not read $SHOT"
 colors=$(convert "$SHOT" -format '%k' info:)
 echo "app-screenshot: $SHOT: standard deviation $stddev, $colors colours"
-frame_line=$(grep 'mean frame dt' "$LOG" | tail -n 1)
-[ -n "$frame_line" ] && echo "app-screenshot: $frame_line"
+# The frame-time summary (informational: a slow machine never fails this check). The
+# first window holds start-up, so the last one is shown, with the renderer line.
+grep -m 1 'moit-app: renderer' "$LOG" | sed 's/^/app-screenshot: /' || true
+frame_line=$(grep 'moit-app: .* frames: frame time' "$LOG" | tail -n 1 || true)
+if [ -n "$frame_line" ]; then
+    echo "app-screenshot: ${frame_line#moit-app: }"
+else
+    echo "app-screenshot: no frame-time summary in $LOG (fewer than 2 s of frames?)"
+fi
 awk -v s="$stddev" -v m="$MIN_STDDEV" 'BEGIN { exit !(s > m) }' \
     || fail "the screenshot looks blank (standard deviation $stddev <= $MIN_STDDEV)"
 [ "$colors" -gt 16 ] || fail "the screenshot has only $colors colours: nothing was drawn"

@@ -61,29 +61,68 @@ impl Default for Settings {
     }
 }
 
-/// Mean frame time over a window of frames, logged to stderr when `MOIT_APP_FRAME_LOG=1`.
+/// Frame-time statistics over windows of about [`FrameLog::WINDOW`] seconds, logged to
+/// stderr when `MOIT_APP_FRAME_LOG=1` (one line per window, see [`FrameLog::line`]).
+///
+/// A frame's time is the wall time from its start to the next frame's start, so it holds
+/// everything: `ui()`, eframe's tessellation and paint, and the wait for the renderer and
+/// presentation (with a software renderer, most of it). Gaps after a frame that asked for
+/// no next frame (paused, ended) are idle time, not frame time, and are left out.
 struct FrameLog {
     last_frame: Option<Instant>,
+    /// Whether the last frame asked for the next one (the run was going).
+    last_continuous: bool,
     window_start: Instant,
-    frames: u32,
-    dt_sum: f64,
-    ui_sum: f64,
+    /// Frame times (seconds) and `ui()` times of this window.
+    dts: Vec<f64>,
+    uis: Vec<f64>,
     /// eframe's CPU time of the previous frame (ui, tessellation, paint; not the wait
     /// for presentation), summed.
     cpu_sum: f64,
     cpu_frames: u32,
+    /// CPU time of the whole process (all threads, the renderer's too) at the window start.
+    process_cpu_start: Option<f64>,
+}
+
+/// Mean, median and 95th percentile (nearest rank) of `xs`, which it sorts; `None` when
+/// empty.
+fn summary(xs: &mut [f64]) -> Option<(f64, f64, f64)> {
+    if xs.is_empty() {
+        return None;
+    }
+    xs.sort_by(f64::total_cmp);
+    let mean = xs.iter().sum::<f64>() / xs.len() as f64;
+    let rank = |q: f64| xs[((q * xs.len() as f64).ceil() as usize).clamp(1, xs.len()) - 1];
+    Some((mean, rank(0.5), rank(0.95)))
+}
+
+/// CPU time (user + system, seconds) used so far by all threads of this process, from
+/// `/proc/self/stat` (Linux; `None` elsewhere). Its fields 14 and 15 count in units of
+/// `USER_HZ`, which Linux fixes at 100 for this interface.
+fn process_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // The command name (field 2) is in parentheses and may hold spaces: skip past it.
+    let rest = &stat[stat.rfind(')')? + 1..];
+    let mut fields = rest.split_whitespace().skip(11);
+    let utime: f64 = fields.next()?.parse().ok()?;
+    let stime: f64 = fields.next()?.parse().ok()?;
+    Some((utime + stime) / 100.0)
 }
 
 impl FrameLog {
+    /// Seconds of frames per logged line.
+    const WINDOW: f64 = 2.0;
+
     fn from_env() -> Option<Self> {
         (std::env::var("MOIT_APP_FRAME_LOG").as_deref() == Ok("1")).then(|| Self {
             last_frame: None,
+            last_continuous: false,
             window_start: Instant::now(),
-            frames: 0,
-            dt_sum: 0.0,
-            ui_sum: 0.0,
+            dts: Vec::new(),
+            uis: Vec::new(),
             cpu_sum: 0.0,
             cpu_frames: 0,
+            process_cpu_start: process_cpu_seconds(),
         })
     }
 
@@ -94,37 +133,64 @@ impl FrameLog {
         }
     }
 
-    fn frame(&mut self, frame_start: Instant, ui_seconds: f64) {
-        if let Some(last) = self.last_frame {
-            self.dt_sum += frame_start.duration_since(last).as_secs_f64();
-            self.ui_sum += ui_seconds;
-            self.frames += 1;
+    /// Record the frame that started at `frame_start`, whose `ui()` took `ui_seconds`;
+    /// `continuous`: it asked for the next frame right away.
+    fn frame(&mut self, frame_start: Instant, ui_seconds: f64, continuous: bool) {
+        if let Some(last) = self.last_frame
+            && self.last_continuous
+        {
+            self.dts
+                .push(frame_start.duration_since(last).as_secs_f64());
+            self.uis.push(ui_seconds);
         }
         self.last_frame = Some(frame_start);
-        if self.window_start.elapsed().as_secs_f64() >= 2.0 && self.frames > 0 {
-            let n = f64::from(self.frames);
-            let cpu = if self.cpu_frames > 0 {
-                format!(
-                    ", mean eframe cpu {:.2} ms",
-                    1e3 * self.cpu_sum / f64::from(self.cpu_frames)
-                )
-            } else {
-                String::new()
-            };
-            eprintln!(
-                "moit-app: {} frames, mean frame dt {:.2} ms ({:.1} fps), mean ui() {:.2} ms{cpu}",
-                self.frames,
-                1e3 * self.dt_sum / n,
-                n / self.dt_sum.max(1e-9),
-                1e3 * self.ui_sum / n,
-            );
-            self.cpu_sum = 0.0;
-            self.cpu_frames = 0;
-            self.frames = 0;
-            self.dt_sum = 0.0;
-            self.ui_sum = 0.0;
-            self.window_start = Instant::now();
+        self.last_continuous = continuous;
+        let elapsed = self.window_start.elapsed().as_secs_f64();
+        if elapsed < Self::WINDOW {
+            return;
         }
+        if let Some(line) = self.line() {
+            eprintln!("{line}");
+        }
+        self.dts.clear();
+        self.uis.clear();
+        self.cpu_sum = 0.0;
+        self.cpu_frames = 0;
+        self.window_start = Instant::now();
+        self.process_cpu_start = process_cpu_seconds();
+    }
+
+    /// The window's summary, e.g. `moit-app: 120 frames: frame time mean 16.9 ms, p50
+    /// 16.7 ms, p95 18.4 ms (59.2 fps); ui() mean 1.10 ms, p95 1.52 ms; eframe cpu 4.05
+    /// ms; process cpu 24.1 ms/frame (1.43 cores)`.
+    fn line(&mut self) -> Option<String> {
+        let n = self.dts.len();
+        let total: f64 = self.dts.iter().sum();
+        let (mean, p50, p95) = summary(&mut self.dts)?;
+        let (ui_mean, _, ui_p95) = summary(&mut self.uis)?;
+        let mut line = format!(
+            "moit-app: {n} frames: frame time mean {:.1} ms, p50 {:.1} ms, p95 {:.1} ms ({:.1} fps); ui() mean {:.2} ms, p95 {:.2} ms",
+            1e3 * mean,
+            1e3 * p50,
+            1e3 * p95,
+            n as f64 / total.max(1e-9),
+            1e3 * ui_mean,
+            1e3 * ui_p95,
+        );
+        if self.cpu_frames > 0 {
+            let cpu = 1e3 * self.cpu_sum / f64::from(self.cpu_frames);
+            line.push_str(&format!("; eframe cpu {cpu:.2} ms"));
+        }
+        if let (Some(start), Some(now)) = (self.process_cpu_start, process_cpu_seconds()) {
+            let used = now - start;
+            let wall = self.window_start.elapsed().as_secs_f64();
+            line.push_str(&format!(
+                "; process cpu {:.1} ms/frame ({:.2} cores)",
+                1e3 * used / n as f64,
+                used / wall.max(1e-9)
+            ));
+        }
+        Some(line)
     }
 }
 
@@ -154,7 +220,35 @@ impl MoitApp {
             .storage
             .and_then(|s| eframe::get_value::<Settings>(s, eframe::APP_KEY))
             .unwrap_or_default();
-        Self::with_settings(scenario.as_deref(), settings)
+        let app = Self::with_settings(scenario.as_deref(), settings);
+        let adapter = cc.wgpu_render_state.as_ref().map(|r| r.adapter.get_info());
+        let software = adapter
+            .as_ref()
+            .is_some_and(|a| a.device_type == eframe::wgpu::DeviceType::Cpu);
+        let feathering = match std::env::var("MOIT_APP_FEATHERING").as_deref() {
+            Ok("1") => true,
+            Ok("0") => false,
+            _ => !software,
+        };
+        // Anti-aliasing by feathering puts a one-pixel fringe of extra triangles around
+        // every shape; a software rasteriser pays for each (a third of the frame here).
+        cc.egui_ctx
+            .tessellation_options_mut(|o| o.feathering = feathering);
+        if app.frame_log.is_some() {
+            let ppp = cc.egui_ctx.pixels_per_point();
+            match adapter {
+                Some(a) => eprintln!(
+                    "moit-app: renderer {} ({:?}, {:?}, {}), {ppp} pixels per point, feathering {}",
+                    a.name,
+                    a.device_type,
+                    a.backend,
+                    a.driver_info,
+                    if feathering { "on" } else { "off" }
+                ),
+                None => eprintln!("moit-app: renderer not wgpu, {ppp} pixels per point"),
+            }
+        }
+        app
     }
 
     /// Open `scenario`, or the one in `settings` when `None`.
@@ -210,7 +304,8 @@ impl MoitApp {
         let frame_start = Instant::now();
         self.handle_keys(ui);
         let dt = ui.input(|i| i.stable_dt);
-        if self.state.advance(f64::from(dt)) {
+        let running = self.state.advance(f64::from(dt));
+        if running {
             ui.ctx().request_repaint();
         }
         self.state.poll_cycle();
@@ -225,7 +320,7 @@ impl MoitApp {
         };
         view::show(ui, &mut self.state, paths, &mut self.view);
         if let Some(log) = &mut self.frame_log {
-            log.frame(frame_start, frame_start.elapsed().as_secs_f64());
+            log.frame(frame_start, frame_start.elapsed().as_secs_f64(), running);
         }
     }
 
@@ -267,6 +362,15 @@ impl eframe::App for MoitApp {
             log.cpu(frame.info().cpu_usage);
         }
         self.show(ui);
+    }
+
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        // The panels leave their fill to the clear in dark mode (see `view::panel_frame`).
+        if visuals.dark_mode {
+            view::BACKGROUND.to_normalized_gamma_f32()
+        } else {
+            visuals.panel_fill.to_normalized_gamma_f32()
+        }
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {

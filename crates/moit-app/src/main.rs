@@ -1,9 +1,11 @@
 //! `moit-app [SCENARIO]`: the moit window. SCENARIO is a built-in scenario name or a
 //! `.toml` path; without it the last scenario used (or the default) opens.
 //!
-//! Environment: `MOIT_APP_FRAME_LOG=1` logs the mean frame time, `ui()` time and eframe's
-//! CPU time every 2 s to stderr; `MOIT_APP_NO_VSYNC=1` presents without vsync (for
-//! measuring).
+//! Environment: `MOIT_APP_FRAME_LOG=1` logs the renderer, then every 2 s the mean, p50 and
+//! p95 frame time, `ui()` time, eframe's CPU time and the process's CPU time per frame to
+//! stderr; `MOIT_APP_NO_VSYNC=1` presents without vsync; `MOIT_APP_WINDOW=WxH` sets the
+//! window's size in points (both for measuring); `MOIT_APP_FEATHERING=0|1` forces egui's
+//! anti-aliasing off or on (default: off on a software renderer, on otherwise).
 
 use moit_app::{MoitApp, egui};
 
@@ -31,7 +33,7 @@ fn main() -> eframe::Result {
         wgpu_options,
         viewport: egui::ViewportBuilder::default()
             .with_title("moit")
-            .with_inner_size([1280.0, 760.0])
+            .with_inner_size(window_size())
             .with_min_inner_size([800.0, 480.0]),
         ..Default::default()
     };
@@ -40,4 +42,16 @@ fn main() -> eframe::Result {
         options,
         Box::new(move |cc| Ok(Box::new(MoitApp::new(cc, arg)))),
     )
+}
+
+/// The window's size in points: `MOIT_APP_WINDOW=WxH` (for measuring), else 1280x760.
+fn window_size() -> [f32; 2] {
+    std::env::var("MOIT_APP_WINDOW")
+        .ok()
+        .and_then(|v| {
+            let (w, h) = v.split_once('x')?;
+            Some([w.trim().parse().ok()?, h.trim().parse().ok()?])
+        })
+        .filter(|[w, h]: &[f32; 2]| w.is_finite() && h.is_finite())
+        .map_or([1280.0, 760.0], |[w, h]| [w.max(800.0), h.max(480.0)])
 }

@@ -20,6 +20,8 @@ use moit_core::scenario::BUILTIN;
 use crate::cycle::CycleStatus;
 use crate::state::{AppState, PUSH_RANGE, RunStatus, SPEED_RANGE, Sample, TICK};
 
+/// The window's background: eframe clears to it (see [`panel_frame`]).
+pub(crate) const BACKGROUND: Color32 = Color32::from_rgb(22, 24, 30);
 const ERROR_COLOR: Color32 = Color32::from_rgb(255, 110, 100);
 const TRAJECTORY_RGB: [u8; 3] = [110, 180, 255];
 const CYCLE_COLOR: Color32 = Color32::from_rgb(245, 245, 245);
@@ -32,6 +34,8 @@ const EVENT_COLORS: [Color32; 5] = [
     Color32::from_rgb(160, 140, 255),
     Color32::from_rgb(90, 220, 230),
 ];
+/// Depth (points) of the earth band drawn below a slope.
+const EARTH_DEPTH: f32 = 40.0;
 const PUSH_COLOR: Color32 = Color32::from_rgb(255, 90, 90);
 /// Age bands of the fading trajectory (oldest faintest).
 const FADE_BANDS: usize = 8;
@@ -92,21 +96,38 @@ pub(crate) fn show(
             .request_repaint_after(std::time::Duration::from_millis(50));
     }
     let export_png = egui::Panel::top("files")
+        .frame(panel_frame(ui, egui::Frame::side_top_panel(ui.style())))
         .show(ui, |ui| files_bar(ui, state, paths))
         .inner;
     egui::Panel::left("controls")
+        .frame(panel_frame(ui, egui::Frame::side_top_panel(ui.style())))
         .resizable(true)
         .default_size(300.0)
         .show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| controls(ui, state));
         });
     egui::Panel::right("plots")
+        .frame(panel_frame(ui, egui::Frame::side_top_panel(ui.style())))
         .resizable(true)
         .default_size(440.0)
         .show(ui, |ui| plots(ui, state, view));
-    egui::CentralPanel::default().show(ui, |ui| canvas(ui, state, view));
+    egui::CentralPanel::default()
+        .frame(panel_frame(ui, egui::Frame::central_panel(ui.style())))
+        .show(ui, |ui| canvas(ui, state, view));
     if let Some(path) = export_png {
         request_png(ui.ctx(), state, view, path);
+    }
+}
+
+/// `frame` without its fill in dark mode, where eframe clears the window to
+/// [`BACKGROUND`] (`MoitApp::clear_color`) and the panels' own fills would only repaint it.
+/// With a software renderer every filled pixel costs (lavapipe: about 55 ns of CPU, so a
+/// fill of the whole 1280x760 window is about 55 ms), and the clear is nearly free.
+fn panel_frame(ui: &egui::Ui, frame: egui::Frame) -> egui::Frame {
+    if ui.visuals().dark_mode {
+        frame.fill(Color32::TRANSPARENT)
+    } else {
+        frame
     }
 }
 
@@ -433,17 +454,161 @@ fn pieces<'a>(
     out
 }
 
-/// Lines of the trajectory, split into [`FADE_BANDS`] age bands, oldest faintest.
+/// Side (points) of the cells in which [`visible_runs`] merges and hides the trajectory.
+const COVER_CELL: f32 = 2.0;
+
+/// A plot's area cut into cells of about [`COVER_CELL`] points, and which of them a
+/// newer part of the trajectory already passes through.
+struct Coverage {
+    min: [f64; 2],
+    cells_per_unit: [f64; 2],
+    size: [usize; 2],
+    covered: Vec<bool>,
+}
+
+impl Coverage {
+    /// Cells over the bounding box of `lines`, for a plot of about `plot_size` points. The
+    /// plot's own bounds hold at least this box, so on screen a cell is at most
+    /// [`COVER_CELL`] points wide.
+    fn new(lines: &[Vec<(usize, [f64; 2])>], plot_size: egui::Vec2) -> Self {
+        let mut min = [f64::INFINITY; 2];
+        let mut max = [f64::NEG_INFINITY; 2];
+        for (_, p) in lines.iter().flatten() {
+            for k in 0..2 {
+                if p[k].is_finite() {
+                    min[k] = min[k].min(p[k]);
+                    max[k] = max[k].max(p[k]);
+                }
+            }
+        }
+        let size =
+            [plot_size.x, plot_size.y].map(|s| ((s / COVER_CELL).ceil() as usize).clamp(1, 1024));
+        let mut cells_per_unit = [0.0; 2];
+        for k in 0..2 {
+            let extent = max[k] - min[k];
+            if extent > 0.0 && extent.is_finite() {
+                cells_per_unit[k] = (size[k] - 1) as f64 / extent;
+            }
+            if !min[k].is_finite() {
+                min[k] = 0.0;
+            }
+        }
+        Self {
+            min,
+            cells_per_unit,
+            size,
+            covered: vec![false; size[0] * size[1]],
+        }
+    }
+
+    /// Position in cell units (not rounded).
+    fn to_cells(&self, p: [f64; 2]) -> [f64; 2] {
+        [0, 1].map(|k| (p[k] - self.min[k]) * self.cells_per_unit[k])
+    }
+
+    fn index(&self, c: [f64; 2]) -> usize {
+        // `as` saturates (NaN to 0), and the clamp keeps the cell on the grid.
+        let [x, y] = [0, 1].map(|k| (c[k].round().max(0.0) as usize).min(self.size[k] - 1));
+        y * self.size[0] + x
+    }
+
+    /// Cover the cells along the segment `a`-`b`; whether any of them was not covered yet.
+    fn cover(&mut self, a: [f64; 2], b: [f64; 2]) -> bool {
+        let (ca, cb) = (self.to_cells(a), self.to_cells(b));
+        let longest = (cb[0] - ca[0]).abs().max((cb[1] - ca[1]).abs());
+        // At most two samples per cell of the grid's diagonal; NaN gives one step.
+        let steps = (2.0 * longest).ceil().clamp(1.0, 4096.0) as usize;
+        let mut fresh = false;
+        for s in 0..=steps {
+            let t = s as f64 / steps as f64;
+            let i = self.index([0, 1].map(|k| ca[k] + t * (cb[k] - ca[k])));
+            fresh |= !self.covered[i];
+            self.covered[i] = true;
+        }
+        fresh
+    }
+}
+
+/// What of the trajectory `lines` (each point with its sample index, in time order) is
+/// worth drawing on a plot of about `plot_size` points: points closer than a cell to the
+/// last one kept are merged, and a segment that passes only through cells a newer
+/// segment already covers is left out (an orbit that converged retraces itself dozens of
+/// times in the history; with a software renderer every pixel drawn costs). A visible
+/// run also keeps one segment on each side, so it meets the newer line it dips under.
+/// Returns polylines whose points are (sample index, value).
+fn visible_runs(
+    lines: Vec<Vec<(usize, [f64; 2])>>,
+    plot_size: egui::Vec2,
+) -> Vec<Vec<(usize, [f64; 2])>> {
+    let mut coverage = Coverage::new(&lines, plot_size);
+    // Merge points within a cell of each other (the first and last of a line stay).
+    let lines: Vec<Vec<(usize, [f64; 2])>> = lines
+        .into_iter()
+        .map(|line| {
+            let mut kept: Vec<(usize, [f64; 2])> = Vec::with_capacity(line.len());
+            for (j, &(i, p)) in line.iter().enumerate() {
+                let far = kept.last().is_none_or(|&(_, q)| {
+                    let (cp, cq) = (coverage.to_cells(p), coverage.to_cells(q));
+                    (cp[0] - cq[0]).abs().max((cp[1] - cq[1]).abs()) >= 1.0
+                });
+                if far || j + 1 == line.len() {
+                    kept.push((i, p));
+                }
+            }
+            kept
+        })
+        .collect();
+    // Newest first: which segments add a cell.
+    let mut visible: Vec<Vec<bool>> = lines
+        .iter()
+        .map(|l| vec![false; l.len().saturating_sub(1)])
+        .collect();
+    for (line, seen) in lines.iter().zip(visible.iter_mut()).rev() {
+        for j in (0..seen.len()).rev() {
+            seen[j] = coverage.cover(line[j].1, line[j + 1].1);
+        }
+    }
+    let mut out = Vec::new();
+    for (line, seen) in lines.iter().zip(&visible) {
+        let shown = |j: usize| {
+            seen[j] || (j > 0 && seen[j - 1]) || seen.get(j + 1).copied().unwrap_or(false)
+        };
+        let mut j = 0;
+        while j < seen.len() {
+            if !shown(j) {
+                j += 1;
+                continue;
+            }
+            let start = j;
+            while j < seen.len() && shown(j) {
+                j += 1;
+            }
+            out.push(line[start..=j].to_vec());
+        }
+    }
+    out
+}
+
+/// Lines of the trajectory (see [`visible_runs`]), split into [`FADE_BANDS`] age bands,
+/// oldest faintest: one plot line per band and run.
 fn faded_lines(
     plot: &mut egui_plot::PlotUi<'_>,
     lines: Vec<Vec<(usize, [f64; 2])>>,
     n: usize,
     id: &str,
+    plot_size: egui::Vec2,
 ) {
+    // Without feathering (off on software renderers, see `MoitApp::new`) a line thinner
+    // than two pixels drops pixels where it is steep.
+    let width = if plot.ctx().tessellation_options(|o| o.feathering) {
+        1.5
+    } else {
+        2.0
+    };
     let n = n.max(1);
     let [r, g, b] = TRAJECTORY_RGB;
     let mut k = 0;
-    for line in lines {
+    for line in visible_runs(lines, plot_size) {
         let mut start = 0;
         while start + 1 < line.len() {
             let band = line[start].0 * FADE_BANDS / n;
@@ -456,6 +621,7 @@ fn faded_lines(
             plot.line(
                 Line::new("trajectory", PlotPoints::new(points))
                     .color(Color32::from_rgba_unmultiplied(r, g, b, alpha))
+                    .width(width)
                     .id((id, k)),
             );
             k += 1;
@@ -573,7 +739,9 @@ fn plots(ui: &mut egui::Ui, state: &mut AppState, view: &mut ViewState) {
         .limit_cycle()
         .map(|c| pieces(c.orbit.iter(), |s| pair(&s.x)));
     let now_phase = pair(state.sim().state());
+    let phase_size = vec2(ui.available_width(), height);
     let response = Plot::new("phase")
+        .show_background(false)
         .height(height)
         .custom_x_axes(vec![x_axis(q_name.clone())])
         .y_axis_label(v_name)
@@ -583,7 +751,7 @@ fn plots(ui: &mut egui::Ui, state: &mut AppState, view: &mut ViewState) {
                 .color_conflict_handling(ColorConflictHandling::PickLast),
         )
         .show(ui, |plot| {
-            faded_lines(plot, phase, n, "phase");
+            faded_lines(plot, phase, n, "phase", phase_size);
             if let Some(orbit) = orbit {
                 for (i, line) in orbit.into_iter().enumerate() {
                     let points: Vec<[f64; 2]> = line.into_iter().map(|(_, p)| p).collect();
@@ -605,6 +773,7 @@ fn plots(ui: &mut egui::Ui, state: &mut AppState, view: &mut ViewState) {
                 );
             }
         });
+    plot_frame(ui, &response.transform);
     view.phase_rect = Some(response.response.rect);
 
     // Time series of a selectable channel.
@@ -628,12 +797,14 @@ fn plots(ui: &mut egui::Ui, state: &mut AppState, view: &mut ViewState) {
     let value = state.series(c);
     let series = pieces(state.samples().iter(), |s| Some([s.t, value(s)?]));
     let dim = state.model().dim();
-    Plot::new("series")
+    let series_size = vec2(ui.available_width(), ui.available_height().max(100.0));
+    let series_response = Plot::new("series")
+        .show_background(false)
         .height(ui.available_height().max(100.0))
         .custom_x_axes(vec![x_axis("t (s)".into())])
         .y_axis_label(name.clone())
         .show(ui, |plot| {
-            faded_lines(plot, series, n, "series");
+            faded_lines(plot, series, n, "series", series_size);
             if c < dim {
                 let marks: Vec<[f64; 2]> = state
                     .events()
@@ -647,6 +818,19 @@ fn plots(ui: &mut egui::Ui, state: &mut AppState, view: &mut ViewState) {
                 );
             }
         });
+    plot_frame(ui, &series_response.transform);
+}
+
+/// The outline egui_plot draws with its background, which the plots here leave out: the
+/// window is already cleared to a dark colour, and a fill is the costly part of a frame
+/// with a software renderer (see [`panel_frame`]).
+fn plot_frame(ui: &egui::Ui, transform: &egui_plot::PlotTransform) {
+    ui.painter().rect_stroke(
+        *transform.frame(),
+        2,
+        ui.visuals().widgets.noninteractive.bg_stroke,
+        egui::StrokeKind::Inside,
+    );
 }
 
 fn role_style(role: Role) -> (Color32, f32) {
@@ -704,7 +888,10 @@ fn canvas(ui: &mut egui::Ui, state: &AppState, view: &mut ViewState) {
     let to_screen = RectTransform::from_to(world, rect);
     let at = |x: f32, y: f32| to_screen * pos2(x, y);
 
-    painter.rect_filled(rect, 0.0, Color32::from_rgb(22, 24, 30));
+    if !ui.visuals().dark_mode {
+        // In dark mode the window is cleared to this colour already (see `panel_frame`).
+        painter.rect_filled(rect, 0.0, BACKGROUND);
+    }
     // A metre grid fixed in the world, so motion shows while the camera follows.
     let grid = if ppm > 60.0 {
         0.5
@@ -741,7 +928,8 @@ fn canvas(ui: &mut egui::Ui, state: &AppState, view: &mut ViewState) {
             (s.a, s.b)
         };
         if slope_ground {
-            let below = vec2(0.0, reach);
+            // A band, not the whole half-plane below: a fill costs its every pixel.
+            let below = vec2(0.0, EARTH_DEPTH / ppm);
             let pts = vec![
                 at(a.x, a.y),
                 at(b.x, b.y),
@@ -771,15 +959,26 @@ fn canvas(ui: &mut egui::Ui, state: &AppState, view: &mut ViewState) {
         );
     }
 
-    // Fading trail.
-    let trail: Vec<Pos2> = state.trail().iter().map(|p| at(p[0], p[1])).collect();
-    let n = trail.len().max(1) as f32;
-    for (i, w) in trail.windows(2).enumerate() {
-        let alpha = (200.0 * (i as f32 + 1.0) / n) as u8;
-        painter.line_segment(
-            [w[0], w[1]],
-            Stroke::new(2.0, Color32::from_rgba_unmultiplied(110, 180, 255, alpha)),
-        );
+    // Fading trail: one polyline per age band (not a shape per segment), points closer
+    // than a point to the last one kept merged.
+    let mut trail: Vec<Pos2> = Vec::with_capacity(state.trail().len());
+    for p in state.trail() {
+        let q = at(p[0], p[1]);
+        if trail.last().is_none_or(|last| last.distance(q) >= 1.0) {
+            trail.push(q);
+        }
+    }
+    let [r, g, b] = TRAJECTORY_RGB;
+    let segments = trail.len().saturating_sub(1);
+    let band_len = segments.div_ceil(FADE_BANDS).max(1);
+    let bands = segments.div_ceil(band_len).max(1);
+    for (band, start) in (0..segments).step_by(band_len).enumerate() {
+        let end = (start + band_len).min(segments);
+        let alpha = (200 * (band + 1) / bands) as u8;
+        painter.add(Shape::line(
+            trail[start..=end].to_vec(),
+            Stroke::new(2.0, Color32::from_rgba_unmultiplied(r, g, b, alpha)),
+        ));
     }
 
     for s in drawing.segments.iter().filter(|s| s.role != Role::Ground) {
@@ -849,4 +1048,79 @@ fn canvas(ui: &mut egui::Ui, state: &AppState, view: &mut ViewState) {
         FontId::proportional(12.0),
         Color32::from_gray(120),
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Total length in cells of the segments of `runs`.
+    fn drawn_cells(runs: &[Vec<(usize, [f64; 2])>], cells_per_unit: f64) -> f64 {
+        runs.iter()
+            .flat_map(|r| r.windows(2))
+            .map(|w| {
+                let (a, b) = (w[0].1, w[1].1);
+                cells_per_unit * (b[0] - a[0]).hypot(b[1] - a[1])
+            })
+            .sum()
+    }
+
+    #[test]
+    fn a_retraced_orbit_is_drawn_about_once() {
+        // A unit circle traced 20 times, 300 samples a turn, on a 200 x 200 point plot
+        // (100 x 100 cells of 2 points: the circle's circumference is about 156 cells).
+        let turns = 20;
+        let per_turn = 300;
+        let line: Vec<(usize, [f64; 2])> = (0..=turns * per_turn)
+            .map(|i| {
+                let a = std::f64::consts::TAU * i as f64 / per_turn as f64;
+                (i, [a.cos(), a.sin()])
+            })
+            .collect();
+        let runs = visible_runs(vec![line], vec2(200.0, 200.0));
+        let cells_per_unit = 99.0 / 2.0;
+        let one_turn = cells_per_unit * std::f64::consts::TAU;
+        let drawn = drawn_cells(&runs, cells_per_unit);
+        assert!(
+            drawn > 0.95 * one_turn && drawn < 1.3 * one_turn,
+            "drew {drawn:.0} cells of a {one_turn:.0}-cell orbit traced {turns} times"
+        );
+        // What is drawn is the newest turn: every run is from it or touches it.
+        let newest = turns * per_turn;
+        assert!(runs.iter().any(|r| r.last().is_some_and(|p| p.0 == newest)));
+        let oldest_drawn = runs.iter().flatten().map(|p| p.0).min().unwrap_or(0);
+        assert!(
+            oldest_drawn + 2 * per_turn >= newest,
+            "a sample {} turns old is still drawn",
+            (newest - oldest_drawn) / per_turn
+        );
+    }
+
+    #[test]
+    fn a_line_that_does_not_retrace_is_kept_whole_and_jumps_stay_breaks() {
+        // Two pieces of a sine over time, with a jump between them (the second piece is
+        // shifted up): nothing overlaps, so each piece stays one polyline from its first
+        // sample to its last; samples closer than a cell are merged.
+        let piece = |from: usize, to: usize, shift: f64| -> Vec<(usize, [f64; 2])> {
+            (from..=to)
+                .map(|i| {
+                    let t = i as f64 / 100.0;
+                    (i, [t, (3.0 * t).sin() + shift])
+                })
+                .collect()
+        };
+        let lines = vec![piece(0, 999, 0.0), piece(1000, 1999, 3.0)];
+        let runs = visible_runs(lines, vec2(400.0, 300.0));
+        assert_eq!(runs.len(), 2, "one run per piece");
+        assert_eq!((runs[0][0].0, runs[0].last().map(|p| p.0)), (0, Some(999)));
+        assert_eq!(
+            (runs[1][0].0, runs[1].last().map(|p| p.0)),
+            (1000, Some(1999))
+        );
+        let points: usize = runs.iter().map(Vec::len).sum();
+        assert!(
+            points < 2000 / 2,
+            "{points} points kept of 2000 on a 200-cell-wide plot"
+        );
+    }
 }
