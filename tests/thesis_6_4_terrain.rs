@@ -3,8 +3,8 @@
 //! look-ahead offset controller, continuous varying slopes and the non-smooth terrain of
 //! 0.08, 0.17, 0.28, 0.4 rad.
 //!
-//! moit's terrain walker is the *passive* kneed walker plus the offset (the thesis also
-//! couples its CPG here, for a larger basin). On a constant slope the offset walker is
+//! Here the terrain walker is the *passive* kneed walker plus the offset; the thesis also
+//! couples its CPG, for a larger basin: that is tests/thesis_6_4_terrain_cpg.rs. On a constant slope the offset walker is
 //! exactly the rotated passive gait; at a slope change the state is off the new cycle by
 //! the change, and the passive basin absorbs a change of up to 0.027 rad towards steeper
 //! downhill and 0.078 rad towards shallower/uphill (gait of 0.0504 rad; 0.034 and 0.119

@@ -6,7 +6,7 @@
 //!            end from path distance 0; slope_at(s) is the slope of the segment holding s
 //!            (the first before 0, the last past the end)
 //!
-//!   walker state [q1, q2, q3, q̇1, q̇2, q̇3, x_foot, step_time, γ, b]:
+//!   walker state [q1, q2, q3, q̇1, q̇2, q̇3, x_foot, step_time, (CPG state), γ, b]:
 //!     γ = the ground slope of this step = slope_at(x_foot) at the stance foot
 //!     b = the offset of this step (the controller's choice at the heel strike)
 //!   flow:    the kneed walker's, with u += N(q) - N(q - b)   (uniform offset, exact on a
