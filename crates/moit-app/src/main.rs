@@ -5,7 +5,8 @@
 //! p95 frame time, `ui()` time, eframe's CPU time and the process's CPU time per frame to
 //! stderr; `MOIT_APP_NO_VSYNC=1` presents without vsync; `MOIT_APP_WINDOW=WxH` sets the
 //! window's size in points (both for measuring); `MOIT_APP_FEATHERING=0|1` forces egui's
-//! anti-aliasing off or on (default: off on a software renderer, on otherwise).
+//! anti-aliasing off or on (default: off on a software renderer, on otherwise);
+//! `MOIT_APP_DITHERING=1` turns egui's dithering on (default off).
 
 use moit_app::{MoitApp, egui};
 
@@ -31,6 +32,9 @@ fn main() -> eframe::Result {
     let options = eframe::NativeOptions {
         renderer: eframe::Renderer::Wgpu,
         wgpu_options,
+        // Dithering adds per-pixel noise against banding in smooth gradients, which the
+        // app does not draw; under software rendering it costs ~5% of a frame's CPU.
+        dithering: std::env::var("MOIT_APP_DITHERING").as_deref() == Ok("1"),
         viewport: egui::ViewportBuilder::default()
             .with_title("moit")
             .with_inner_size(window_size())
