@@ -15,7 +15,8 @@
 use moit::analysis::{FixedPoint, NewtonOptions, PoincareMap};
 use moit::game::Character;
 use moit::integrate::Method;
-use moit::models::walker_cpg::{STEP_MAP_FREE, push};
+use moit::models::push;
+use moit::models::walker_cpg::STEP_MAP_FREE;
 use moit::models::{KneedWalker, KneedWalkerCpg, ModelKind};
 use moit::scenario::Scenario;
 use moit::sim::{EventLog, SimOptions, Simulation};

@@ -426,7 +426,7 @@ fn push_recovery(s: &Scenario, c: &Cycle, dv: f64, at: f64) -> Result<GaitRecove
     if let Some(outcome) = sim.run_until(at, &mut ()) {
         return Err(AnalysisError::LeftDomain(outcome));
     }
-    crate::models::walker_cpg::push(&mut sim, &[dv, 0.0, 0.0])?;
+    crate::models::push(&mut sim, &[dv, 0.0, 0.0])?;
     Ok(gait_recovery(
         &mut sim,
         &spec,

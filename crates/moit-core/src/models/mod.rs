@@ -454,116 +454,145 @@ impl std::fmt::Display for ModelKind {
     }
 }
 
-impl Model for MassSpring {
-    fn kind(&self) -> ModelKind {
-        ModelKind::MassSpring
-    }
-    fn dof(&self) -> Option<usize> {
-        Some(1)
-    }
-    fn energy(&self, mode: Mode, x: &[f64]) -> Option<f64> {
-        Some(Invariants::energy(self, mode, x))
-    }
-    fn draw(&self, _mode: Mode, x: &[f64], _u: &[f64]) -> Drawing {
-        MassSpring::draw_at(x[0])
-    }
-}
-
-impl Model for DampedSpring {
-    fn kind(&self) -> ModelKind {
-        ModelKind::DampedSpring
-    }
-    fn dof(&self) -> Option<usize> {
-        Some(1)
-    }
-    fn energy(&self, mode: Mode, x: &[f64]) -> Option<f64> {
-        Some(Invariants::energy(self, mode, x))
-    }
-    fn draw(&self, _mode: Mode, x: &[f64], _u: &[f64]) -> Drawing {
-        MassSpring::draw_at(x[0])
-    }
-}
-
-impl Model for Duffing {
-    fn kind(&self) -> ModelKind {
-        ModelKind::Duffing
-    }
-    fn dof(&self) -> Option<usize> {
-        Some(1)
-    }
-    fn energy(&self, mode: Mode, x: &[f64]) -> Option<f64> {
-        Some(Invariants::energy(self, mode, x))
-    }
-    fn draw(&self, _mode: Mode, x: &[f64], _u: &[f64]) -> Drawing {
-        MassSpring::draw_at(x[0])
-    }
-}
-
-impl Model for Ship {
-    fn kind(&self) -> ModelKind {
-        ModelKind::Ship
-    }
-    fn dof(&self) -> Option<usize> {
-        Some(1)
-    }
-    fn energy(&self, mode: Mode, x: &[f64]) -> Option<f64> {
-        Some(Invariants::energy(self, mode, x))
-    }
-    fn draw(&self, _mode: Mode, x: &[f64], _u: &[f64]) -> Drawing {
-        Ship::draw_at(x[0])
-    }
-}
-
-impl Model for RimlessWheel {
-    fn kind(&self) -> ModelKind {
-        ModelKind::RimlessWheel
-    }
-    fn dof(&self) -> Option<usize> {
-        Some(1)
-    }
-    fn energy(&self, mode: Mode, x: &[f64]) -> Option<f64> {
-        Some(Invariants::energy(self, mode, x))
-    }
-    fn draw(&self, _mode: Mode, x: &[f64], _u: &[f64]) -> Drawing {
-        self.draw_at(x)
-    }
-    fn check_state(&self, _mode: Mode, x: &[f64]) -> Result<(), Error> {
-        let (lo, hi) = (self.slope - self.alpha, self.slope + self.alpha);
-        if x[0] < lo || x[0] > hi {
-            return Err(Error::OutOfRange {
-                field: "initial.theta".into(),
-                value: x[0],
-                range: format!("[slope - alpha, slope + alpha] = [{lo:.6}, {hi:.6}] rad"),
-            });
+/// The `impl Model` of a model whose energy is its [`Invariants::energy`]: its kind, its
+/// number of coordinates, its drawing (`|model, mode, x, u| …`) and any other methods.
+macro_rules! mechanical_model {
+    ($ty:ty, kind = |$ks:ident| $kind:expr, dof = $dof:expr,
+     draw = |$s:ident, $m:pat_param, $x:ident, $u:pat_param| $draw:expr
+     $(, { $($rest:tt)* })? $(,)?) => {
+        impl Model for $ty {
+            fn kind(&self) -> ModelKind {
+                let $ks = self;
+                $kind
+            }
+            fn dof(&self) -> Option<usize> {
+                Some($dof)
+            }
+            fn energy(&self, mode: Mode, x: &[f64]) -> Option<f64> {
+                Some(Invariants::energy(self, mode, x))
+            }
+            fn draw(&self, $m: Mode, $x: &[f64], $u: &[f64]) -> Drawing {
+                let $s = self;
+                $draw
+            }
+            $($($rest)*)?
         }
-        Ok(())
-    }
+    };
 }
 
-impl Model for BouncingBall {
-    fn kind(&self) -> ModelKind {
-        ModelKind::BouncingBall
-    }
-    fn dof(&self) -> Option<usize> {
-        Some(1)
-    }
-    fn energy(&self, mode: Mode, x: &[f64]) -> Option<f64> {
-        Some(Invariants::energy(self, mode, x))
-    }
-    fn draw(&self, _mode: Mode, x: &[f64], u: &[f64]) -> Drawing {
-        BouncingBall::draw_at(x, u)
-    }
-    fn check_state(&self, _mode: Mode, x: &[f64]) -> Result<(), Error> {
-        if x[0] < 0.0 {
-            return Err(Error::OutOfRange {
-                field: "initial.q".into(),
-                value: x[0],
-                range: "[0, inf) m (above the paddle at 0)".into(),
-            });
+mechanical_model!(
+    MassSpring,
+    kind = |_m| ModelKind::MassSpring,
+    dof = 1,
+    draw = |_m, _, x, _| MassSpring::draw_at(x[0])
+);
+mechanical_model!(
+    DampedSpring,
+    kind = |_m| ModelKind::DampedSpring,
+    dof = 1,
+    draw = |_m, _, x, _| MassSpring::draw_at(x[0])
+);
+mechanical_model!(
+    Duffing,
+    kind = |_m| ModelKind::Duffing,
+    dof = 1,
+    draw = |_m, _, x, _| MassSpring::draw_at(x[0])
+);
+mechanical_model!(
+    Ship,
+    kind = |_m| ModelKind::Ship,
+    dof = 1,
+    draw = |_m, _, x, _| Ship::draw_at(x[0])
+);
+mechanical_model!(
+    RimlessWheel,
+    kind = |_m| ModelKind::RimlessWheel,
+    dof = 1,
+    draw = |m, _, x, _| m.draw_at(x),
+    {
+        fn check_state(&self, _mode: Mode, x: &[f64]) -> Result<(), Error> {
+            let (lo, hi) = (self.slope - self.alpha, self.slope + self.alpha);
+            if x[0] < lo || x[0] > hi {
+                return Err(Error::OutOfRange {
+                    field: "initial.theta".into(),
+                    value: x[0],
+                    range: format!("[slope - alpha, slope + alpha] = [{lo:.6}, {hi:.6}] rad"),
+                });
+            }
+            Ok(())
         }
-        Ok(())
     }
-}
+);
+mechanical_model!(
+    BouncingBall,
+    kind = |_m| ModelKind::BouncingBall,
+    dof = 1,
+    draw = |_m, _, x, u| BouncingBall::draw_at(x, u),
+    {
+        fn check_state(&self, _mode: Mode, x: &[f64]) -> Result<(), Error> {
+            if x[0] < 0.0 {
+                return Err(Error::OutOfRange {
+                    field: "initial.q".into(),
+                    value: x[0],
+                    range: "[0, inf) m (above the paddle at 0)".into(),
+                });
+            }
+            Ok(())
+        }
+    }
+);
+mechanical_model!(
+    CompassGait,
+    kind = |m| if m.arc_foot {
+        ModelKind::ArcFootWalker
+    } else {
+        ModelKind::CompassGait
+    },
+    dof = 2,
+    draw = |m, _, x, _| m.draw_at(x),
+    {
+        fn check_state(&self, _mode: Mode, x: &[f64]) -> Result<(), Error> {
+            self.check_initial(x)
+        }
+        fn phase_pairs(&self) -> Vec<(usize, usize)> {
+            vec![(0, 2), (1, 3)]
+        }
+    }
+);
+mechanical_model!(
+    SimplestWalker,
+    kind = |_m| ModelKind::SimplestWalker,
+    dof = 2,
+    draw = |m, _, x, _| m.draw_at(x),
+    {
+        fn check_state(&self, _mode: Mode, x: &[f64]) -> Result<(), Error> {
+            self.check_initial(x)
+        }
+        fn phase_pairs(&self) -> Vec<(usize, usize)> {
+            vec![(0, 2), (1, 3)]
+        }
+    }
+);
+mechanical_model!(
+    KneedWalker,
+    kind = |_m| ModelKind::KneedWalker,
+    dof = 3,
+    draw = |m, mode, x, _| m.draw_at(mode, x),
+    {
+        fn check_state(&self, mode: Mode, x: &[f64]) -> Result<(), Error> {
+            self.check_initial(mode, x)
+        }
+        fn phase_pairs(&self) -> Vec<(usize, usize)> {
+            KneedWalker::phase_pairs(self)
+        }
+        fn cycle_spec(&self) -> Option<crate::metrics::CycleSpec> {
+            kneed_cycle_spec(self, crate::metrics::cycle_spec(self.kind()))
+        }
+        fn pushed(&self, mode: Mode, x: &[f64], delta_velocity: &[f64]) -> Result<Vec<f64>, Error> {
+            kneed_pushed(self, mode, x, delta_velocity)
+        }
+    }
+);
 
 impl Model for BallCpg {
     fn kind(&self) -> ModelKind {
@@ -589,79 +618,6 @@ impl Model for BallCpg {
     }
     fn phase_pairs(&self) -> Vec<(usize, usize)> {
         vec![(0, 1)]
-    }
-}
-
-impl Model for CompassGait {
-    fn kind(&self) -> ModelKind {
-        if self.arc_foot {
-            ModelKind::ArcFootWalker
-        } else {
-            ModelKind::CompassGait
-        }
-    }
-    fn dof(&self) -> Option<usize> {
-        Some(2)
-    }
-    fn energy(&self, mode: Mode, x: &[f64]) -> Option<f64> {
-        Some(Invariants::energy(self, mode, x))
-    }
-    fn draw(&self, _mode: Mode, x: &[f64], _u: &[f64]) -> Drawing {
-        self.draw_at(x)
-    }
-    fn check_state(&self, _mode: Mode, x: &[f64]) -> Result<(), Error> {
-        self.check_initial(x)
-    }
-    fn phase_pairs(&self) -> Vec<(usize, usize)> {
-        vec![(0, 2), (1, 3)]
-    }
-}
-
-impl Model for SimplestWalker {
-    fn kind(&self) -> ModelKind {
-        ModelKind::SimplestWalker
-    }
-    fn dof(&self) -> Option<usize> {
-        Some(2)
-    }
-    fn energy(&self, mode: Mode, x: &[f64]) -> Option<f64> {
-        Some(Invariants::energy(self, mode, x))
-    }
-    fn draw(&self, _mode: Mode, x: &[f64], _u: &[f64]) -> Drawing {
-        self.draw_at(x)
-    }
-    fn check_state(&self, _mode: Mode, x: &[f64]) -> Result<(), Error> {
-        self.check_initial(x)
-    }
-    fn phase_pairs(&self) -> Vec<(usize, usize)> {
-        vec![(0, 2), (1, 3)]
-    }
-}
-
-impl Model for KneedWalker {
-    fn cycle_spec(&self) -> Option<crate::metrics::CycleSpec> {
-        kneed_cycle_spec(self, crate::metrics::cycle_spec(self.kind()))
-    }
-    fn pushed(&self, mode: Mode, x: &[f64], delta_velocity: &[f64]) -> Result<Vec<f64>, Error> {
-        kneed_pushed(self, mode, x, delta_velocity)
-    }
-    fn kind(&self) -> ModelKind {
-        ModelKind::KneedWalker
-    }
-    fn dof(&self) -> Option<usize> {
-        Some(3)
-    }
-    fn energy(&self, mode: Mode, x: &[f64]) -> Option<f64> {
-        Some(Invariants::energy(self, mode, x))
-    }
-    fn draw(&self, mode: Mode, x: &[f64], _u: &[f64]) -> Drawing {
-        self.draw_at(mode, x)
-    }
-    fn check_state(&self, mode: Mode, x: &[f64]) -> Result<(), Error> {
-        self.check_initial(mode, x)
-    }
-    fn phase_pairs(&self) -> Vec<(usize, usize)> {
-        KneedWalker::phase_pairs(self)
     }
 }
 

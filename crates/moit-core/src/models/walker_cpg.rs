@@ -54,10 +54,10 @@ use crate::Error;
 use crate::analysis::{AnalysisError, PoincareMap, Section};
 use crate::compose::Coupled;
 use crate::cpg::{CpgCoupling, Drive, MATSUOKA_PARAMS, Matsuoka};
-use crate::hybrid::{HybridSystem, Mode};
+use crate::hybrid::Mode;
 use crate::params::{ParamSpec, Params};
 use crate::pose::Drawing;
-use crate::sim::{SimOptions, Simulation};
+use crate::sim::SimOptions;
 
 use super::{KNEED_WALKER_PARAMS, KneedWalker};
 
@@ -292,17 +292,6 @@ impl KneedWalkerCpg {
     pub(crate) fn draw_at(&self, mode: Mode, x: &[f64]) -> Drawing {
         self.walker().draw_at(mode, &x[..8])
     }
-}
-
-/// A push (a pull, with negative entries) of `[Δq̇1, Δq̇2, Δq̇3]` on a running walker:
-/// [`crate::models::push`] (in the knee-locked mode the shank moves with the thigh). A
-/// push forward speeds the stance leg's forward rotation (`Δq̇1 < 0`, towards +x).
-pub fn push<M, S>(sim: &mut Simulation<S>, delta_velocity: &[f64; 3]) -> Result<(), Error>
-where
-    M: super::Model + ?Sized,
-    S: HybridSystem + std::ops::Deref<Target = M>,
-{
-    super::push(sim, delta_velocity)
 }
 
 /// The thesis's mass distribution ratio `α_m = m_h / m_s` (6.2.2).
