@@ -115,6 +115,20 @@ pub fn parse_push(text: &str) -> anyhow::Result<PushAt> {
     Ok(PushAt { t, dv })
 }
 
+/// The velocity change of `push` at the simulation's current state: one entry on a model
+/// with several coordinates is a push forward of that size.
+fn velocity_change(sim: &Simulation<Box<dyn Model>>, push: &PushAt) -> Vec<f64> {
+    if push.dv.len() == 1 && sim.system().dof().is_some_and(|d| d > 1) {
+        let forward = sim
+            .system()
+            .forward_push(sim.mode(), sim.state(), sim.input())
+            .unwrap_or_default();
+        forward.iter().map(|f| f * push.dv[0]).collect()
+    } else {
+        push.dv.clone()
+    }
+}
+
 /// Apply one push to the running simulation and mark it in the trace.
 fn apply_push(
     sim: &mut Simulation<Box<dyn Model>>,
@@ -123,15 +137,7 @@ fn apply_push(
     text: &str,
 ) -> anyhow::Result<String> {
     let mode = sim.mode();
-    let dv = if push.dv.len() == 1 && sim.system().dof().is_some_and(|d| d > 1) {
-        let forward = sim
-            .system()
-            .forward_push(mode, sim.state(), sim.input())
-            .unwrap_or_default();
-        forward.iter().map(|f| f * push.dv[0]).collect()
-    } else {
-        push.dv.clone()
-    };
+    let dv = velocity_change(sim, push);
     let before = sim.state().to_vec();
     moit_core::models::push(sim, &dv).with_context(|| format!("--push {text}"))?;
     let t = sim.time();
@@ -258,14 +264,11 @@ pub fn execute(args: &RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyh
     if let Some((_, text)) = pushes.iter().find(|(p, _)| p.t > t_max) {
         bail!("--push {text}: after the end of the run (t_max = {t_max} s)");
     }
-    // Check every push's size against the model before running.
-    if let Some((p, text)) = pushes.first() {
-        let mut probe = scenario.simulation()?;
-        let mut probe_trace = Trace::events_only(&probe);
-        apply_push(&mut probe, &mut probe_trace, p, text)?;
-        for (p, text) in &pushes[1..] {
-            apply_push(&mut probe, &mut probe_trace, p, text)?;
-        }
+    // Check every push against the model before running (a dry run at the start).
+    for (p, text) in &pushes {
+        sim.system()
+            .pushed(sim.mode(), sim.state(), &velocity_change(&sim, p))
+            .with_context(|| format!("--push {text}"))?;
     }
     let start = (sim.time(), sim.mode(), sim.state().to_vec());
     let mut ended = None;
