@@ -363,3 +363,85 @@ fn bad_options_and_states_are_named_errors() {
         .to_string();
     assert_eq!(err, "integrator.dt = -1: out of range, allowed (0, 1] s");
 }
+
+#[test]
+fn a_dip_inside_a_step_is_located_by_every_method() {
+    // q = cos t is below -0.99 only for 0.28 s around t = π; steps may be up to 2 s long.
+    // Guard 0 (falling through -0.99) must fire at π - acos 0.99. Dop853 samples the free
+    // Hermite interpolant of a step's ends first and then locates the crossing on its own
+    // order-7 dense output, so the time is as accurate as with Dopri5.
+    let sys = SpringWithGuards {
+        spring: unit_spring(),
+        level0: -0.99,
+        level1: 10.0,
+    };
+    let want = PI - 0.99f64.acos();
+    for method in [
+        Method::Dopri5 {
+            rtol: 1e-12,
+            atol: 1e-12,
+            h_max: 2.0,
+        },
+        Method::Dop853 {
+            rtol: 1e-12,
+            atol: 1e-12,
+            h_max: 2.0,
+        },
+        Method::Dop853 {
+            rtol: 1e-6,
+            atol: 1e-6,
+            h_max: 2.0,
+        },
+    ] {
+        let opts = SimOptions {
+            guard_samples: 8,
+            ..SimOptions::with_method(method)
+        };
+        let mut sim = Simulation::new(&sys, 0, &[1.0, 0.0], opts).unwrap();
+        let t = sim.run_to_event(10.0, &mut (), |_, _| true).unwrap();
+        let tol = match method {
+            Method::Dop853 { rtol, .. } if rtol > 1e-9 => 1e-4,
+            _ => 1e-9,
+        };
+        assert!(
+            (t - want).abs() < tol,
+            "{method}: event at {t}, want {want}"
+        );
+    }
+}
+
+#[test]
+fn dop853_builds_its_dense_output_only_for_steps_with_a_crossing() {
+    // Guards at ±2 on q = cos t never fire: every evaluation is a stage of an attempt (12
+    // each) besides the first derivative and the starting-step probe, none the three
+    // extra stages of the dense output, although the guards are sampled inside every step.
+    let quiet = SpringWithGuards {
+        spring: unit_spring(),
+        level0: -2.0,
+        level1: 2.0,
+    };
+    let opts = SimOptions::with_method(Method::dop853(1e-10));
+    assert!(opts.guard_samples > 0);
+    let mut sim = Simulation::new(&quiet, 0, &[1.0, 0.0], opts).unwrap();
+    assert!(sim.run_until(20.0, &mut ()).is_none());
+    let evals = sim.rhs_evals();
+    assert_eq!(
+        (evals - 2) % 12,
+        0,
+        "{evals} evaluations in {} steps",
+        sim.steps()
+    );
+    // With guards at ±0.5 (seven crossings in 20 s) each event step builds it (3 more
+    // evaluations) and the jump re-evaluates the derivative (1 more).
+    let busy = SpringWithGuards {
+        spring: unit_spring(),
+        level0: 0.5,
+        level1: -0.5,
+    };
+    let mut sim = Simulation::new(&busy, 0, &[1.0, 0.0], opts).unwrap();
+    let mut log = EventLog::default();
+    assert!(sim.run_until(20.0, &mut log).is_none());
+    assert_eq!(log.events.len(), 7);
+    let evals = sim.rhs_evals();
+    assert_eq!((evals - 2 - 4 * 7) % 12, 0, "{evals} evaluations");
+}

@@ -871,18 +871,26 @@ impl<S: HybridSystem> Simulation<S> {
     /// Guard value at sample `s` (of `samples + 1`, the last being the step's end) of the
     /// current step: the dense output at an interior sample is evaluated once per step and
     /// shared by the mode's guards.
-    fn guard_at_sample(&mut self, j: usize, s: usize, samples: usize, h: f64) -> f64 {
+    /// With `cheap`, interior samples read the cubic Hermite interpolant of the step's
+    /// ends instead (see [`Stepper::samples_from_ends`]).
+    fn guard_at_sample(&mut self, j: usize, s: usize, samples: usize, h: f64, cheap: bool) -> f64 {
         let theta = self.sample_theta[s - 1];
         if s > samples {
             let g = self.guard_at(j, theta, h);
             self.g_end[j] = g;
             return g;
         }
-        self.ensure_dense();
+        if !cheap {
+            self.ensure_dense();
+        }
         let n = self.x.len();
         let row = &mut self.sample_x[(s - 1) * n..s * n];
         if self.sample_filled & (1 << (s - 1)) == 0 {
-            self.stepper.dense(theta, row);
+            if cheap {
+                crate::integrate::hermite(theta, h, &self.x, &self.f0, &self.x1, &self.f1, row);
+            } else {
+                self.stepper.dense(theta, row);
+            }
             self.sample_filled |= 1 << (s - 1);
         }
         self.system
@@ -891,12 +899,29 @@ impl<S: HybridSystem> Simulation<S> {
 
     /// Find the earliest guard crossing in the step just attempted: `(theta, guard)`.
     fn locate_event(&mut self, h: f64) -> Option<(f64, usize)> {
-        let mode = self.mode;
-        let n_guards = self.system.guards(mode).len();
+        let n_guards = self.system.guards(self.mode).len();
         if n_guards == 0 {
             return None;
         }
         self.sample_filled = 0;
+        if self.options.guard_samples > 0 && self.stepper.samples_from_ends() && !self.dense_ready {
+            // Sample the free interpolant first; only a step where it brackets a
+            // crossing pays for the method's dense output, sampled again from scratch.
+            let found = self.scan_guards(h, true, false).is_some();
+            if self.guard_nan.is_some() || !found {
+                return None;
+            }
+            self.sample_filled = 0;
+        }
+        self.scan_guards(h, false, true)
+    }
+
+    /// Sample every guard of the mode over the current step (`cheap`: interior samples
+    /// from the ends' Hermite interpolant) and, with `refine`, locate the earliest
+    /// crossing; without, return the first bracket's end as soon as one is found.
+    fn scan_guards(&mut self, h: f64, cheap: bool, refine: bool) -> Option<(f64, usize)> {
+        let mode = self.mode;
+        let n_guards = self.system.guards(mode).len();
         let samples = self.options.guard_samples;
         let zero_tol = self.options.zero_tol;
         let dtheta = 1.0 / (samples + 1) as f64;
@@ -915,7 +940,7 @@ impl<S: HybridSystem> Simulation<S> {
                 if best.is_some_and(|(b, _)| theta > b + dtheta) {
                     break; // cannot beat the earliest event found so far
                 }
-                let g = self.guard_at_sample(j, s, samples, h);
+                let g = self.guard_at_sample(j, s, samples, h, cheap);
                 if g.is_nan() {
                     self.guard_nan = Some(j);
                     return None;
@@ -943,6 +968,9 @@ impl<S: HybridSystem> Simulation<S> {
                 safe = Some((theta, Some(side * g)));
             }
             if let Some((a, fa, b, fb)) = bracket {
+                if !refine {
+                    return Some((b, j));
+                }
                 let root = self.refine(j, side, (a, fa), (b, fb), h);
                 if best.is_none_or(|(bt, _)| root < bt) {
                     best = Some((root, j));

@@ -20,10 +20,19 @@
 //! evaluates them and builds the interpolant only when the norm is `<= 1` (the driver
 //! accepts a step exactly then); a rejected attempt costs 12 evaluations (stages 2–13), an
 //! accepted one 15. The driver itself uses [`Dop853::attempt_step`], which never builds it, and calls
-//! [`Dop853::build_dense`] on a kept step only when something interpolates it (a guard to
-//! sample, an observer that asks for states inside the step), so a step with nothing to
-//! interpolate costs 12. After a rejected attempt [`Dop853::dense`] still describes the
-//! last step it was built for. (A NaN norm counts as rejected.)
+//! [`Dop853::build_dense`] on a kept step only when something interpolates it (a crossing
+//! to locate, an observer that asks for states inside the step). Guards are sampled inside
+//! a step on the free cubic Hermite interpolant of its ends first, and only a step where
+//! those samples bracket a crossing builds the dense output and is sampled again on it
+//! (see `Simulation`'s event location), so a step with nothing to locate costs 12.
+//! After a rejected attempt [`Dop853::dense`] still describes the last step it was built
+//! for. (A NaN norm counts as rejected.)
+//!
+//! **Arithmetic.** The stages are stored component-major (`k[i][j]`, a fixed-size array per
+//! component) and the tableau rows are unrolled, so each row's sum is straight-line code
+//! with constant coefficients and no bounds checks: one attempt on the 8-dimensional
+//! kneed walker went from ~9,000 instructions (a row-driven loop over `Vec<Vec<f64>>`) to
+//! ~2,700, with the same additions in the same order (bit-identical results).
 
 // The literals keep the published digits (30 significant) so they can be checked against
 // the DOP853 source; the compiler rounds them to the nearest f64.
@@ -297,8 +306,16 @@ const STAGES: usize = 16;
 /// Stages of the last attempt and the dense-output coefficients of the last accepted step.
 #[derive(Debug, Clone)]
 pub(crate) struct Dop853 {
-    /// `k[j - 1]` is stage `j`.
-    k: Vec<Vec<f64>>,
+    /// State length.
+    n: usize,
+    /// `k[i][j - 1]` is component `i` of stage `j`: component-major, so the sum over a
+    /// tableau row for one component reads one fixed-size array with constant indices
+    /// (no bounds checks, registers only); the stage loops are unrolled (see
+    /// [`each_row`]) so every row's coefficients are constants there. (Pairs of
+    /// components per array, for two-lane vector sums, measured slower.)
+    k: Vec<[f64; STAGES]>,
+    /// The derivative a stage's evaluation writes, before it is spread into `k`.
+    out: Vec<f64>,
     tmp: Vec<f64>,
     err5: Vec<f64>,
     err3: Vec<f64>,
@@ -307,21 +324,45 @@ pub(crate) struct Dop853 {
     r: [Vec<f64>; 8],
 }
 
-/// `Σ a·k_j[i]` over the terms of one row.
-#[inline]
-fn combo(k: &[Vec<f64>], terms: &[(usize, f64)], i: usize) -> f64 {
+/// `Σ a·k_j` over the terms of one row for one component's stages `ki` (`ki[j - 1]` is
+/// stage `j`), added in the row's order from 0 as in the published method.
+#[inline(always)]
+fn dot(ki: &[f64; STAGES], terms: &[(usize, f64)]) -> f64 {
     let mut s = 0.0;
     for &(j, a) in terms {
-        s += a * k[j - 1][i];
+        s += a * ki[j - 1];
     }
     s
+}
+
+/// Run `$body` once per listed row index with `$row` bound to that constant row of
+/// `$rows`: unrolled by hand, so after inlining each row's coefficients are constants
+/// and [`dot`] becomes straight-line code.
+macro_rules! each_row {
+    ($rows:ident, $row:ident, $idx:ident, [$($r:literal),*], $body:block) => {
+        $({
+            const $idx: usize = $r;
+            let $row: &Row = &$rows[$r];
+            $body
+        })*
+    };
+}
+
+/// Write a stage's derivative `v` (length `n`) into `k` as stage `stage` (1-based).
+#[inline(always)]
+fn store(k: &mut [[f64; STAGES]], n: usize, stage: usize, v: &[f64]) {
+    for (ki, &vi) in k[..n].iter_mut().zip(&v[..n]) {
+        ki[stage - 1] = vi;
+    }
 }
 
 impl Dop853 {
     pub(crate) fn new(n: usize) -> Self {
         let z = vec![0.0; n];
         Self {
-            k: vec![z.clone(); STAGES],
+            n,
+            k: vec![[0.0; STAGES]; n],
+            out: z.clone(),
             tmp: z.clone(),
             err5: z.clone(),
             err3: z.clone(),
@@ -330,6 +371,8 @@ impl Dop853 {
     }
 
     /// Evaluate stage `stage` (1-based) of `row` from `(t, x)`.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn stage<F: FnMut(f64, &[f64], &mut [f64])>(
         &mut self,
         f: &mut F,
@@ -339,10 +382,13 @@ impl Dop853 {
         stage: usize,
         row: &Row,
     ) {
-        for (i, xi) in x.iter().enumerate() {
-            self.tmp[i] = xi + h * combo(&self.k, row.a, i);
+        let n = self.n;
+        let (tmp, out, x) = (&mut self.tmp[..n], &mut self.out[..n], &x[..n]);
+        for i in 0..n {
+            tmp[i] = x[i] + h * dot(&self.k[i], row.a);
         }
-        f(t + row.c * h, &self.tmp, &mut self.k[stage - 1]);
+        f(t + row.c * h, tmp, out);
+        store(&mut self.k, n, stage, out);
     }
 
     /// One attempted step of size `h` from `(t, x)` with `k1 = f(t, x)`. Writes the
@@ -388,17 +434,20 @@ impl Dop853 {
         rtol: f64,
         atol: f64,
     ) -> f64 {
-        let n = x.len();
-        self.k[0].copy_from_slice(k1);
-        for (s, row) in STEP_ROWS.iter().enumerate() {
-            self.stage(f, t, x, h, s + 2, row);
-        }
+        let n = self.n;
+        store(&mut self.k, n, 1, k1);
+        each_row!(STEP_ROWS, row, S, [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10], {
+            self.stage(f, t, x, h, S + 2, row);
+        });
+        let (x, x1) = (&x[..n], &mut x1[..n]);
+        let (err3, err5) = (&mut self.err3[..n], &mut self.err5[..n]);
+        let k = &self.k[..n];
         for i in 0..n {
-            let bk = combo(&self.k, &B, i);
+            let bk = dot(&k[i], &B);
             x1[i] = x[i] + h * bk;
             // Unscaled by h here; the norm is homogeneous, so |h| is applied once below.
-            self.err3[i] = bk - combo(&self.k, &BHH, i);
-            self.err5[i] = combo(&self.k, &ER, i);
+            err3[i] = bk - dot(&k[i], &BHH);
+            err5[i] = dot(&k[i], &ER);
         }
         f(t + h, x1, k_last);
 
@@ -425,20 +474,23 @@ impl Dop853 {
         k13: &[f64],
         h: f64,
     ) {
-        self.k[12].copy_from_slice(k13);
-        for (s, row) in DENSE_ROWS.iter().enumerate() {
-            self.stage(f, t, x, h, s + 14, row);
-        }
-        for i in 0..x.len() {
+        let n = self.n;
+        store(&mut self.k, n, 13, k13);
+        each_row!(DENSE_ROWS, row, S, [0, 1, 2], {
+            self.stage(f, t, x, h, S + 14, row);
+        });
+        for i in 0..n {
             let ydiff = x1[i] - x[i];
             let bspl = h * k1[i] - ydiff;
             self.r[0][i] = x[i];
             self.r[1][i] = ydiff;
             self.r[2][i] = bspl;
             self.r[3][i] = ydiff - h * k13[i] - bspl;
-            for (m, d) in D.iter().enumerate() {
-                self.r[4 + m][i] = h * combo(&self.k, d, i);
-            }
+            let ki = &self.k[i];
+            self.r[4][i] = h * dot(ki, &D[0]);
+            self.r[5][i] = h * dot(ki, &D[1]);
+            self.r[6][i] = h * dot(ki, &D[2]);
+            self.r[7][i] = h * dot(ki, &D[3]);
         }
     }
 

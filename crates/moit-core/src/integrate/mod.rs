@@ -145,6 +145,31 @@ pub(crate) fn error_norm(err: &[f64], y0: &[f64], y1: &[f64], rtol: f64, atol: f
     (sum / n).sqrt()
 }
 
+/// Cubic Hermite interpolation at `t0 + theta·h` through `(x0, f0)` and `(x1, f1)`, the
+/// ends of a step of size `h` and their derivatives (order 3, local error `O(h⁴)`): RK4's
+/// dense output, and the cheap interpolant Dop853's guard samples read (see
+/// [`Stepper::samples_from_ends`]).
+pub(crate) fn hermite(
+    theta: f64,
+    h: f64,
+    x0: &[f64],
+    f0: &[f64],
+    x1: &[f64],
+    f1: &[f64],
+    out: &mut [f64],
+) {
+    let s = theta;
+    let h00 = (1.0 + 2.0 * s) * (1.0 - s) * (1.0 - s);
+    let h10 = s * (1.0 - s) * (1.0 - s);
+    let h01 = s * s * (3.0 - 2.0 * s);
+    let h11 = s * s * (s - 1.0);
+    let n = out.len().min(x0.len());
+    let (out, x0, f0, x1, f1) = (&mut out[..n], &x0[..n], &f0[..n], &x1[..n], &f1[..n]);
+    for i in 0..n {
+        out[i] = h00 * x0[i] + h10 * h * f0[i] + h01 * x1[i] + h11 * h * f1[i];
+    }
+}
+
 /// Hairer's starting-step heuristic (HNW I, II.4): one explicit Euler probe.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn initial_step<F: FnMut(f64, &[f64], &mut [f64])>(
@@ -269,6 +294,18 @@ impl Stepper {
             Stepper::Dopri5(s) => s.dense(theta, out),
             Stepper::Dop853(s) => s.dense(theta, out),
         }
+    }
+
+    /// Whether guard samples inside a step should first read the cubic Hermite
+    /// interpolant of the step's ends ([`hermite`], free) instead of the method's dense
+    /// output: true for Dop853, whose dense output costs three more evaluations per step.
+    /// The driver builds the real dense output and samples again only for a step where
+    /// the cheap samples bracket a crossing, so event times and states come from the
+    /// method's own interpolant; a crossing the cheap samples miss but the dense output
+    /// would show is a dip of the order of the interpolants' difference (`O(h⁴)`)
+    /// between two samples, below what the samples resolve anyway.
+    pub(crate) fn samples_from_ends(&self) -> bool {
+        matches!(self, Stepper::Dop853(_))
     }
 
     /// Exponent for the step-size controller: `1 / (q + 1)` with `q` the error order.

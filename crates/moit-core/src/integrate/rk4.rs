@@ -73,16 +73,6 @@ impl Rk4 {
 
     /// Cubic Hermite interpolation through both endpoints and their derivatives.
     pub(crate) fn dense(&self, theta: f64, out: &mut [f64]) {
-        let s = theta;
-        let h00 = (1.0 + 2.0 * s) * (1.0 - s) * (1.0 - s);
-        let h10 = s * (1.0 - s) * (1.0 - s);
-        let h01 = s * s * (3.0 - 2.0 * s);
-        let h11 = s * s * (s - 1.0);
-        for i in 0..out.len().min(self.x0.len()) {
-            out[i] = h00 * self.x0[i]
-                + h10 * self.h * self.f0[i]
-                + h01 * self.x1[i]
-                + h11 * self.h * self.f1[i];
-        }
+        super::hermite(theta, self.h, &self.x0, &self.f0, &self.x1, &self.f1, out);
     }
 }
