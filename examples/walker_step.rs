@@ -1,0 +1,52 @@
+//! One passive kneed-walker step (from just after heel strike on the passive gait to the
+//! next heel strike), repeated: the harness behind the README's instruction counts.
+//!
+//! ```text
+//! cargo build --release --example walker_step
+//! target/release/examples/walker_step [dopri5|dop853] [RTOL] [REPEATS]
+//! valgrind --tool=callgrind target/release/examples/walker_step dop853 1e-8 1000
+//! ```
+//!
+//! Prints the mean wall time of a step (the criterion bench `walkers` is the measurement
+//! of record), the integrator's step and evaluation counts, and the state after the step.
+
+use std::hint::black_box;
+
+use moit::integrate::Method;
+use moit::models::KneedWalker;
+use moit::sim::{SimOptions, Simulation};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let mut args = std::env::args().skip(1);
+    let method = args.next().unwrap_or_else(|| "dop853".into());
+    let rtol: f64 = args.next().map_or(Ok(1e-8), |s| s.parse())?;
+    let repeats: usize = args.next().map_or(Ok(1000), |s| s.parse())?;
+    let method = match method.as_str() {
+        "dopri5" => Method::dopri5(rtol),
+        "dop853" => Method::dop853(rtol),
+        other => return Err(format!("method '{other}': expected dopri5 or dop853").into()),
+    };
+    let opts = SimOptions::with_method(method);
+    opts.validate()?;
+    let w = KneedWalker::default();
+    let c = KneedWalker::PASSIVE_FIXED_POINT;
+    let x0 = w.post_heel_strike_state(c[0], c[3], c[4]);
+    let start = std::time::Instant::now();
+    let mut last = None;
+    for _ in 0..repeats.max(1) {
+        let mut sim = Simulation::new(&w, KneedWalker::KNEE_FREE, black_box(&x0), opts)?;
+        let t = sim
+            .run_to_event(10.0, &mut (), KneedWalker::is_heel_strike)
+            .map_err(|o| format!("the step did not end in a heel strike: {o}"))?;
+        last = Some((t, sim.steps(), sim.rhs_evals(), sim.state()[..6].to_vec()));
+    }
+    let per_step = start.elapsed().as_secs_f64() / repeats.max(1) as f64;
+    if let Some((t, steps, rhs, x)) = last {
+        println!(
+            "{method}: {:.2} µs a step; {steps} steps, {rhs} evaluations, period {t:.12} s, \
+             state {x:.10?}",
+            per_step * 1e6
+        );
+    }
+    Ok(())
+}
