@@ -8,7 +8,10 @@
 //!   1. integrate [t0, t0 + h] (RK4 fixed, or Dopri5 / Dop853 adaptive)
 //!   2. for each guard of the mode, evaluate it at `guard_samples` interior points of the
 //!      dense output and at the end; a bracket is a pair of points with the guard on its
-//!      safe side (> 0 for Falling) and then at or past zero
+//!      safe side (> 0 for Falling) and then at or past zero (Dop853, whose dense output
+//!      costs three more evaluations, samples the free cubic Hermite interpolant of the
+//!      step's ends first and builds its own interpolant, sampled again, only for a step
+//!      where those samples bracket a crossing)
 //!   3. refine each bracket by Illinois regula falsi on g(x(t)) to |Δt| ≤ event_tol
 //!   4. the earliest root wins; the trace gets the state just before and just after the jump
 //! ```
