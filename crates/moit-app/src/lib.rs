@@ -12,6 +12,8 @@
 //!   thread (`moit_core::metrics::scenario_cycle`, then one period simulated from the
 //!   fixed point);
 //! - [`export`]: the phase portrait's PNG (a crop of an egui screenshot);
+//! - [`solid`]: untextured shapes drawn with a one-line fragment shader (software
+//!   renderers);
 //! - [`Settings`]: what persists between runs (eframe storage).
 //!
 //! The fronts compute no physics: everything drawn comes from `moit-core` (the model's
@@ -21,6 +23,7 @@
 
 pub mod cycle;
 pub mod export;
+pub mod solid;
 pub mod state;
 mod terrain_editor;
 mod view;
@@ -235,16 +238,26 @@ impl MoitApp {
         // every shape; a software rasteriser pays for each (a third of the frame here).
         cc.egui_ctx
             .tessellation_options_mut(|o| o.feathering = feathering);
+        let solid = match std::env::var("MOIT_APP_SOLID_SHADER").as_deref() {
+            Ok("1") => true,
+            Ok("0") => false,
+            _ => software,
+        };
+        if let (true, Some(render_state)) = (solid, cc.wgpu_render_state.as_ref()) {
+            // egui's shader is most of a frame's cost with lavapipe: see `solid`.
+            solid::install(&cc.egui_ctx, render_state);
+        }
         if app.frame_log.is_some() {
             let ppp = cc.egui_ctx.pixels_per_point();
             match adapter {
                 Some(a) => eprintln!(
-                    "moit-app: renderer {} ({:?}, {:?}, {}), {ppp} pixels per point, feathering {}",
+                    "moit-app: renderer {} ({:?}, {:?}, {}), {ppp} pixels per point, feathering {}, solid shader {}",
                     a.name,
                     a.device_type,
                     a.backend,
                     a.driver_info,
-                    if feathering { "on" } else { "off" }
+                    if feathering { "on" } else { "off" },
+                    if solid { "on" } else { "off" }
                 ),
                 None => eprintln!("moit-app: renderer not wgpu, {ppp} pixels per point"),
             }

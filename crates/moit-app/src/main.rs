@@ -6,7 +6,9 @@
 //! stderr; `MOIT_APP_NO_VSYNC=1` presents without vsync; `MOIT_APP_WINDOW=WxH` sets the
 //! window's size in points (both for measuring); `MOIT_APP_FEATHERING=0|1` forces egui's
 //! anti-aliasing off or on (default: off on a software renderer, on otherwise);
-//! `MOIT_APP_DITHERING=1` turns egui's dithering on (default off).
+//! `MOIT_APP_DITHERING=1` turns egui's dithering on (default off);
+//! `MOIT_APP_SOLID_SHADER=0|1` forces `moit_app::solid` (untextured shapes drawn with a
+//! one-line shader) off or on (default: on with a software renderer, off otherwise).
 
 use moit_app::{MoitApp, egui};
 
