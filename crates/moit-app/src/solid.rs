@@ -1,12 +1,15 @@
 //! Untextured shapes drawn with a one-line fragment shader, for software renderers.
 //!
 //! egui's fragment shader samples the font texture for every pixel, solid shapes too, and
-//! carries the code of a second, "predictable" filtering path (four texel loads with
-//! integer wrap-around arithmetic) behind a uniform branch. A GPU skips the branch; Mesa's
-//! lavapipe compiles both sides into every pixel's work. [`SolidShapes`] hands each run of
+//! carries a second, "predictable" filtering path (four texel loads with integer
+//! wrap-around arithmetic) behind a uniform branch. Under Mesa's lavapipe it was most of
+//! a frame: at 1280x760, 25 of the process's ~30 ms of CPU a frame went to the shader for
+//! about 200 000 covered pixels (which part of the shader costs was not isolated:
+//! `LP_PERF=no_tex` changed nothing). The plugin that [`install`] adds hands each run of
 //! consecutive untextured shapes (everything but text, images and egui's pre-rasterised
 //! discs) to a paint callback that draws their triangles with a shader that only writes
-//! the vertex colour, blended as egui blends. The order of what is drawn is kept.
+//! the vertex colour, blended as egui blends; the order of what is drawn is kept. The
+//! frame then takes ~10.5 ms of CPU, 6 of them in shaders.
 
 use std::sync::{Arc, OnceLock};
 
@@ -18,7 +21,7 @@ use eframe::egui_wgpu::{self, wgpu};
 use wgpu::util::DeviceExt;
 
 /// Whether egui's tessellation of `shape` draws only untextured triangles (white texel
-/// of the font atlas), so that [`SolidPipeline`] can draw it.
+/// of the font atlas), so that the one-line shader can draw it.
 pub fn is_solid(shape: &Shape) -> bool {
     match shape {
         Shape::Noop => true,
@@ -126,7 +129,7 @@ impl egui::Plugin for SolidShapes {
     }
 }
 
-/// Set up [`SolidShapes`] for `render_state`'s target: the pipeline goes into the
+/// Set up the solid shapes for `render_state`'s target: the pipeline goes into the
 /// renderer's callback resources and the plugin into `ctx`.
 pub fn install(ctx: &Context, render_state: &egui_wgpu::RenderState) {
     let pipeline = SolidPipeline::new(&render_state.device, render_state.target_format);
@@ -237,7 +240,7 @@ struct SolidBuffers {
     indices: wgpu::Buffer,
 }
 
-/// The vertices of `mesh` as [`VERTEX_BYTES`]-byte records in the clip space of the
+/// The vertices of `mesh` as 12-byte records (two f32, four u8) in the clip space of the
 /// viewport `rect` (points).
 pub fn vertex_bytes(mesh: &Mesh, rect: Rect) -> Vec<u8> {
     let mut bytes = Vec::with_capacity(mesh.vertices.len() * VERTEX_BYTES as usize);
