@@ -34,11 +34,9 @@
 //! `M` does not depend on the shifted coordinates. A time offset is a time scaling applied
 //! for a while and then undone ([`time_offset_schedule`]).
 
-use std::borrow::Cow;
-
 use crate::Error;
 use crate::compose::MAX_INPUTS;
-use crate::hybrid::{GuardSpec, HybridSystem, Jump, Mode, Termination};
+use crate::hybrid::{HybridSystem, Mode, delegate_hybrid_methods};
 use crate::sim::{SimOptions, Simulation, Trace};
 
 /// A mechanical system `M q̈ + (…) + ∇V(q) = u` whose state is `[q, q̇, extras…]`.
@@ -269,7 +267,16 @@ impl<S: Mechanical> Symmetric<S> {
         Ok(Self { plant, action })
     }
 
-    fn with_u<R>(&self, mode: Mode, x: &[f64], u_ext: &[f64], f: impl FnOnce(&[f64]) -> R) -> R {
+    /// The plant, the state and its input (`u_ext` plus the symmetry control), for
+    /// [`delegate_hybrid_methods`]'s `via`.
+    fn with_u<R>(
+        &self,
+        mode: Mode,
+        _t: f64,
+        x: &[f64],
+        u_ext: &[f64],
+        f: impl FnOnce(&S, &[f64], &[f64]) -> R,
+    ) -> R {
         let n = self.plant.dof();
         let mut u = [0.0; MAX_INPUTS];
         let u = &mut u[..self.plant.input_dim()];
@@ -284,7 +291,7 @@ impl<S: Mechanical> Symmetric<S> {
                 u[i] += t;
             }
         }
-        f(u)
+        f(&self.plant, x, u)
     }
 
     /// The symmetry control at `(mode, x)`.
@@ -298,47 +305,9 @@ impl<S: Mechanical> Symmetric<S> {
 }
 
 impl<S: Mechanical> HybridSystem for Symmetric<S> {
-    fn dim(&self) -> usize {
-        self.plant.dim()
-    }
-    fn input_dim(&self) -> usize {
-        self.plant.input_dim()
-    }
-    fn state_name(&self, i: usize) -> Cow<'static, str> {
-        self.plant.state_name(i)
-    }
-    fn input_name(&self, i: usize) -> Cow<'static, str> {
-        self.plant.input_name(i)
-    }
-    fn mode_count(&self) -> usize {
-        self.plant.mode_count()
-    }
-    fn mode_name(&self, mode: Mode) -> Cow<'static, str> {
-        self.plant.mode_name(mode)
-    }
-    fn flow(&self, mode: Mode, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
-        self.with_u(mode, x, u, |u| self.plant.flow(mode, t, x, u, dx))
-    }
-    fn guards(&self, mode: Mode) -> &[GuardSpec] {
-        self.plant.guards(mode)
-    }
-    fn guard(&self, mode: Mode, index: usize, t: f64, x: &[f64], u: &[f64]) -> f64 {
-        self.with_u(mode, x, u, |u| self.plant.guard(mode, index, t, x, u))
-    }
-    fn reset(
-        &self,
-        mode: Mode,
-        index: usize,
-        t: f64,
-        x: &[f64],
-        u: &[f64],
-        xp: &mut [f64],
-    ) -> Jump {
-        self.with_u(mode, x, u, |u| self.plant.reset(mode, index, t, x, u, xp))
-    }
-    fn check(&self, mode: Mode, t: f64, x: &[f64], u: &[f64]) -> Option<Termination> {
-        self.with_u(mode, x, u, |u| self.plant.check(mode, t, x, u))
-    }
+    delegate_hybrid_methods!(|s| s.plant =>
+        dim, input_dim, state_name, input_name, mode_count, mode_name, guards);
+    delegate_hybrid_methods!(via with_u => flow, guard, reset, check);
 }
 
 /// The conjugacy check: simulate `plant` from `x0` and the controlled system

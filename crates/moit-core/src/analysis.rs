@@ -29,12 +29,13 @@
 //! assert!((fp.multipliers[0].0 - wheel.return_map_slope()).abs() < 1e-5);
 //! ```
 
-use std::borrow::Cow;
-
 use nalgebra::{DMatrix, DVector};
 
 use crate::Error;
-use crate::hybrid::{Direction, GuardSpec, HybridSystem, Jump, Mode, Termination, TerminationKind};
+use crate::hybrid::{
+    Direction, GuardSpec, HybridSystem, Jump, Mode, Termination, TerminationKind,
+    delegate_hybrid_methods,
+};
 use crate::sim::{Outcome, SimOptions, Simulation};
 
 /// Where a Poincaré map samples the flow.
@@ -114,24 +115,8 @@ struct WithPlane<'a, S: ?Sized> {
 }
 
 impl<S: HybridSystem + ?Sized> HybridSystem for WithPlane<'_, S> {
-    fn dim(&self) -> usize {
-        self.inner.dim()
-    }
-    fn input_dim(&self) -> usize {
-        self.inner.input_dim()
-    }
-    fn state_name(&self, i: usize) -> Cow<'static, str> {
-        self.inner.state_name(i)
-    }
-    fn mode_count(&self) -> usize {
-        self.inner.mode_count()
-    }
-    fn mode_name(&self, mode: Mode) -> Cow<'static, str> {
-        self.inner.mode_name(mode)
-    }
-    fn flow(&self, mode: Mode, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
-        self.inner.flow(mode, t, x, u, dx)
-    }
+    delegate_hybrid_methods!(|s| s.inner =>
+        dim, input_dim, state_name, mode_count, mode_name, flow, check);
     fn guards(&self, mode: Mode) -> &[GuardSpec] {
         &self.guards[mode]
     }
@@ -157,9 +142,6 @@ impl<S: HybridSystem + ?Sized> HybridSystem for WithPlane<'_, S> {
             xp.copy_from_slice(x);
             Jump::To(mode)
         }
-    }
-    fn check(&self, mode: Mode, t: f64, x: &[f64], u: &[f64]) -> Option<Termination> {
-        self.inner.check(mode, t, x, u)
     }
 }
 

@@ -32,7 +32,7 @@
 use std::borrow::Cow;
 
 use crate::Error;
-use crate::hybrid::{GuardSpec, HybridSystem, Jump, Mode, Termination};
+use crate::hybrid::{HybridSystem, Jump, Mode, delegate_hybrid_methods};
 
 /// Largest plant input a [`Controlled`] system supports (inputs live on the stack).
 pub const MAX_INPUTS: usize = 16;
@@ -71,50 +71,26 @@ impl<S: HybridSystem, L: ControlLaw> Controlled<S, L> {
         Ok(Self { plant, law })
     }
 
-    fn with_u<R>(&self, mode: Mode, t: f64, x: &[f64], f: impl FnOnce(&[f64]) -> R) -> R {
+    /// The plant, the state and the law's input, for [`delegate_hybrid_methods`]'s `via`
+    /// (the closed system has no input of its own, so `_u` is empty).
+    fn with_u<R>(
+        &self,
+        mode: Mode,
+        t: f64,
+        x: &[f64],
+        _u: &[f64],
+        f: impl FnOnce(&S, &[f64], &[f64]) -> R,
+    ) -> R {
         let mut u = [0.0; MAX_INPUTS];
         let u = &mut u[..self.plant.input_dim()];
         self.law.control(mode, t, x, u);
-        f(u)
+        f(&self.plant, x, u)
     }
 }
 
 impl<S: HybridSystem, L: ControlLaw> HybridSystem for Controlled<S, L> {
-    fn dim(&self) -> usize {
-        self.plant.dim()
-    }
-    fn state_name(&self, i: usize) -> Cow<'static, str> {
-        self.plant.state_name(i)
-    }
-    fn mode_count(&self) -> usize {
-        self.plant.mode_count()
-    }
-    fn mode_name(&self, mode: Mode) -> Cow<'static, str> {
-        self.plant.mode_name(mode)
-    }
-    fn flow(&self, mode: Mode, t: f64, x: &[f64], _u: &[f64], dx: &mut [f64]) {
-        self.with_u(mode, t, x, |u| self.plant.flow(mode, t, x, u, dx))
-    }
-    fn guards(&self, mode: Mode) -> &[GuardSpec] {
-        self.plant.guards(mode)
-    }
-    fn guard(&self, mode: Mode, index: usize, t: f64, x: &[f64], _u: &[f64]) -> f64 {
-        self.with_u(mode, t, x, |u| self.plant.guard(mode, index, t, x, u))
-    }
-    fn reset(
-        &self,
-        mode: Mode,
-        index: usize,
-        t: f64,
-        x: &[f64],
-        _u: &[f64],
-        xp: &mut [f64],
-    ) -> Jump {
-        self.with_u(mode, t, x, |u| self.plant.reset(mode, index, t, x, u, xp))
-    }
-    fn check(&self, mode: Mode, t: f64, x: &[f64], _u: &[f64]) -> Option<Termination> {
-        self.with_u(mode, t, x, |u| self.plant.check(mode, t, x, u))
-    }
+    delegate_hybrid_methods!(|s| s.plant => dim, state_name, mode_count, mode_name, guards);
+    delegate_hybrid_methods!(via with_u => flow, guard, reset, check);
 }
 
 /// How a plant and an oscillator drive each other.
@@ -174,17 +150,28 @@ impl<P: HybridSystem, O: HybridSystem, C: Coupling> Coupled<P, O, C> {
         }
         f(u)
     }
+
+    /// The plant, its part of the state and its input, for [`delegate_hybrid_methods`]'s
+    /// `via`.
+    fn with_plant<R>(
+        &self,
+        _mode: Mode,
+        t: f64,
+        x: &[f64],
+        u_ext: &[f64],
+        f: impl FnOnce(&P, &[f64], &[f64]) -> R,
+    ) -> R {
+        let (xp, _) = self.split(x);
+        self.with_up(t, x, u_ext, |u| f(&self.plant, xp, u))
+    }
 }
 
 impl<P: HybridSystem, O: HybridSystem, C: Coupling> HybridSystem for Coupled<P, O, C> {
+    delegate_hybrid_methods!(|s| s.plant =>
+        input_dim, input_name, mode_count, mode_name, guards);
+    delegate_hybrid_methods!(via with_plant => guard, check);
     fn dim(&self) -> usize {
         self.plant.dim() + self.oscillator.dim()
-    }
-    fn input_dim(&self) -> usize {
-        self.plant.input_dim()
-    }
-    fn input_name(&self, i: usize) -> Cow<'static, str> {
-        self.plant.input_name(i)
     }
     fn state_name(&self, i: usize) -> Cow<'static, str> {
         let n = self.plant.dim();
@@ -193,12 +180,6 @@ impl<P: HybridSystem, O: HybridSystem, C: Coupling> HybridSystem for Coupled<P, 
         } else {
             format!("osc_{}", self.oscillator.state_name(i - n)).into()
         }
-    }
-    fn mode_count(&self) -> usize {
-        self.plant.mode_count()
-    }
-    fn mode_name(&self, mode: Mode) -> Cow<'static, str> {
-        self.plant.mode_name(mode)
     }
     fn flow(&self, mode: Mode, t: f64, x: &[f64], u_ext: &[f64], dx: &mut [f64]) {
         let n = self.plant.dim();
@@ -209,13 +190,6 @@ impl<P: HybridSystem, O: HybridSystem, C: Coupling> HybridSystem for Coupled<P, 
         let uo = &mut uo[..self.oscillator.input_dim()];
         self.coupling.oscillator_input(t, xp, uo);
         self.oscillator.flow(0, t, xo, uo, dxo);
-    }
-    fn guards(&self, mode: Mode) -> &[GuardSpec] {
-        self.plant.guards(mode)
-    }
-    fn guard(&self, mode: Mode, index: usize, t: f64, x: &[f64], u_ext: &[f64]) -> f64 {
-        let (xp, _) = self.split(x);
-        self.with_up(t, x, u_ext, |u| self.plant.guard(mode, index, t, xp, u))
     }
     fn reset(
         &self,
@@ -233,9 +207,5 @@ impl<P: HybridSystem, O: HybridSystem, C: Coupling> HybridSystem for Coupled<P, 
         self.with_up(t, x, u_ext, |u| {
             self.plant.reset(mode, index, t, xp, u, out_p)
         })
-    }
-    fn check(&self, mode: Mode, t: f64, x: &[f64], u_ext: &[f64]) -> Option<Termination> {
-        let (xp, _) = self.split(x);
-        self.with_up(t, x, u_ext, |u| self.plant.check(mode, t, xp, u))
     }
 }

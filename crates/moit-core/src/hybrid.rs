@@ -227,70 +227,155 @@ pub trait Invariants {
     fn energy(&self, mode: Mode, x: &[f64]) -> f64;
 }
 
+/// Write methods of [`HybridSystem`] inside an `impl HybridSystem for Wrapper` block, so
+/// that a wrapper spells out only what it changes and the rest cannot drift apart:
+///
+/// ```text
+///   delegate_hybrid_methods!(|s| inner => dim, guards, ...);
+///       each named method forwards unchanged to `inner`, an expression of `s: &Self`
+///   delegate_hybrid_methods!(via with => flow, guard, reset, check);
+///       each named method calls the wrapper's own
+///       `fn with<R>(&self, mode, t, x, u, f: impl FnOnce(&Inner, &[f64], &[f64]) -> R) -> R`,
+///       which hands `f` the inner system, the inner system's part of the state and the
+///       input the inner system sees (a control law's, a coupling's, plus `u`)
+/// ```
+///
+/// The methods not named keep the trait's defaults (a closed input has `input_dim` 0).
+macro_rules! delegate_hybrid_methods {
+    (|$s:ident| $inner:expr => $($method:ident),+ $(,)?) => {
+        $($crate::hybrid::delegate_hybrid_methods!(@to $method |$s| $inner);)+
+    };
+    (via $with:ident => $($method:ident),+ $(,)?) => {
+        $($crate::hybrid::delegate_hybrid_methods!(@via $method $with);)+
+    };
+    (@to dim |$s:ident| $inner:expr) => {
+        fn dim(&self) -> usize {
+            let $s = self;
+            $inner.dim()
+        }
+    };
+    (@to input_dim |$s:ident| $inner:expr) => {
+        fn input_dim(&self) -> usize {
+            let $s = self;
+            $inner.input_dim()
+        }
+    };
+    (@to state_name |$s:ident| $inner:expr) => {
+        fn state_name(&self, i: usize) -> std::borrow::Cow<'static, str> {
+            let $s = self;
+            $inner.state_name(i)
+        }
+    };
+    (@to input_name |$s:ident| $inner:expr) => {
+        fn input_name(&self, i: usize) -> std::borrow::Cow<'static, str> {
+            let $s = self;
+            $inner.input_name(i)
+        }
+    };
+    (@to mode_count |$s:ident| $inner:expr) => {
+        fn mode_count(&self) -> usize {
+            let $s = self;
+            $inner.mode_count()
+        }
+    };
+    (@to mode_name |$s:ident| $inner:expr) => {
+        fn mode_name(&self, mode: $crate::hybrid::Mode) -> std::borrow::Cow<'static, str> {
+            let $s = self;
+            $inner.mode_name(mode)
+        }
+    };
+    (@to flow |$s:ident| $inner:expr) => {
+        fn flow(&self, mode: $crate::hybrid::Mode, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
+            let $s = self;
+            $inner.flow(mode, t, x, u, dx)
+        }
+    };
+    (@to guards |$s:ident| $inner:expr) => {
+        fn guards(&self, mode: $crate::hybrid::Mode) -> &[$crate::hybrid::GuardSpec] {
+            let $s = self;
+            $inner.guards(mode)
+        }
+    };
+    (@to guard |$s:ident| $inner:expr) => {
+        fn guard(&self, mode: $crate::hybrid::Mode, index: usize, t: f64, x: &[f64], u: &[f64]) -> f64 {
+            let $s = self;
+            $inner.guard(mode, index, t, x, u)
+        }
+    };
+    (@to reset |$s:ident| $inner:expr) => {
+        fn reset(
+            &self,
+            mode: $crate::hybrid::Mode,
+            index: usize,
+            t: f64,
+            x_minus: &[f64],
+            u: &[f64],
+            x_plus: &mut [f64],
+        ) -> $crate::hybrid::Jump {
+            let $s = self;
+            $inner.reset(mode, index, t, x_minus, u, x_plus)
+        }
+    };
+    (@to check |$s:ident| $inner:expr) => {
+        fn check(
+            &self,
+            mode: $crate::hybrid::Mode,
+            t: f64,
+            x: &[f64],
+            u: &[f64],
+        ) -> Option<$crate::hybrid::Termination> {
+            let $s = self;
+            $inner.check(mode, t, x, u)
+        }
+    };
+    (@via flow $with:ident) => {
+        fn flow(&self, mode: $crate::hybrid::Mode, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
+            self.$with(mode, t, x, u, |inner, x, u| inner.flow(mode, t, x, u, dx))
+        }
+    };
+    (@via guard $with:ident) => {
+        fn guard(&self, mode: $crate::hybrid::Mode, index: usize, t: f64, x: &[f64], u: &[f64]) -> f64 {
+            self.$with(mode, t, x, u, |inner, x, u| inner.guard(mode, index, t, x, u))
+        }
+    };
+    (@via reset $with:ident) => {
+        fn reset(
+            &self,
+            mode: $crate::hybrid::Mode,
+            index: usize,
+            t: f64,
+            x_minus: &[f64],
+            u: &[f64],
+            x_plus: &mut [f64],
+        ) -> $crate::hybrid::Jump {
+            self.$with(mode, t, x_minus, u, |inner, x, u| {
+                inner.reset(mode, index, t, x, u, x_plus)
+            })
+        }
+    };
+    (@via check $with:ident) => {
+        fn check(
+            &self,
+            mode: $crate::hybrid::Mode,
+            t: f64,
+            x: &[f64],
+            u: &[f64],
+        ) -> Option<$crate::hybrid::Termination> {
+            self.$with(mode, t, x, u, |inner, x, u| inner.check(mode, t, x, u))
+        }
+    };
+}
+pub(crate) use delegate_hybrid_methods;
+
 /// Implement [`HybridSystem`] by delegating every method to an inner system:
 /// `delegate_hybrid_system!([generics] Type, |s| inner)` where `inner` is an expression of
 /// `s: &Self` giving the inner system (for newtype models around a composed system).
 macro_rules! delegate_hybrid_system {
     ([$($generics:tt)*] $ty:ty, |$s:ident| $inner:expr) => {
         impl<$($generics)*> $crate::hybrid::HybridSystem for $ty {
-            fn dim(&self) -> usize {
-                let $s = self;
-                $inner.dim()
-            }
-            fn input_dim(&self) -> usize {
-                let $s = self;
-                $inner.input_dim()
-            }
-            fn state_name(&self, i: usize) -> std::borrow::Cow<'static, str> {
-                let $s = self;
-                $inner.state_name(i)
-            }
-            fn input_name(&self, i: usize) -> std::borrow::Cow<'static, str> {
-                let $s = self;
-                $inner.input_name(i)
-            }
-            fn mode_count(&self) -> usize {
-                let $s = self;
-                $inner.mode_count()
-            }
-            fn mode_name(&self, mode: $crate::hybrid::Mode) -> std::borrow::Cow<'static, str> {
-                let $s = self;
-                $inner.mode_name(mode)
-            }
-            fn flow(&self, mode: $crate::hybrid::Mode, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
-                let $s = self;
-                $inner.flow(mode, t, x, u, dx)
-            }
-            fn guards(&self, mode: $crate::hybrid::Mode) -> &[$crate::hybrid::GuardSpec] {
-                let $s = self;
-                $inner.guards(mode)
-            }
-            fn guard(&self, mode: $crate::hybrid::Mode, index: usize, t: f64, x: &[f64], u: &[f64]) -> f64 {
-                let $s = self;
-                $inner.guard(mode, index, t, x, u)
-            }
-            fn reset(
-                &self,
-                mode: $crate::hybrid::Mode,
-                index: usize,
-                t: f64,
-                x_minus: &[f64],
-                u: &[f64],
-                x_plus: &mut [f64],
-            ) -> $crate::hybrid::Jump {
-                let $s = self;
-                $inner.reset(mode, index, t, x_minus, u, x_plus)
-            }
-            fn check(
-                &self,
-                mode: $crate::hybrid::Mode,
-                t: f64,
-                x: &[f64],
-                u: &[f64],
-            ) -> Option<$crate::hybrid::Termination> {
-                let $s = self;
-                $inner.check(mode, t, x, u)
-            }
+            $crate::hybrid::delegate_hybrid_methods!(|$s| $inner =>
+                dim, input_dim, state_name, input_name, mode_count, mode_name,
+                flow, guards, guard, reset, check);
         }
     };
 }

@@ -62,7 +62,7 @@ use std::borrow::Cow;
 
 use crate::Error;
 use crate::compose::Coupling;
-use crate::hybrid::{GuardSpec, HybridSystem, Jump, Mode, Termination};
+use crate::hybrid::{HybridSystem, Jump, Mode, delegate_hybrid_methods};
 use crate::models::{KNEED_WALKER_CPG_PARAMS, KneedWalker, KneedWalkerCpg};
 use crate::params::{ParamSpec, Params};
 use crate::pose::{Drawing, Role, v2};
@@ -379,6 +379,20 @@ impl<S: TerrainPlant> TerrainWalker<S> {
         v
     }
 
+    /// The walker with this step's slope, its part of the state and its torques, for
+    /// [`delegate_hybrid_methods`]'s `via`.
+    fn with_walker<R>(
+        &self,
+        _mode: Mode,
+        t: f64,
+        x: &[f64],
+        u: &[f64],
+        f: impl FnOnce(&KneedWalker, &[f64], &[f64]) -> R,
+    ) -> R {
+        let v = self.walker_input(t, x, u);
+        f(&self.at(x), &x[..8], &v)
+    }
+
     /// The start of a walk from a gait `gait` just after a heel strike (the plant's
     /// state, or at least its `[q1, q2, q3, q̇1, q̇2, q̇3]`; components past `step_time`,
     /// such as the CPG's, are copied) with the stance foot at path distance `x_foot`: the
@@ -502,6 +516,8 @@ impl<S: TerrainPlant> TerrainWalker<S> {
 }
 
 impl<S: TerrainPlant> HybridSystem for TerrainWalker<S> {
+    delegate_hybrid_methods!(|s| s.walker => input_name, mode_count, mode_name, guards);
+    delegate_hybrid_methods!(via with_walker => guard, check);
     fn dim(&self) -> usize {
         self.walker.dim() + 2
     }
@@ -517,15 +533,6 @@ impl<S: TerrainPlant> HybridSystem for TerrainWalker<S> {
         } else {
             self.walker.state_name(i)
         }
-    }
-    fn input_name(&self, i: usize) -> Cow<'static, str> {
-        self.walker.input_name(i)
-    }
-    fn mode_count(&self) -> usize {
-        self.walker.mode_count()
-    }
-    fn mode_name(&self, mode: Mode) -> Cow<'static, str> {
-        self.walker.mode_name(mode)
     }
     fn flow(&self, mode: Mode, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
         let n = self.walker.dim();
@@ -549,13 +556,6 @@ impl<S: TerrainPlant> HybridSystem for TerrainWalker<S> {
         dx[n] = 0.0;
         dx[n + 1] = 0.0;
     }
-    fn guards(&self, mode: Mode) -> &[GuardSpec] {
-        self.walker.guards(mode)
-    }
-    fn guard(&self, mode: Mode, index: usize, t: f64, x: &[f64], u: &[f64]) -> f64 {
-        let v = self.walker_input(t, x, u);
-        self.at(x).guard(mode, index, t, &x[..8], &v)
-    }
     fn reset(
         &self,
         mode: Mode,
@@ -568,18 +568,15 @@ impl<S: TerrainPlant> HybridSystem for TerrainWalker<S> {
         // Everything past the walker's eight components (the CPG's state, the slope and
         // the offset) passes through the strike; the slope and offset are then set anew.
         xp.copy_from_slice(x);
-        let v = self.walker_input(t, x, u);
-        let jump = self.at(x).reset(mode, index, t, &x[..8], &v, &mut xp[..8]);
+        let jump = self.with_walker(mode, t, x, u, |w, x, v| {
+            w.reset(mode, index, t, x, v, &mut xp[..8])
+        });
         if KneedWalker::is_heel_strike(mode, index) && matches!(jump, Jump::To(_)) {
             let n = self.walker.dim();
             xp[n] = self.terrain.slope_at(xp[6]);
             xp[n + 1] = self.policy.offset(&self.terrain, xp[6]);
         }
         jump
-    }
-    fn check(&self, mode: Mode, t: f64, x: &[f64], u: &[f64]) -> Option<Termination> {
-        let v = self.walker_input(t, x, u);
-        self.at(x).check(mode, t, &x[..8], &v)
     }
 }
 
