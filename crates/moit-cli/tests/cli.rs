@@ -2,61 +2,21 @@
 //! check on the bouncing ball's CSV), and the one-line errors with exit code 2 that leave
 //! no output file behind.
 
+mod common;
+
 use std::path::Path;
 
 use assert_cmd::Command;
+use common::{column, error_line, files_in, moit, moit_in, num, read, read_csv, stdout};
 use moit_core::ModelKind;
 use predicates::prelude::*;
 
-fn moit() -> Command {
-    Command::cargo_bin("moit").expect("the moit binary is built")
-}
-
-/// The CSV as (header, rows).
-fn read_csv(path: &Path) -> (Vec<String>, Vec<csv::StringRecord>) {
-    let mut reader = csv::Reader::from_path(path).expect("readable CSV");
-    let header = reader
-        .headers()
-        .expect("a header")
-        .iter()
-        .map(str::to_string)
-        .collect();
-    let rows = reader.records().map(|r| r.expect("a valid row")).collect();
-    (header, rows)
-}
-
-fn column(header: &[String], name: &str) -> usize {
-    header
-        .iter()
-        .position(|h| h == name)
-        .unwrap_or_else(|| panic!("no column {name} in {header:?}"))
-}
-
-fn num(row: &csv::StringRecord, i: usize) -> f64 {
-    row[i].parse().expect("a number")
-}
-
-fn files_in(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .expect("readable dir")
-        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    names
-}
-
 #[test]
 fn models_lists_every_model_with_its_title() {
-    let out = moit().arg("models").assert().success().get_output().clone();
-    let text = String::from_utf8(out.stdout).unwrap();
-    assert!(
-        text.lines().any(|l| l.starts_with("rimless-wheel ")),
-        "{text}"
-    );
-    assert!(
-        text.lines().any(|l| l.starts_with("bouncing-ball ")),
-        "{text}"
-    );
+    let text = stdout(&mut moit("models"));
+    for prefix in ["rimless-wheel ", "bouncing-ball "] {
+        assert!(text.lines().any(|l| l.starts_with(prefix)), "{text}");
+    }
     for kind in ModelKind::ALL {
         assert!(
             text.contains(kind.title()),
@@ -69,13 +29,7 @@ fn models_lists_every_model_with_its_title() {
 
 #[test]
 fn params_shows_alpha_with_its_unit_and_range() {
-    let out = moit()
-        .args(["params", "rimless-wheel"])
-        .assert()
-        .success()
-        .get_output()
-        .clone();
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = stdout(&mut moit("params rimless-wheel"));
     let header = text.lines().find(|l| l.starts_with("key")).expect("header");
     for col in ["unit", "default", "range", "restarts", "doc"] {
         assert!(header.contains(col), "{header}");
@@ -97,8 +51,7 @@ fn params_shows_alpha_with_its_unit_and_range() {
 
 #[test]
 fn params_of_an_unknown_model_lists_the_known_ones() {
-    moit()
-        .args(["params", "rimless-whel"])
+    moit("params rimless-whel")
         .assert()
         .code(2)
         .stderr(predicate::str::starts_with(
@@ -109,13 +62,7 @@ fn params_of_an_unknown_model_lists_the_known_ones() {
 
 #[test]
 fn scenarios_lists_the_builtins() {
-    let out = moit()
-        .arg("scenarios")
-        .assert()
-        .success()
-        .get_output()
-        .clone();
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = stdout(&mut moit("scenarios"));
     for (name, _) in moit_core::scenario::BUILTIN {
         assert!(text.lines().any(|l| l.starts_with(name)), "{name}:\n{text}");
     }
@@ -127,21 +74,18 @@ fn scenarios_lists_the_builtins() {
 #[test]
 fn run_bouncing_ball_writes_a_trace_with_jumps_and_reports_zeno() {
     let dir = tempfile::tempdir().unwrap();
-    let out = moit()
-        .current_dir(dir.path())
-        .args(["run", "bouncing-ball", "-o", "trace.csv"])
-        .assert()
-        .success()
-        .get_output()
-        .clone();
-    let summary = String::from_utf8(out.stdout).unwrap();
-    assert!(summary.contains("zeno"), "{summary}");
-    assert!(summary.contains("Zeno: events accumulate"), "{summary}");
-    assert!(summary.contains("trace.csv"), "{summary}");
-    assert!(summary.contains("mean interval"), "{summary}");
+    let summary = stdout(&mut moit_in(dir.path(), "run bouncing-ball -o trace.csv"));
+    for part in [
+        "zeno",
+        "Zeno: events accumulate",
+        "trace.csv",
+        "mean interval",
+    ] {
+        assert!(summary.contains(part), "{part}:\n{summary}");
+    }
     assert_eq!(files_in(dir.path()), ["trace.csv"], "no temp file left");
 
-    let text = std::fs::read_to_string(dir.path().join("trace.csv")).unwrap();
+    let text = read(dir.path(), "trace.csv");
     assert_eq!(text.lines().next(), Some("t,mode,q,q_dot,energy,event"));
     let (header, rows) = read_csv(&dir.path().join("trace.csv"));
     let (t, e, ev) = (
@@ -177,14 +121,7 @@ fn run_bouncing_ball_writes_a_trace_with_jumps_and_reports_zeno() {
 #[test]
 fn run_without_output_prints_only_the_summary() {
     let dir = tempfile::tempdir().unwrap();
-    let out = moit()
-        .current_dir(dir.path())
-        .args(["run", "bouncing-ball"])
-        .assert()
-        .success()
-        .get_output()
-        .clone();
-    let summary = String::from_utf8(out.stdout).unwrap();
+    let summary = stdout(&mut moit_in(dir.path(), "run bouncing-ball"));
     for label in [
         "scenario",
         "model",
@@ -209,8 +146,7 @@ fn run_without_output_prints_only_the_summary() {
 
 #[test]
 fn run_to_stdout_puts_the_csv_on_stdout_and_the_summary_on_stderr() {
-    let out = moit()
-        .args(["run", "bouncing-ball", "--time", "2", "-o", "-"])
+    let out = moit("run bouncing-ball --time 2 -o -")
         .assert()
         .success()
         .get_output()
@@ -226,9 +162,7 @@ fn run_to_stdout_puts_the_csv_on_stdout_and_the_summary_on_stderr() {
 #[test]
 fn run_events_stops_after_n_events() {
     let dir = tempfile::tempdir().unwrap();
-    moit()
-        .current_dir(dir.path())
-        .args(["run", "bouncing-ball", "--events", "5", "-o", "b.csv"])
+    moit_in(dir.path(), "run bouncing-ball --events 5 -o b.csv")
         .assert()
         .success()
         .stdout(predicate::str::contains("event-limit"));
@@ -244,13 +178,13 @@ fn run_events_stops_after_n_events() {
 #[test]
 fn run_sample_records_uniform_samples_and_every_jump() {
     let dir = tempfile::tempdir().unwrap();
-    moit()
-        .current_dir(dir.path())
-        .args(["run", "bouncing-ball", "--time", "3", "--sample", "0.25"])
-        .args(["-o", "s.csv"])
-        .assert()
-        .success()
-        .stdout(predicate::str::contains("time-up"));
+    moit_in(
+        dir.path(),
+        "run bouncing-ball --time 3 --sample 0.25 -o s.csv",
+    )
+    .assert()
+    .success()
+    .stdout(predicate::str::contains("time-up"));
     let (header, rows) = read_csv(&dir.path().join("s.csv"));
     let (t, ev) = (column(&header, "t"), column(&header, "event"));
     let samples: Vec<f64> = rows
@@ -288,16 +222,11 @@ fn wheel_scenario(dir: &Path, slope: f64) -> std::path::PathBuf {
 fn run_rimless_wheel_with_set_and_events() {
     let dir = tempfile::tempdir().unwrap();
     let scenario = wheel_scenario(dir.path(), 0.1);
-    let out = moit()
-        .current_dir(dir.path())
-        .arg("run")
-        .arg(&scenario)
-        .args(["--set", "slope=0.1", "--events", "40", "-o", "t.csv"])
-        .assert()
-        .success()
-        .get_output()
-        .clone();
-    let summary = String::from_utf8(out.stdout).unwrap();
+    let summary = stdout(
+        moit_in(dir.path(), "run")
+            .arg(&scenario)
+            .args("--set slope=0.1 --events 40 -o t.csv".split_whitespace()),
+    );
     assert!(summary.contains("slope = 0.1 rad"), "{summary}");
     assert!(summary.contains("event-limit"), "{summary}");
     let (header, rows) = read_csv(&dir.path().join("t.csv"));
@@ -323,19 +252,12 @@ fn run_rimless_wheel_with_set_and_events() {
 #[test]
 fn run_builtin_rimless_wheel_with_set_slope() {
     let dir = tempfile::tempdir().unwrap();
-    moit()
-        .current_dir(dir.path())
-        .args([
-            "run",
-            "rimless-wheel",
-            "--set",
-            "slope=0.1",
-            "--events",
-            "40",
-        ])
-        .args(["-o", "t.csv"])
-        .assert()
-        .success();
+    moit_in(
+        dir.path(),
+        "run rimless-wheel --set slope=0.1 --events 40 -o t.csv",
+    )
+    .assert()
+    .success();
     assert!(dir.path().join("t.csv").exists());
 }
 
@@ -348,9 +270,7 @@ fn a_set_that_breaks_the_initial_state_says_so() {
         "model = 'rimless-wheel'\n[initial]\ntheta = -0.31\ntheta_dot = 1.5\n",
     )
     .unwrap();
-    moit()
-        .current_dir(dir.path())
-        .args(["run", "w.toml", "--set", "slope=0.1", "-o", "t.csv"])
+    moit_in(dir.path(), "run w.toml --set slope=0.1 -o t.csv")
         .assert()
         .code(2)
         .stderr(predicate::str::contains("--set slope=0.1"))
@@ -358,24 +278,15 @@ fn a_set_that_breaks_the_initial_state_says_so() {
     assert_eq!(files_in(dir.path()), ["w.toml"]);
 }
 
-/// Runs `moit` in an empty directory with `args` (plus `-o out.csv`), expects exit code 2,
-/// one line `error: ...` on stderr containing every `needle`, and no file left behind.
-fn assert_error(dir: &Path, args: &[&str], needles: &[&str]) {
-    let out = moit()
-        .current_dir(dir)
-        .args(args)
-        .args(["-o", "out.csv"])
-        .assert()
-        .code(2)
-        .get_output()
-        .clone();
-    let stderr = String::from_utf8(out.stderr).unwrap();
-    assert_eq!(stderr.lines().count(), 1, "one line: {stderr}");
-    assert!(stderr.starts_with("error: "), "{stderr}");
+/// Runs `cmd` in `dir` (plus `-o out.csv`), expects exit code 2, one line `error: ...` on
+/// stderr containing every `needle`, no summary, and no file left behind but the scenario
+/// files.
+fn assert_error(dir: &Path, cmd: &mut Command, needles: &[&str]) {
+    let (stderr, stdout) = error_line(cmd.current_dir(dir).args(["-o", "out.csv"]));
     for needle in needles {
         assert!(stderr.contains(needle), "{needle:?} not in {stderr}");
     }
-    assert!(out.stdout.is_empty(), "no summary on error");
+    assert!(stdout.is_empty(), "no summary on error");
     let left: Vec<String> = files_in(dir)
         .into_iter()
         .filter(|f| !f.ends_with(".toml"))
@@ -383,12 +294,26 @@ fn assert_error(dir: &Path, args: &[&str], needles: &[&str]) {
     assert!(left.is_empty(), "left behind: {left:?}");
 }
 
+/// [`assert_error`] for each `(arguments, needles)` case.
+fn assert_errors(dir: &Path, cases: &[(&str, &[&str])]) {
+    for (line, needles) in cases {
+        assert_error(dir, &mut moit(line), needles);
+    }
+}
+
+/// [`assert_error`] for `moit run FILE`, where the scenario file `name` in `dir` holds `text`.
+fn assert_scenario_error(dir: &Path, name: &str, text: &str, needles: &[&str]) {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    assert_error(dir, moit("run").arg(&path), needles);
+}
+
 #[test]
 fn unknown_scenario_is_an_error_listing_the_builtins() {
     let dir = tempfile::tempdir().unwrap();
     assert_error(
         dir.path(),
-        &["run", "bouncing-bal"],
+        &mut moit("run bouncing-bal"),
         &["bouncing-bal", "bouncing-ball", "rimless-wheel"],
     );
 }
@@ -398,7 +323,7 @@ fn unknown_parameter_key_is_an_error() {
     let dir = tempfile::tempdir().unwrap();
     assert_error(
         dir.path(),
-        &["run", "rimless-wheel", "--set", "alpah=1"],
+        &mut moit("run rimless-wheel --set alpah=1"),
         &["params.alpah", "unknown key", "alpha"],
     );
 }
@@ -413,7 +338,7 @@ fn out_of_range_parameter_names_the_value_and_the_range() {
         .unwrap();
     assert_error(
         dir.path(),
-        &["run", "rimless-wheel", "--set", "alpha=5"],
+        &mut moit("run rimless-wheel --set alpha=5"),
         &["params.alpha", "= 5", &alpha.range_text()],
     );
 }
@@ -421,38 +346,39 @@ fn out_of_range_parameter_names_the_value_and_the_range() {
 #[test]
 fn malformed_set_is_an_error() {
     let dir = tempfile::tempdir().unwrap();
-    assert_error(
+    assert_errors(
         dir.path(),
-        &["run", "rimless-wheel", "--set", "alpha"],
-        &["--set alpha", "key=value"],
-    );
-    assert_error(
-        dir.path(),
-        &["run", "rimless-wheel", "--set", "alpha=wide"],
-        &["params.alpha", "'wide' is not a number"],
+        &[
+            (
+                "run rimless-wheel --set alpha",
+                &["--set alpha", "key=value"],
+            ),
+            (
+                "run rimless-wheel --set alpha=wide",
+                &["params.alpha", "'wide' is not a number"],
+            ),
+        ],
     );
 }
 
 #[test]
 fn scenario_file_with_an_unknown_key_is_an_error() {
     let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("typo.toml");
-    std::fs::write(&path, "model = \"rimless-wheel\"\n[params]\nalpah = 0.3\n").unwrap();
-    let p = path.to_str().unwrap();
-    assert_error(dir.path(), &["run", p], &["typo.toml", "params.alpah"]);
-
-    std::fs::write(&path, "model = \"rimless-wheel\"\n[sim]\ntmax = 3.0\n").unwrap();
-    assert_error(dir.path(), &["run", p], &["typo.toml", "tmax", "t_max"]);
+    let d = dir.path();
+    let text = "model = \"rimless-wheel\"\n[params]\nalpah = 0.3\n";
+    assert_scenario_error(d, "typo.toml", text, &["typo.toml", "params.alpah"]);
+    let text = "model = \"rimless-wheel\"\n[sim]\ntmax = 3.0\n";
+    assert_scenario_error(d, "typo.toml", text, &["typo.toml", "tmax", "t_max"]);
 }
 
 #[test]
 fn scenario_file_with_an_unknown_model_is_an_error() {
     let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("m.toml");
-    std::fs::write(&path, "model = \"rimless-whel\"\n").unwrap();
-    assert_error(
+    let text = "model = \"rimless-whel\"\n";
+    assert_scenario_error(
         dir.path(),
-        &["run", path.to_str().unwrap()],
+        "m.toml",
+        text,
         &["rimless-whel", "rimless-wheel"],
     );
 }
@@ -460,52 +386,34 @@ fn scenario_file_with_an_unknown_model_is_an_error() {
 #[test]
 fn bad_toml_is_an_error() {
     let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("bad.toml");
-    std::fs::write(&path, "model = \"rimless-wheel\"\n[params\nalpha = 0.3\n").unwrap();
-    assert_error(
-        dir.path(),
-        &["run", path.to_str().unwrap()],
-        &["bad.toml", "line"],
-    );
+    let text = "model = \"rimless-wheel\"\n[params\nalpha = 0.3\n";
+    assert_scenario_error(dir.path(), "bad.toml", text, &["bad.toml", "line"]);
 }
 
 #[test]
 fn bad_time_events_and_sample_are_errors() {
     let dir = tempfile::tempdir().unwrap();
-    assert_error(
+    assert_errors(
         dir.path(),
-        &["run", "bouncing-ball", "--time", "-1"],
-        &["--time", "sim.t_max"],
-    );
-    assert_error(
-        dir.path(),
-        &["run", "bouncing-ball", "--events", "0"],
-        &["--events", "sim.max_events"],
-    );
-    assert_error(
-        dir.path(),
-        &["run", "bouncing-ball", "--sample", "0"],
-        &["--sample"],
+        &[
+            ("run bouncing-ball --time -1", &["--time", "sim.t_max"]),
+            (
+                "run bouncing-ball --events 0",
+                &["--events", "sim.max_events"],
+            ),
+            ("run bouncing-ball --sample 0", &["--sample"]),
+        ],
     );
 }
 
 #[test]
 fn unwritable_output_is_an_error_and_creates_nothing() {
-    let out = moit()
-        .args(["run", "bouncing-ball", "-o", "/nonexistent/dir/x.csv"])
-        .assert()
-        .code(2)
-        .get_output()
-        .clone();
-    let stderr = String::from_utf8(out.stderr).unwrap();
-    assert_eq!(stderr.lines().count(), 1, "{stderr}");
-    assert!(stderr.starts_with("error: "), "{stderr}");
+    let (stderr, _) = error_line(&mut moit("run bouncing-ball -o /nonexistent/dir/x.csv"));
     assert!(stderr.contains("/nonexistent/dir/x.csv"), "{stderr}");
     assert!(!Path::new("/nonexistent/dir").exists());
 
     let dir = tempfile::tempdir().unwrap();
-    moit()
-        .args(["run", "bouncing-ball", "-o"])
+    moit("run bouncing-ball -o")
         .arg(dir.path())
         .assert()
         .code(2)
@@ -517,15 +425,11 @@ fn an_existing_file_is_replaced_only_by_a_successful_run() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("trace.csv");
     std::fs::write(&path, "keep me\n").unwrap();
-    moit()
-        .current_dir(dir.path())
-        .args(["run", "bouncing-ball", "--set", "g=0", "-o", "trace.csv"])
+    moit_in(dir.path(), "run bouncing-ball --set g=0 -o trace.csv")
         .assert()
         .code(2);
     assert_eq!(std::fs::read_to_string(&path).unwrap(), "keep me\n");
-    moit()
-        .current_dir(dir.path())
-        .args(["run", "bouncing-ball", "--time", "1", "-o", "trace.csv"])
+    moit_in(dir.path(), "run bouncing-ball --time 1 -o trace.csv")
         .assert()
         .success();
     assert!(
@@ -538,21 +442,16 @@ fn an_existing_file_is_replaced_only_by_a_successful_run() {
 
 #[test]
 fn usage_errors_exit_with_2_and_help_explains_the_flags() {
-    moit().arg("run").assert().code(2);
-    moit().arg("frobnicate").assert().code(2);
-    moit()
-        .args(["run", "bouncing-ball", "--time", "soon"])
-        .assert()
-        .code(2);
-    moit()
-        .args(["run", "--help"])
+    for line in ["run", "frobnicate", "run bouncing-ball --time soon"] {
+        moit(line).assert().code(2);
+    }
+    moit("run --help")
         .assert()
         .success()
         .stdout(predicate::str::contains("--set <KEY=VALUE>"))
         .stdout(predicate::str::contains("--sample <DT>"))
         .stdout(predicate::str::contains("-o, --output <FILE>"));
-    moit()
-        .arg("--help")
+    moit("--help")
         .assert()
         .success()
         .stdout(predicate::str::contains("scenarios"))
@@ -565,13 +464,7 @@ fn usage_errors_exit_with_2_and_help_explains_the_flags() {
 /// post-strike speed ω* = cot(2α) √(4 g/l sin α sin γ), one multiplier cos²(2α).
 #[test]
 fn cycle_json_matches_the_rimless_wheel_closed_form() {
-    let out = moit()
-        .args(["cycle", "rimless-wheel", "--set", "slope=0.1", "--json"])
-        .assert()
-        .success()
-        .get_output()
-        .clone();
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = stdout(&mut moit("cycle rimless-wheel --set slope=0.1 --json"));
     assert_eq!(text.lines().count(), 1, "one object: {text}");
     let v: serde_json::Value = serde_json::from_str(&text).expect("valid JSON");
     let (alpha, slope, g, l) = (std::f64::consts::FRAC_PI_8, 0.1_f64, 9.81, 1.0);
@@ -602,13 +495,7 @@ fn cycle_json_matches_the_rimless_wheel_closed_form() {
 
 #[test]
 fn cycle_prints_a_table_with_the_verdict() {
-    let out = moit()
-        .args(["cycle", "rimless-wheel"])
-        .assert()
-        .success()
-        .get_output()
-        .clone();
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = stdout(&mut moit("cycle rimless-wheel"));
     for label in [
         "section",
         "fixed point",
@@ -626,27 +513,19 @@ fn cycle_prints_a_table_with_the_verdict() {
 
 #[test]
 fn cycle_of_a_model_without_one_is_an_error() {
-    let out = moit()
-        .args(["cycle", "bouncing-ball", "--json"])
-        .assert()
-        .code(2)
-        .get_output()
-        .clone();
-    let stderr = String::from_utf8(out.stderr).unwrap();
-    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    let (stderr, stdout) = error_line(&mut moit("cycle bouncing-ball --json"));
     assert!(
         stderr.starts_with("error: model 'bouncing-ball'"),
         "{stderr}"
     );
     assert!(stderr.contains("rimless-wheel"), "{stderr}");
-    assert!(out.stdout.is_empty());
+    assert!(stdout.is_empty());
 }
 
 #[test]
 fn cycle_that_is_not_reached_is_an_error() {
     // On level ground the wheel stops on two spokes: there is no cycle.
-    moit()
-        .args(["cycle", "rimless-wheel", "--set", "slope=0"])
+    moit("cycle rimless-wheel --set slope=0")
         .assert()
         .code(2)
         .stderr(predicate::str::starts_with("error: no limit cycle found"));
@@ -655,35 +534,23 @@ fn cycle_that_is_not_reached_is_an_error() {
 // ---- sweep, shard, merge, resume -----------------------------------------------------
 
 /// A 2-D sweep with falls and converged points (14 points).
-const GRID: [&str; 4] = [
-    "--vary",
-    "slope=0.02:0.16:7",
-    "--vary",
-    "theta_dot=0.8:2.5:2",
-];
+const GRID: &str = "--vary slope=0.02:0.16:7 --vary theta_dot=0.8:2.5:2";
 
-fn sweep(dir: &Path, out: &str, extra: &[&str]) -> String {
-    let o = moit()
-        .current_dir(dir)
-        .args(["sweep", "rimless-wheel"])
-        .args(GRID)
-        .args(["-o", out])
-        .args(extra)
-        .assert()
-        .success()
-        .get_output()
-        .clone();
-    String::from_utf8(o.stdout).unwrap()
-}
-
-fn read(dir: &Path, name: &str) -> String {
-    std::fs::read_to_string(dir.join(name)).unwrap()
+/// The [`GRID`] sweep of the rimless wheel in `dir`, written to `out`, with the `extra`
+/// arguments; returns the summary.
+fn sweep(dir: &Path, out: &str, extra: &str) -> String {
+    stdout(
+        moit_in(dir, "sweep rimless-wheel")
+            .args(GRID.split_whitespace())
+            .args(["-o", out])
+            .args(extra.split_whitespace()),
+    )
 }
 
 #[test]
 fn sweep_writes_one_row_per_point_with_the_metrics() {
     let dir = tempfile::tempdir().unwrap();
-    let summary = sweep(dir.path(), "s.csv", &[]);
+    let summary = sweep(dir.path(), "s.csv", "");
     assert!(summary.contains("s.csv: 14 rows"), "{summary}");
     assert_eq!(files_in(dir.path()), ["s.csv"], "no .part left");
     let (header, rows) = read_csv(&dir.path().join("s.csv"));
@@ -734,9 +601,13 @@ fn sweep_writes_one_row_per_point_with_the_metrics() {
 #[test]
 fn sweep_is_bit_identical_for_any_thread_count() {
     let dir = tempfile::tempdir().unwrap();
-    sweep(dir.path(), "t1.csv", &["--threads", "1"]);
-    sweep(dir.path(), "t2.csv", &["--threads", "2"]);
-    sweep(dir.path(), "t3.csv", &["--threads", "3"]);
+    for threads in 1..=3 {
+        sweep(
+            dir.path(),
+            &format!("t{threads}.csv"),
+            &format!("--threads {threads}"),
+        );
+    }
     let one = read(dir.path(), "t1.csv");
     assert_eq!(one, read(dir.path(), "t2.csv"));
     assert_eq!(one, read(dir.path(), "t3.csv"));
@@ -745,32 +616,22 @@ fn sweep_is_bit_identical_for_any_thread_count() {
 #[test]
 fn shards_merged_are_exactly_the_unsharded_rows() {
     let dir = tempfile::tempdir().unwrap();
-    sweep(dir.path(), "all.csv", &[]);
-    let summary = sweep(dir.path(), "a.csv", &["--shard", "1/2", "--threads", "1"]);
+    sweep(dir.path(), "all.csv", "");
+    let summary = sweep(dir.path(), "a.csv", "--shard 1/2 --threads 1");
     assert!(summary.contains("7 rows"), "{summary}");
-    sweep(dir.path(), "b.csv", &["--shard", "2/2"]);
+    sweep(dir.path(), "b.csv", "--shard 2/2");
     let (_, rows) = read_csv(&dir.path().join("b.csv"));
     assert!(rows.iter().all(|r| r[0].parse::<usize>().unwrap() % 2 == 1));
-    moit()
-        .current_dir(dir.path())
-        .args(["merge", "b.csv", "a.csv", "-o", "merged.csv"])
+    moit_in(dir.path(), "merge b.csv a.csv -o merged.csv")
         .assert()
         .success()
         .stdout(predicate::str::contains("14 rows"));
     assert_eq!(read(dir.path(), "merged.csv"), read(dir.path(), "all.csv"));
     // Three shards (one of them sharing rows with the full file) merge the same.
     for k in 1..=3 {
-        sweep(
-            dir.path(),
-            &format!("p{k}.csv"),
-            &["--shard", &format!("{k}/3")],
-        );
+        sweep(dir.path(), &format!("p{k}.csv"), &format!("--shard {k}/3"));
     }
-    moit()
-        .current_dir(dir.path())
-        .args([
-            "merge", "p3.csv", "p1.csv", "p2.csv", "a.csv", "-o", "m3.csv",
-        ])
+    moit_in(dir.path(), "merge p3.csv p1.csv p2.csv a.csv -o m3.csv")
         .assert()
         .success();
     assert_eq!(read(dir.path(), "m3.csv"), read(dir.path(), "all.csv"));
@@ -779,29 +640,29 @@ fn shards_merged_are_exactly_the_unsharded_rows() {
 #[test]
 fn resume_after_a_cut_mid_line_gives_exactly_the_unsharded_rows() {
     let dir = tempfile::tempdir().unwrap();
-    sweep(dir.path(), "all.csv", &[]);
+    sweep(dir.path(), "all.csv", "");
     let full = read(dir.path(), "all.csv");
     // Cut a copy in the middle of its 9th line (a partial row).
     let cut = full.match_indices('\n').nth(8).unwrap().0 + 7;
     std::fs::write(dir.path().join("r.csv"), &full[..cut]).unwrap();
-    let summary = sweep(dir.path(), "r.csv", &["--resume"]);
+    let summary = sweep(dir.path(), "r.csv", "--resume");
     assert!(summary.contains("(6 computed, 8 kept"), "{summary}");
     assert_eq!(read(dir.path(), "r.csv"), full);
     // An interrupted run leaves r.csv.part: --resume continues that one.
     std::fs::remove_file(dir.path().join("r.csv")).unwrap();
     std::fs::write(dir.path().join("r.csv.part"), &full[..40]).unwrap();
-    sweep(dir.path(), "r.csv", &["--resume", "--threads", "1"]);
+    sweep(dir.path(), "r.csv", "--resume --threads 1");
     assert_eq!(read(dir.path(), "r.csv"), full);
     assert!(!dir.path().join("r.csv.part").exists());
     // Resuming a complete file computes nothing.
-    let summary = sweep(dir.path(), "r.csv", &["--resume"]);
+    let summary = sweep(dir.path(), "r.csv", "--resume");
     assert!(summary.contains("(0 computed, 14 kept"), "{summary}");
     assert_eq!(read(dir.path(), "r.csv"), full);
     // A resumed shard is the shard's rows.
-    sweep(dir.path(), "s.csv", &["--shard", "2/3"]);
+    sweep(dir.path(), "s.csv", "--shard 2/3");
     let shard = read(dir.path(), "s.csv");
     std::fs::write(dir.path().join("s.csv"), &shard[..shard.len() - 30]).unwrap();
-    sweep(dir.path(), "s.csv", &["--shard", "2/3", "--resume"]);
+    sweep(dir.path(), "s.csv", "--shard 2/3 --resume");
     assert_eq!(read(dir.path(), "s.csv"), shard);
 }
 
@@ -809,10 +670,8 @@ fn resume_after_a_cut_mid_line_gives_exactly_the_unsharded_rows() {
 #[test]
 fn resume_after_kill_9_appends_only_the_missing_rows() {
     let dir = tempfile::tempdir().unwrap();
-    let args = ["sweep", "rimless-wheel", "--vary", "slope=0.05:0.2:1200"];
-    moit()
-        .current_dir(dir.path())
-        .args(args)
+    let args = "sweep rimless-wheel --vary slope=0.05:0.2:1200";
+    moit_in(dir.path(), args)
         .args(["-o", "ref.csv", "--threads", "2"])
         .assert()
         .success();
@@ -820,7 +679,7 @@ fn resume_after_kill_9_appends_only_the_missing_rows() {
     let bin = assert_cmd::cargo::cargo_bin("moit");
     let mut child = std::process::Command::new(bin)
         .current_dir(dir.path())
-        .args(args)
+        .args(args.split_whitespace())
         .args(["-o", "k.csv", "--threads", "2"])
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null())
@@ -844,15 +703,8 @@ fn resume_after_kill_9_appends_only_the_missing_rows() {
         full.starts_with(&kept[..kept.rfind('\n').unwrap()]),
         "a prefix"
     );
-    let out = moit()
-        .current_dir(dir.path())
-        .args(args)
-        .args(["-o", "k.csv", "--resume"])
-        .assert()
-        .success()
-        .get_output()
-        .clone();
-    eprintln!("{}", String::from_utf8_lossy(&out.stdout));
+    let summary = stdout(moit_in(dir.path(), args).args(["-o", "k.csv", "--resume"]));
+    eprintln!("{summary}");
     assert_eq!(read(dir.path(), "k.csv"), full);
 }
 
@@ -864,16 +716,7 @@ fn sweep_over_a_list_of_points() {
         "slope,alpha\n0.1,0.3\n0.05,0.4\n",
     )
     .unwrap();
-    moit()
-        .current_dir(dir.path())
-        .args([
-            "sweep",
-            "rimless-wheel",
-            "--list",
-            "points.csv",
-            "-o",
-            "l.csv",
-        ])
+    moit_in(dir.path(), "sweep rimless-wheel --list points.csv -o l.csv")
         .assert()
         .success();
     let (header, rows) = read_csv(&dir.path().join("l.csv"));
@@ -889,62 +732,50 @@ fn sweep_over_a_list_of_points() {
 fn sweep_errors_name_the_flag_and_what_is_allowed() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let args = |v: &str| {
-        ["sweep", "rimless-wheel", "--vary", v]
-            .map(str::to_string)
-            .to_vec()
-    };
-    let call = |a: Vec<String>, needles: &[&str]| {
-        let a: Vec<&str> = a.iter().map(String::as_str).collect();
-        assert_error(d, &a, needles);
-    };
-    call(
-        args("slope=0:0.1"),
-        &["--vary slope=0:0.1", "KEY=START:STOP:COUNT"],
-    );
-    call(
-        args("slope=0:0.1:0"),
-        &["--vary slope=0:0.1:0", "COUNT must be at least 1"],
-    );
-    call(args("slope=0:a:3"), &["STOP 'a'", "not a finite number"]);
-    call(
-        args("slop=0:0.1:3"),
-        &["--vary slop", "unknown key", "slope", "theta_dot"],
-    );
-    call(
-        args("slope=0:2:3"),
-        &["--vary slope=0:2:3", "params.slope = 2", "[-0.5, 0.8] rad"],
-    );
-    let mut shard = args("slope=0:0.1:3");
-    shard.extend(["--shard".into(), "3/2".into()]);
-    call(shard, &["--shard 3/2", "1 <= K <= N"]);
-    let mut threads = args("slope=0:0.1:3");
-    threads.extend(["--threads".into(), "0".into()]);
-    call(threads, &["--threads 0", "at least 1"]);
-    assert_error(d, &["sweep", "rimless-wheel"], &["--vary", "--list"]);
-    assert_error(
+    assert_errors(
         d,
-        &["sweep", "rimless-wheel", "--list", "nope.csv"],
-        &["--list nope.csv"],
+        &[
+            (
+                "sweep rimless-wheel --vary slope=0:0.1",
+                &["--vary slope=0:0.1", "KEY=START:STOP:COUNT"],
+            ),
+            (
+                "sweep rimless-wheel --vary slope=0:0.1:0",
+                &["--vary slope=0:0.1:0", "COUNT must be at least 1"],
+            ),
+            (
+                "sweep rimless-wheel --vary slope=0:a:3",
+                &["STOP 'a'", "not a finite number"],
+            ),
+            (
+                "sweep rimless-wheel --vary slop=0:0.1:3",
+                &["--vary slop", "unknown key", "slope", "theta_dot"],
+            ),
+            (
+                "sweep rimless-wheel --vary slope=0:2:3",
+                &["--vary slope=0:2:3", "params.slope = 2", "[-0.5, 0.8] rad"],
+            ),
+            (
+                "sweep rimless-wheel --vary slope=0:0.1:3 --shard 3/2",
+                &["--shard 3/2", "1 <= K <= N"],
+            ),
+            (
+                "sweep rimless-wheel --vary slope=0:0.1:3 --threads 0",
+                &["--threads 0", "at least 1"],
+            ),
+            ("sweep rimless-wheel", &["--vary", "--list"]),
+            ("sweep rimless-wheel --list nope.csv", &["--list nope.csv"]),
+        ],
     );
     // A clap usage error: --vary and --list together.
-    moit()
-        .current_dir(d)
-        .args([
-            "sweep",
-            "rimless-wheel",
-            "--vary",
-            "slope=0:0.1:3",
-            "--list",
-            "p.csv",
-        ])
-        .args(["-o", "x.csv"])
-        .assert()
-        .code(2);
+    moit_in(
+        d,
+        "sweep rimless-wheel --vary slope=0:0.1:3 --list p.csv -o x.csv",
+    )
+    .assert()
+    .code(2);
     // Unwritable output: nothing computed, nothing left.
-    moit()
-        .args(["sweep", "rimless-wheel", "--vary", "slope=0:0.1:3"])
-        .args(["-o", "/nonexistent/dir/s.csv"])
+    moit("sweep rimless-wheel --vary slope=0:0.1:3 -o /nonexistent/dir/s.csv")
         .assert()
         .code(2)
         .stderr(predicate::str::contains("/nonexistent/dir/s.csv"));
@@ -955,30 +786,28 @@ fn sweep_errors_name_the_flag_and_what_is_allowed() {
 fn resume_refuses_a_file_of_another_sweep_and_a_stale_part_needs_resume() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    sweep(d, "s.csv", &[]);
+    sweep(d, "s.csv", "");
     let before = read(d, "s.csv");
-    // Another grid, same header: the rows do not match.
-    moit()
-        .current_dir(d)
-        .args(["sweep", "rimless-wheel", "--vary", "slope=0.01:0.16:7"])
-        .args(["--vary", "theta_dot=0.8:2.5:2", "-o", "s.csv", "--resume"])
-        .assert()
-        .code(2)
-        .stderr(predicate::str::contains("is not point 0 of this sweep"));
-    // Other keys: the header does not match.
-    moit()
-        .current_dir(d)
-        .args(["sweep", "rimless-wheel", "--vary", "alpha=0.3:0.4:2"])
-        .args(["-o", "s.csv", "--resume"])
-        .assert()
-        .code(2)
-        .stderr(predicate::str::contains("header"));
+    for (line, needle) in [
+        // Another grid, same header: the rows do not match.
+        (
+            "--vary slope=0.01:0.16:7 --vary theta_dot=0.8:2.5:2",
+            "is not point 0 of this sweep",
+        ),
+        // Other keys: the header does not match.
+        ("--vary alpha=0.3:0.4:2", "header"),
+    ] {
+        moit_in(d, "sweep rimless-wheel")
+            .args(line.split_whitespace())
+            .args(["-o", "s.csv", "--resume"])
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(needle));
+    }
     assert_eq!(read(d, "s.csv"), before, "untouched");
     std::fs::write(d.join("s.csv.part"), &before[..100]).unwrap();
-    moit()
-        .current_dir(d)
-        .args(["sweep", "rimless-wheel"])
-        .args(GRID)
+    moit_in(d, "sweep rimless-wheel")
+        .args(GRID.split_whitespace())
         .args(["-o", "s.csv"])
         .assert()
         .code(2)
@@ -989,42 +818,30 @@ fn resume_refuses_a_file_of_another_sweep_and_a_stale_part_needs_resume() {
 fn merge_refuses_mismatched_partial_and_incomplete_inputs() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    sweep(d, "a.csv", &["--shard", "1/2"]);
-    let merge = |files: &[&str], needle: &str| {
-        let out = moit()
-            .current_dir(d)
-            .arg("merge")
-            .args(files)
-            .args(["-o", "m.csv"])
-            .assert()
-            .code(2)
-            .get_output()
-            .clone();
-        let stderr = String::from_utf8(out.stderr).unwrap();
-        assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    sweep(d, "a.csv", "--shard 1/2");
+    let merge = |files: &str, needle: &str| {
+        let (stderr, _) = error_line(&mut moit_in(d, &format!("merge {files} -o m.csv")));
         assert!(stderr.contains(needle), "{needle:?} not in {stderr}");
         assert!(!d.join("m.csv").exists());
     };
-    merge(&["a.csv"], "index 1 is in none of the files");
-    moit()
-        .current_dir(d)
-        .args(["merge", "a.csv", "--partial", "-o", "m.csv"])
+    merge("a.csv", "index 1 is in none of the files");
+    moit_in(d, "merge a.csv --partial -o m.csv")
         .assert()
         .success();
     std::fs::remove_file(d.join("m.csv")).unwrap();
     let a = read(d, "a.csv");
-    sweep(d, "all.csv", &[]);
+    sweep(d, "all.csv", "");
     let all = read(d, "all.csv");
     std::fs::write(d.join("cut.csv"), &all[..all.len() - 5]).unwrap();
-    merge(&["cut.csv"], "partial row");
+    merge("cut.csv", "partial row");
     std::fs::write(d.join("other.csv"), a.replacen("slope", "alpha", 1)).unwrap();
-    merge(&["a.csv", "other.csv"], "header differs");
+    merge("a.csv other.csv", "header differs");
     let changed = all.replacen(",converged,true,", ",fall,true,", 1);
     assert_ne!(changed, all);
     std::fs::write(d.join("changed.csv"), changed).unwrap();
-    merge(&["all.csv", "changed.csv"], "differs between");
+    merge("all.csv changed.csv", "differs between");
     std::fs::write(d.join("x.csv.part"), &a).unwrap();
-    merge(&["x.csv.part"], "unfinished sweep");
+    merge("x.csv.part", "unfinished sweep");
 }
 
 // ---- basin and plot ------------------------------------------------------------------
@@ -1032,22 +849,8 @@ fn merge_refuses_mismatched_partial_and_incomplete_inputs() {
 #[test]
 fn basin_maps_the_wheel_fates_and_draws_a_heat_map() {
     let dir = tempfile::tempdir().unwrap();
-    let out = moit()
-        .current_dir(dir.path())
-        .args(["basin", "rimless-wheel", "--x", "theta=-0.3:0.07:4"])
-        .args([
-            "--y",
-            "theta_dot=0.2:2.5:5",
-            "-o",
-            "b.csv",
-            "--png",
-            "b.png",
-        ])
-        .assert()
-        .success()
-        .get_output()
-        .clone();
-    let summary = String::from_utf8(out.stdout).unwrap();
+    let basin = "basin rimless-wheel --x theta=-0.3:0.07:4 --y theta_dot=0.2:2.5:5";
+    let summary = stdout(moit_in(dir.path(), basin).args(["-o", "b.csv", "--png", "b.png"]));
     assert!(summary.contains("b.csv: 20 cells"), "{summary}");
     let (header, rows) = read_csv(&dir.path().join("b.csv"));
     assert_eq!(
@@ -1073,17 +876,8 @@ fn basin_maps_the_wheel_fates_and_draws_a_heat_map() {
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     assert_eq!(files_in(dir.path()), ["b.csv", "b.png"]);
     // Bit-identical for any thread count.
-    moit()
-        .current_dir(dir.path())
-        .args(["basin", "rimless-wheel", "--x", "theta=-0.3:0.07:4"])
-        .args([
-            "--y",
-            "theta_dot=0.2:2.5:5",
-            "-o",
-            "b1.csv",
-            "--threads",
-            "1",
-        ])
+    moit_in(dir.path(), basin)
+        .args(["-o", "b1.csv", "--threads", "1"])
         .assert()
         .success();
     assert_eq!(read(dir.path(), "b.csv"), read(dir.path(), "b1.csv"));
@@ -1092,73 +886,48 @@ fn basin_maps_the_wheel_fates_and_draws_a_heat_map() {
 #[test]
 fn basin_over_a_parameter_and_its_errors() {
     let dir = tempfile::tempdir().unwrap();
-    moit()
-        .current_dir(dir.path())
-        .args(["basin", "rimless-wheel", "--x", "slope=0.02:0.2:3"])
-        .args(["--y", "theta_dot=0.5:2:2", "-o", "p.csv"])
-        .assert()
-        .success();
+    moit_in(
+        dir.path(),
+        "basin rimless-wheel --x slope=0.02:0.2:3 --y theta_dot=0.5:2:2 -o p.csv",
+    )
+    .assert()
+    .success();
     let (_, rows) = read_csv(&dir.path().join("p.csv"));
     assert_eq!(rows.len(), 6);
     std::fs::remove_file(dir.path().join("p.csv")).unwrap();
-    let base = ["basin", "rimless-wheel", "--x", "theta=-0.3:0.07:4"];
-    let mut a: Vec<&str> = base.to_vec();
-    a.extend(["--y", "theta_dot=0:1"]);
-    assert_error(
-        dir.path(),
-        &a,
-        &["--y theta_dot=0:1", "KEY=START:STOP:COUNT"],
-    );
-    let mut a: Vec<&str> = base.to_vec();
-    a.extend(["--y", "omega=0:1:3"]);
-    assert_error(dir.path(), &a, &["--y omega", "unknown key"]);
-    let mut a: Vec<&str> = base.to_vec();
-    a.extend(["--y", "theta_dot=0:1:3", "--png", "b.gif"]);
-    assert_error(dir.path(), &a, &["--png b.gif", ".png, .svg"]);
+    let base = "basin rimless-wheel --x theta=-0.3:0.07:4";
+    for (rest, needles) in [
+        (
+            "--y theta_dot=0:1",
+            &["--y theta_dot=0:1", "KEY=START:STOP:COUNT"][..],
+        ),
+        ("--y omega=0:1:3", &["--y omega", "unknown key"]),
+        (
+            "--y theta_dot=0:1:3 --png b.gif",
+            &["--png b.gif", ".png, .svg"],
+        ),
+    ] {
+        assert_error(dir.path(), &mut moit(&format!("{base} {rest}")), needles);
+    }
 }
 
 #[test]
 fn plot_draws_png_and_svg_with_the_jumps_marked() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    moit()
-        .current_dir(d)
-        .args(["run", "rimless-wheel", "--events", "12", "-o", "w.csv"])
-        .assert()
-        .success();
-    moit()
-        .current_dir(d)
-        .args([
-            "run",
-            "rimless-wheel",
-            "--set",
-            "slope=0.12",
-            "--events",
-            "12",
-        ])
-        .args(["-o", "w2.csv"])
-        .assert()
-        .success();
-    moit()
-        .current_dir(d)
-        .args([
-            "plot",
-            "w.csv",
-            "w2.csv",
-            "--x",
-            "theta",
-            "--y",
-            "theta_dot",
-        ])
-        .args(["-o", "phase.png"])
+    for line in [
+        "run rimless-wheel --events 12 -o w.csv",
+        "run rimless-wheel --set slope=0.12 --events 12 -o w2.csv",
+    ] {
+        moit_in(d, line).assert().success();
+    }
+    moit_in(d, "plot w.csv w2.csv --x theta --y theta_dot -o phase.png")
         .assert()
         .success()
         .stdout(predicate::str::contains("2 traces (24 jumps marked)"));
     let png = std::fs::read(d.join("phase.png")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
-    moit()
-        .current_dir(d)
-        .args(["plot", "w.csv", "--x", "t", "--y", "theta", "-o", "t.svg"])
+    moit_in(d, "plot w.csv --x t --y theta -o t.svg")
         .assert()
         .success();
     let svg = read(d, "t.svg");
@@ -1172,81 +941,41 @@ fn plot_draws_png_and_svg_with_the_jumps_marked() {
 fn plot_errors_list_the_columns_and_formats() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    moit()
-        .current_dir(d)
-        .args(["run", "rimless-wheel", "--events", "3", "-o", "w.csv"])
+    moit_in(d, "run rimless-wheel --events 3 -o w.csv")
         .assert()
         .success();
-    let err = |args: &[&str], needles: &[&str]| {
-        let out = moit()
-            .current_dir(d)
-            .args(args)
-            .assert()
-            .code(2)
-            .get_output()
-            .clone();
-        let stderr = String::from_utf8(out.stderr).unwrap();
-        assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    for (line, needles) in [
+        (
+            "plot w.csv --x theta --y omega -o p.png",
+            &["--y omega", "columns: t, mode, theta, theta_dot"][..],
+        ),
+        (
+            "plot w.csv --x theta --y theta_dot -o p.jpg",
+            &["-o p.jpg", ".png, .svg"],
+        ),
+        ("plot nope.csv --x t --y q -o p.png", &["nope.csv"]),
+        (
+            "plot w.csv --x t --y theta -o /nonexistent/p.png",
+            &["/nonexistent/p.png"],
+        ),
+    ] {
+        let (stderr, _) = error_line(&mut moit_in(d, line));
         for n in needles {
             assert!(stderr.contains(n), "{n:?} not in {stderr}");
         }
-    };
-    err(
-        &[
-            "plot", "w.csv", "--x", "theta", "--y", "omega", "-o", "p.png",
-        ],
-        &["--y omega", "columns: t, mode, theta, theta_dot"],
-    );
-    err(
-        &[
-            "plot",
-            "w.csv",
-            "--x",
-            "theta",
-            "--y",
-            "theta_dot",
-            "-o",
-            "p.jpg",
-        ],
-        &["-o p.jpg", ".png, .svg"],
-    );
-    err(
-        &["plot", "nope.csv", "--x", "t", "--y", "q", "-o", "p.png"],
-        &["nope.csv"],
-    );
-    err(
-        &[
-            "plot",
-            "w.csv",
-            "--x",
-            "t",
-            "--y",
-            "theta",
-            "-o",
-            "/nonexistent/p.png",
-        ],
-        &["/nonexistent/p.png"],
-    );
+    }
     assert_eq!(files_in(d), ["w.csv"]);
 }
 
 #[test]
 fn reproduce_writes_the_report_csvs_and_plots() {
     let dir = tempfile::tempdir().unwrap();
-    moit()
-        .args([
-            "reproduce",
-            "--section",
-            "1.3.5",
-            "--section",
-            "4.3",
-            "--out",
-        ])
+    moit("reproduce --section 1.3.5 --section 4.3 --out")
         .arg(dir.path())
         .assert()
         .success()
         .stdout(predicate::str::contains("(0 disagreements)"));
-    let report = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    let report = read(dir.path(), "report.md");
     assert!(
         report.contains("## 1.3.5") && report.contains("## 4.3"),
         "{report}"
@@ -1262,16 +991,7 @@ fn reproduce_writes_the_report_csvs_and_plots() {
 #[test]
 fn reproduce_reports_table_6_1_and_the_basins_of_fig_6_46() {
     let dir = tempfile::tempdir().unwrap();
-    moit()
-        .args([
-            "reproduce",
-            "--section",
-            "6.5.2",
-            "--section",
-            "6.5.1",
-            "--no-plots",
-            "--out",
-        ])
+    moit("reproduce --section 6.5.2 --section 6.5.1 --no-plots --out")
         .arg(dir.path())
         .assert()
         .success()
@@ -1279,7 +999,7 @@ fn reproduce_reports_table_6_1_and_the_basins_of_fig_6_46() {
         .stdout(predicate::str::contains("6.5.2: 10 comparisons"))
         .stdout(predicate::str::contains("6.5.1: 5 comparisons"))
         .stdout(predicate::str::contains("(0 disagreements)"));
-    let report = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    let report = read(dir.path(), "report.md");
     assert!(
         report.contains("## 6.5.2") && report.contains("## 6.5.1"),
         "{report}"
@@ -1297,8 +1017,7 @@ fn reproduce_reports_table_6_1_and_the_basins_of_fig_6_46() {
 #[test]
 fn reproduce_rejects_an_unknown_section() {
     let dir = tempfile::tempdir().unwrap();
-    moit()
-        .args(["reproduce", "--section", "9.9", "--out"])
+    moit("reproduce --section 9.9 --out")
         .arg(dir.path())
         .assert()
         .code(2)

@@ -3,34 +3,27 @@
 //! speed per value; the numbers are those of tests/thesis_6_2_2_retargeting.rs and
 //! tests/thesis_6_2_2_unbalanced.rs.
 
-use assert_cmd::Command;
+mod common;
 
-/// `(key value, period, step_length)` rows of a one-key sweep on the entrained walker on
-/// 0.0504 rad.
+use common::{column, moit, read_csv};
+
+/// `(key value, period, step_length, outcome)` rows of a one-key sweep on the entrained
+/// walker on 0.0504 rad.
 fn sweep(vary: &str) -> Vec<(f64, f64, f64, String)> {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("s.csv");
-    Command::cargo_bin("moit")
-        .unwrap()
-        .args([
-            "sweep",
-            "kneed-walker-cpg-slope",
-            "--vary",
-            vary,
-            "--threads",
-            "2",
-        ])
+    moit("sweep kneed-walker-cpg-slope --threads 2 --vary")
+        .arg(vary)
         .arg("-o")
         .arg(&out)
         .assert()
         .success();
-    let mut r = csv::Reader::from_path(&out).unwrap();
-    let h = r.headers().unwrap().clone();
-    let col = |n: &str| h.iter().position(|x| x == n).unwrap();
+    let (header, rows) = read_csv(&out);
+    let col = |n: &str| column(&header, n);
     let (p, s, o) = (col("period"), col("step_length"), col("outcome"));
-    r.records()
+    rows.iter()
         .map(|rec| {
-            let rec = rec.unwrap();
+            // A fallen point has no period or step length.
             let f = |i: usize| rec[i].parse::<f64>().unwrap_or(f64::NAN);
             (f(1), f(p), f(s), rec[o].to_string())
         })
