@@ -753,6 +753,35 @@ pub struct BasinCell {
     pub result: Convergence,
 }
 
+/// The edge of the region where `holds` is true, by bisection: from `ok` (where it holds)
+/// and `bad` (where it does not; on either side of `ok`), halve the bracket until it is at
+/// most `tol` wide (or cannot be halved further) and return its `ok` end, the last value
+/// seen to hold. `holds` is called at midpoints only, so the ends are taken on trust.
+///
+/// ```
+/// use moit_core::analysis::bisect;
+///
+/// let root2 = bisect(0.0, 2.0, 1e-9, |x| x * x <= 2.0);
+/// assert!(root2 <= std::f64::consts::SQRT_2 && std::f64::consts::SQRT_2 - root2 < 1e-9);
+/// // The bracket may run downwards: the smallest x with x³ >= 8.
+/// let two = bisect(3.0, 0.0, 1e-6, |x| x * x * x >= 8.0);
+/// assert!(two >= 2.0 && two - 2.0 < 1e-6);
+/// ```
+pub fn bisect(mut ok: f64, mut bad: f64, tol: f64, mut holds: impl FnMut(f64) -> bool) -> f64 {
+    while (bad - ok).abs() > tol {
+        let mid = 0.5 * (ok + bad);
+        if mid == ok || mid == bad {
+            break;
+        }
+        if holds(mid) {
+            ok = mid;
+        } else {
+            bad = mid;
+        }
+    }
+    ok
+}
+
 /// Eigenvalues `(re, im)` of a square matrix, largest modulus first (empty for a
 /// matrix that is not square).
 pub fn multipliers_of(m: &DMatrix<f64>) -> Vec<(f64, f64)> {

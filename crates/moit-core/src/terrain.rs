@@ -737,20 +737,12 @@ pub fn largest_slope_change<S: TerrainPlant + Clone>(
         gait_slope,
         distance: 0.0,
     };
-    let (mut ok, mut bad) = (0.0, 0.3);
-    while bad - ok > 1e-3 {
-        let d = 0.5 * (ok + bad);
-        let crosses = Terrain::steps(&[gait_slope, gait_slope + sign * d], 2.5)
+    crate::analysis::bisect(0.0, 0.3, 1e-3, |d| {
+        Terrain::steps(&[gait_slope, gait_slope + sign * d], 2.5)
             .map(|t| {
                 let tw = TerrainWalker::new(walker.clone(), t, policy);
                 tw.crosses(&tw.start(gait, 0.0), 36, options)
             })
-            .unwrap_or(false);
-        if crosses {
-            ok = d;
-        } else {
-            bad = d;
-        }
-    }
-    ok
+            .unwrap_or(false)
+    })
 }
