@@ -76,17 +76,7 @@ pub struct BasinArgs {
 }
 
 fn invalid(e: impl ToString) -> PointMetrics {
-    PointMetrics {
-        outcome: "invalid",
-        converged: false,
-        steps_to_converge: None,
-        period: None,
-        step_length: None,
-        speed: None,
-        max_abs_multiplier: None,
-        cost_of_transport: None,
-        fall_reason: e.to_string(),
-    }
+    PointMetrics::ended("invalid", e.to_string())
 }
 
 fn from_convergence(c: Convergence) -> PointMetrics {

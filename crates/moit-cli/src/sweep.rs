@@ -186,17 +186,7 @@ impl Sweep {
         let values = self.points.values(i);
         let m = match grid::apply(&self.base, &self.points.targets, &values) {
             Ok(s) => metrics::evaluate_scenario(&s, &self.options),
-            Err(e) => PointMetrics {
-                outcome: "invalid",
-                converged: false,
-                steps_to_converge: None,
-                period: None,
-                step_length: None,
-                speed: None,
-                max_abs_multiplier: None,
-                cost_of_transport: None,
-                fall_reason: e.to_string(),
-            },
+            Err(e) => PointMetrics::ended("invalid", e.to_string()),
         };
         (values, m)
     }

@@ -225,7 +225,9 @@ pub struct PointMetrics {
 }
 
 impl PointMetrics {
-    fn ended(outcome: &'static str, reason: String) -> Self {
+    /// The metrics of a point that found no cycle: `outcome` and the `reason` in
+    /// `fall_reason`, nothing measured.
+    pub fn ended(outcome: &'static str, reason: String) -> Self {
         Self {
             outcome,
             converged: false,
