@@ -141,6 +141,16 @@ impl HybridSystem for Counting<'_> {
     }
 }
 
+/// The walker's step map (heel strike to heel strike) over its six angles and rates.
+fn step_map<S: HybridSystem>(walker: S, base: &[f64], opts: SimOptions) -> PoincareMap<S> {
+    let section = Section::Event {
+        mode: LOCKED,
+        guard: HEEL,
+    };
+    let free = [0, 1, 2, 3, 4, 5];
+    PoincareMap::new(walker, section, KneedWalker::KNEE_FREE, base, &free, opts).unwrap()
+}
+
 fn fixed_point(c: &mut Criterion) {
     let w = KneedWalker::default();
     let fp = KneedWalker::PASSIVE_FIXED_POINT;
@@ -148,10 +158,6 @@ fn fixed_point(c: &mut Criterion) {
     let guess = {
         let x = w.post_heel_strike_state(fp[0] + 2e-3, fp[3] - 1e-2, fp[4] + 1e-3);
         x[..6].to_vec()
-    };
-    let section = Section::Event {
-        mode: LOCKED,
-        guard: HEEL,
     };
     let mut g = c.benchmark_group("kneed-walker fixed point");
     g.sample_size(20);
@@ -171,15 +177,7 @@ fn fixed_point(c: &mut Criterion) {
             inner: &w,
             heel_strikes: Cell::new(0),
         };
-        let map = PoincareMap::new(
-            &counting,
-            section,
-            KneedWalker::KNEE_FREE,
-            &base,
-            &[0, 1, 2, 3, 4, 5],
-            opts,
-        )
-        .unwrap();
+        let map = step_map(&counting, &base, opts);
         let r = map.fixed_point(&guess, &NewtonOptions::default()).unwrap();
         let m = &r.multipliers;
         eprintln!(
@@ -193,15 +191,7 @@ fn fixed_point(c: &mut Criterion) {
             m[0].1.abs(),
             m[2].0
         );
-        let map = PoincareMap::new(
-            &w,
-            section,
-            KneedWalker::KNEE_FREE,
-            &base,
-            &[0, 1, 2, 3, 4, 5],
-            opts,
-        )
-        .unwrap();
+        let map = step_map(&w, &base, opts);
         g.bench_function(name, |b| {
             b.iter(|| {
                 black_box(

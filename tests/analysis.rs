@@ -24,22 +24,22 @@ fn wheel(alpha: f64, slope: f64) -> RimlessWheel {
     }
 }
 
+/// The section just after the wheel's forward strike.
+const STRIKE: Section = Section::Event { mode: 0, guard: 0 };
+
+/// The strike-to-strike map of `w` over the coordinates `free`, from the state just
+/// after a strike.
+fn strike_map<'a>(w: &'a RimlessWheel, free: &[usize]) -> PoincareMap<&'a RimlessWheel> {
+    PoincareMap::new(w, STRIKE, 0, &w.post_strike_state(1.0), free, opts()).unwrap()
+}
+
 #[test]
 fn newton_finds_the_rimless_wheel_cycle_and_its_multiplier() {
     // Tedrake, Underactuated Robotics: fixed point omega* = cot(2a) sqrt(4 g/l sin a sin g),
     // return-map slope cos^2(2a) (one step: strike to strike).
     for (alpha, slope) in [(PI / 8.0, 0.08), (PI / 6.0, 0.2), (PI / 10.0, 0.1)] {
         let w = wheel(alpha, slope);
-        let base = w.post_strike_state(1.0);
-        let map = PoincareMap::new(
-            &w,
-            Section::Event { mode: 0, guard: 0 },
-            0,
-            &base,
-            &[1],
-            opts(),
-        )
-        .unwrap();
+        let map = strike_map(&w, &[1]);
         let fp = map.fixed_point(&[1.2], &NewtonOptions::default()).unwrap();
         let star = w.steady_speed().unwrap();
         assert!(
@@ -66,15 +66,7 @@ fn newton_finds_the_rimless_wheel_cycle_and_its_multiplier() {
 fn full_state_map_has_the_trivial_multiplier_zero() {
     // With both theta and theta_dot free, the strike fixes theta: multipliers cos^2(2a), 0.
     let w = wheel(PI / 8.0, 0.08);
-    let map = PoincareMap::new(
-        &w,
-        Section::Event { mode: 0, guard: 0 },
-        0,
-        &w.post_strike_state(1.0),
-        &[0, 1],
-        opts(),
-    )
-    .unwrap();
+    let map = strike_map(&w, &[0, 1]);
     let fp = map
         .fixed_point(&[w.slope - w.alpha + 0.01, 1.2], &NewtonOptions::default())
         .unwrap();
@@ -113,15 +105,7 @@ fn plane_section_gives_the_damped_spring_decay_per_period() {
 fn convergence_counts_steps_to_the_cycle() {
     // The closed-form return map gives the exact number of strikes to get within tol.
     let w = wheel(PI / 8.0, 0.08);
-    let map = PoincareMap::new(
-        &w,
-        Section::Event { mode: 0, guard: 0 },
-        0,
-        &w.post_strike_state(1.0),
-        &[1],
-        opts(),
-    )
-    .unwrap();
+    let map = strike_map(&w, &[1]);
     let star = w.steady_speed().unwrap();
     let tol = 1e-6;
     let mut v = 2.5;
@@ -147,15 +131,7 @@ fn convergence_counts_steps_to_the_cycle() {
 #[test]
 fn basin_of_the_rimless_wheel_over_initial_angle_and_speed() {
     let w = wheel(PI / 8.0, 0.08);
-    let map = PoincareMap::new(
-        &w,
-        Section::Event { mode: 0, guard: 0 },
-        0,
-        &w.post_strike_state(1.0),
-        &[0, 1],
-        opts(),
-    )
-    .unwrap();
+    let map = strike_map(&w, &[0, 1]);
     let star = [w.slope - w.alpha, w.steady_speed().unwrap()];
     let grid = BasinGrid {
         x_index: 0,
@@ -186,15 +162,7 @@ fn basin_of_the_rimless_wheel_over_initial_angle_and_speed() {
 fn newton_reports_clear_errors() {
     // No rolling cycle on level ground: every return loses energy until the wheel stops.
     let w = wheel(PI / 8.0, 0.0);
-    let map = PoincareMap::new(
-        &w,
-        Section::Event { mode: 0, guard: 0 },
-        0,
-        &w.post_strike_state(1.0),
-        &[1],
-        opts(),
-    )
-    .unwrap();
+    let map = strike_map(&w, &[1]);
     let err = map
         .fixed_point(&[0.5], &NewtonOptions::default())
         .unwrap_err();
@@ -207,15 +175,7 @@ fn newton_reports_clear_errors() {
     );
     // A neutral free coordinate (distance walked) makes DP - I singular.
     let w = wheel(PI / 8.0, 0.08);
-    let map = PoincareMap::new(
-        &w,
-        Section::Event { mode: 0, guard: 0 },
-        0,
-        &w.post_strike_state(1.0),
-        &[1, 2],
-        opts(),
-    )
-    .unwrap();
+    let map = strike_map(&w, &[1, 2]);
     let err = map
         .fixed_point(&[1.0, 0.0], &NewtonOptions::default())
         .unwrap_err();
@@ -238,31 +198,13 @@ fn newton_reports_clear_errors() {
         )
         .is_err()
     );
-    assert!(
-        PoincareMap::new(
-            &w,
-            Section::Event { mode: 0, guard: 0 },
-            0,
-            &[0.0; 3],
-            &[5],
-            opts()
-        )
-        .is_err()
-    );
+    assert!(PoincareMap::new(&w, STRIKE, 0, &[0.0; 3], &[5], opts()).is_err());
 }
 
 #[test]
 fn bad_analysis_settings_are_errors_not_nonsense() {
     let w = wheel(PI / 8.0, 0.08);
-    let mut map = PoincareMap::new(
-        &w,
-        Section::Event { mode: 0, guard: 0 },
-        0,
-        &w.post_strike_state(1.0),
-        &[1],
-        opts(),
-    )
-    .unwrap();
+    let mut map = strike_map(&w, &[1]);
     let bad = NewtonOptions {
         fd_step: 0.0,
         ..NewtonOptions::default()
@@ -307,15 +249,7 @@ fn maps_of_time_dependent_systems_carry_the_clock() {
     })
     .unwrap();
     let x0 = [0.5, 0.0];
-    let mut map = PoincareMap::new(
-        &driven,
-        Section::Event { mode: 0, guard: 0 },
-        0,
-        &x0,
-        &[0, 1],
-        opts(),
-    )
-    .unwrap();
+    let mut map = PoincareMap::new(&driven, STRIKE, 0, &x0, &[0, 1], opts()).unwrap();
     map.returns = 2;
     let r = map.apply(&x0).unwrap();
     let mut sim = moit::sim::Simulation::new(&driven, 0, &x0, opts()).unwrap();
