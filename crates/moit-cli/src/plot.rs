@@ -19,6 +19,7 @@ use std::sync::Once;
 use anyhow::{Context, anyhow, bail};
 use clap::Args;
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use crate::output::AtomicFile;
@@ -266,6 +267,35 @@ pub struct TracePlot {
     pub y: String,
 }
 
+/// Axes over `[x0, x1] × [y0, y1]` with a caption (text, font size), the axis labels and,
+/// when `grid`, the mesh lines: what the trace plot and the heat map share.
+fn axes<'a, DB: DrawingBackend>(
+    root: &'a DrawingArea<DB, Shift>,
+    (caption, size): (&str, u32),
+    [x, y]: [&str; 2],
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+    grid: bool,
+) -> anyhow::Result<ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>> {
+    let mut chart = ChartBuilder::on(root)
+        .caption(caption, ("sans-serif", size))
+        .margin(16)
+        .x_label_area_size(40)
+        .y_label_area_size(64)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(plot_error)?;
+    let mut mesh = chart.configure_mesh();
+    if !grid {
+        mesh.disable_mesh();
+    }
+    mesh.x_desc(x)
+        .y_desc(y)
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(plot_error)?;
+    Ok(chart)
+}
+
 impl Figure for TracePlot {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> anyhow::Result<()> {
         root.fill(&WHITE).map_err(plot_error)?;
@@ -274,20 +304,15 @@ impl Figure for TracePlot {
             .iter()
             .flat_map(|s| s.pieces.iter().flatten().copied());
         let ((x0, x1), (y0, y1)) = bounds(all);
-        let mut chart = ChartBuilder::on(root)
-            .caption(format!("{} vs {}", self.y, self.x), ("sans-serif", 24))
-            .margin(16)
-            .x_label_area_size(40)
-            .y_label_area_size(64)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(plot_error)?;
-        chart
-            .configure_mesh()
-            .x_desc(self.x.as_str())
-            .y_desc(self.y.as_str())
-            .label_style(("sans-serif", 14))
-            .draw()
-            .map_err(plot_error)?;
+        let caption = format!("{} vs {}", self.y, self.x);
+        let mut chart = axes(
+            root,
+            (&caption, 24),
+            [&self.x, &self.y],
+            (x0, x1),
+            (y0, y1),
+            true,
+        )?;
         for (k, s) in self.series.iter().enumerate() {
             let color = PALETTE[k % PALETTE.len()];
             for (j, piece) in s.pieces.iter().enumerate() {
@@ -385,21 +410,8 @@ impl Figure for HeatMap {
         // bounds() padded by 5 % each side: undo it for the cell size.
         let (dx, dy) = (step(x0, x1, self.nx), step(y0, y1, self.ny));
         let (dx, dy) = (dx.abs(), dy.abs());
-        let mut chart = ChartBuilder::on(root)
-            .caption(self.title.as_str(), ("sans-serif", 22))
-            .margin(16)
-            .x_label_area_size(40)
-            .y_label_area_size(64)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(plot_error)?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc(self.x.as_str())
-            .y_desc(self.y.as_str())
-            .label_style(("sans-serif", 14))
-            .draw()
-            .map_err(plot_error)?;
+        let caption = (self.title.as_str(), 22);
+        let mut chart = axes(root, caption, [&self.x, &self.y], (x0, x1), (y0, y1), false)?;
         let steps = self.cells.iter().filter_map(|c| c.steps);
         let min_steps = steps.clone().min().unwrap_or(0);
         let max_steps = steps.max().unwrap_or(0);

@@ -35,7 +35,7 @@
 //! for a while and then undone ([`time_offset_schedule`]).
 
 use crate::Error;
-use crate::compose::MAX_INPUTS;
+use crate::compose::{MAX_INPUTS, too_many_inputs};
 use crate::hybrid::{HybridSystem, Mode, delegate_hybrid_methods};
 use crate::sim::{SimOptions, Simulation, Trace};
 
@@ -258,11 +258,7 @@ impl<S: Mechanical> Symmetric<S> {
             });
         }
         if plant.dof() > MAX_INPUTS || plant.input_dim() > MAX_INPUTS {
-            return Err(Error::OutOfRange {
-                field: "plant dof".into(),
-                value: plant.dof() as f64,
-                range: format!("[1, {MAX_INPUTS}]"),
-            });
+            return Err(too_many_inputs("plant dof", plant.dof(), 1));
         }
         Ok(Self { plant, action })
     }

@@ -37,6 +37,16 @@ use crate::hybrid::{HybridSystem, Jump, Mode, delegate_hybrid_methods};
 /// Largest plant input a [`Controlled`] system supports (inputs live on the stack).
 pub const MAX_INPUTS: usize = 16;
 
+/// The error of a wrapper whose `field` (`n`, allowed `[min, MAX_INPUTS]`) would not fit
+/// its inputs on the stack.
+pub(crate) fn too_many_inputs(field: &str, n: usize, min: usize) -> Error {
+    Error::OutOfRange {
+        field: field.into(),
+        value: n as f64,
+        range: format!("[{min}, {MAX_INPUTS}]"),
+    }
+}
+
 /// A feedback law writing the plant input `u` from the state.
 pub trait ControlLaw {
     /// Write `u = k(mode, t, x)`.
@@ -62,11 +72,7 @@ impl<S: HybridSystem, L: ControlLaw> Controlled<S, L> {
     /// Close `plant`'s input with `law`.
     pub fn new(plant: S, law: L) -> Result<Self, Error> {
         if plant.input_dim() > MAX_INPUTS {
-            return Err(Error::OutOfRange {
-                field: "plant inputs".into(),
-                value: plant.input_dim() as f64,
-                range: format!("[0, {MAX_INPUTS}]"),
-            });
+            return Err(too_many_inputs("plant inputs", plant.input_dim(), 0));
         }
         Ok(Self { plant, law })
     }
@@ -120,11 +126,7 @@ impl<P: HybridSystem, O: HybridSystem, C: Coupling> Coupled<P, O, C> {
             ("oscillator inputs", oscillator.input_dim()),
         ] {
             if n > MAX_INPUTS {
-                return Err(Error::OutOfRange {
-                    field: field.into(),
-                    value: n as f64,
-                    range: format!("[0, {MAX_INPUTS}]"),
-                });
+                return Err(too_many_inputs(field, n, 0));
             }
         }
         Ok(Self {
