@@ -75,6 +75,7 @@ fn scenarios_lists_the_builtins() {
 fn run_bouncing_ball_writes_a_trace_with_jumps_and_reports_zeno() {
     let dir = tempfile::tempdir().unwrap();
     let summary = stdout(&mut moit_in(dir.path(), "run bouncing-ball -o trace.csv"));
+    assert_eq!(files_in(dir.path()), ["trace.csv"], "no temp file left");
     for part in [
         "zeno",
         "Zeno: events accumulate",
@@ -83,7 +84,6 @@ fn run_bouncing_ball_writes_a_trace_with_jumps_and_reports_zeno() {
     ] {
         assert!(summary.contains(part), "{part}:\n{summary}");
     }
-    assert_eq!(files_in(dir.path()), ["trace.csv"], "no temp file left");
 
     let text = read(dir.path(), "trace.csv");
     assert_eq!(text.lines().next(), Some("t,mode,q,q_dot,energy,event"));

@@ -234,7 +234,8 @@ pub trait Invariants {
 ///   delegate_hybrid_methods!(|s| inner => dim, guards, ...);
 ///       each named method forwards unchanged to `inner`, an expression of `s: &Self`
 ///   delegate_hybrid_methods!(via with => flow, guard, reset, check);
-///       each named method calls the wrapper's own
+///       each named method (of these four, the ones that read a state) calls the wrapper's
+///       own
 ///       `fn with<R>(&self, mode, t, x, u, f: impl FnOnce(&Inner, &[f64], &[f64]) -> R) -> R`,
 ///       which hands `f` the inner system, the inner system's part of the state and the
 ///       input the inner system sees (a control law's, a coupling's, plus `u`)
@@ -243,117 +244,82 @@ pub trait Invariants {
 /// The methods not named keep the trait's defaults (a closed input has `input_dim` 0).
 macro_rules! delegate_hybrid_methods {
     (|$s:ident| $inner:expr => $($method:ident),+ $(,)?) => {
-        $($crate::hybrid::delegate_hybrid_methods!(@to $method |$s| $inner);)+
+        $($crate::hybrid::delegate_hybrid_methods!(@fn $method [to |$s| $inner]);)+
     };
     (via $with:ident => $($method:ident),+ $(,)?) => {
-        $($crate::hybrid::delegate_hybrid_methods!(@via $method $with);)+
+        $($crate::hybrid::delegate_hybrid_methods!(@fn $method [via $with]);)+
     };
-    (@to dim |$s:ident| $inner:expr) => {
+    // The methods that read no state: forwarded only.
+    (@fn dim [to |$s:ident| $inner:expr]) => {
         fn dim(&self) -> usize {
             let $s = self;
             $inner.dim()
         }
     };
-    (@to input_dim |$s:ident| $inner:expr) => {
+    (@fn input_dim [to |$s:ident| $inner:expr]) => {
         fn input_dim(&self) -> usize {
             let $s = self;
             $inner.input_dim()
         }
     };
-    (@to state_name |$s:ident| $inner:expr) => {
+    (@fn state_name [to |$s:ident| $inner:expr]) => {
         fn state_name(&self, i: usize) -> std::borrow::Cow<'static, str> {
             let $s = self;
             $inner.state_name(i)
         }
     };
-    (@to input_name |$s:ident| $inner:expr) => {
+    (@fn input_name [to |$s:ident| $inner:expr]) => {
         fn input_name(&self, i: usize) -> std::borrow::Cow<'static, str> {
             let $s = self;
             $inner.input_name(i)
         }
     };
-    (@to mode_count |$s:ident| $inner:expr) => {
+    (@fn mode_count [to |$s:ident| $inner:expr]) => {
         fn mode_count(&self) -> usize {
             let $s = self;
             $inner.mode_count()
         }
     };
-    (@to mode_name |$s:ident| $inner:expr) => {
+    (@fn mode_name [to |$s:ident| $inner:expr]) => {
         fn mode_name(&self, mode: $crate::hybrid::Mode) -> std::borrow::Cow<'static, str> {
             let $s = self;
             $inner.mode_name(mode)
         }
     };
-    (@to flow |$s:ident| $inner:expr) => {
-        fn flow(&self, mode: $crate::hybrid::Mode, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
-            let $s = self;
-            $inner.flow(mode, t, x, u, dx)
-        }
-    };
-    (@to guards |$s:ident| $inner:expr) => {
+    (@fn guards [to |$s:ident| $inner:expr]) => {
         fn guards(&self, mode: $crate::hybrid::Mode) -> &[$crate::hybrid::GuardSpec] {
             let $s = self;
             $inner.guards(mode)
         }
     };
-    (@to guard |$s:ident| $inner:expr) => {
-        fn guard(&self, mode: $crate::hybrid::Mode, index: usize, t: f64, x: &[f64], u: &[f64]) -> f64 {
-            let $s = self;
-            $inner.guard(mode, index, t, x, u)
-        }
-    };
-    (@to reset |$s:ident| $inner:expr) => {
-        fn reset(
-            &self,
-            mode: $crate::hybrid::Mode,
-            index: usize,
-            t: f64,
-            x_minus: &[f64],
-            u: &[f64],
-            x_plus: &mut [f64],
-        ) -> $crate::hybrid::Jump {
-            let $s = self;
-            $inner.reset(mode, index, t, x_minus, u, x_plus)
-        }
-    };
-    (@to check |$s:ident| $inner:expr) => {
-        fn check(
-            &self,
-            mode: $crate::hybrid::Mode,
-            t: f64,
-            x: &[f64],
-            u: &[f64],
-        ) -> Option<$crate::hybrid::Termination> {
-            let $s = self;
-            $inner.check(mode, t, x, u)
-        }
-    };
-    (@via flow $with:ident) => {
+    // The methods of a state and an input: forwarded, or routed through the helper.
+    (@fn flow $how:tt) => {
         fn flow(&self, mode: $crate::hybrid::Mode, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
-            self.$with(mode, t, x, u, |inner, x, u| inner.flow(mode, t, x, u, dx))
+            $crate::hybrid::delegate_hybrid_methods!(@call $how self, mode, t, x, u =>
+                flow(mode, t, x, u, dx))
         }
     };
-    (@via guard $with:ident) => {
+    (@fn guard $how:tt) => {
         fn guard(&self, mode: $crate::hybrid::Mode, index: usize, t: f64, x: &[f64], u: &[f64]) -> f64 {
-            self.$with(mode, t, x, u, |inner, x, u| inner.guard(mode, index, t, x, u))
+            $crate::hybrid::delegate_hybrid_methods!(@call $how self, mode, t, x, u =>
+                guard(mode, index, t, x, u))
         }
     };
-    (@via reset $with:ident) => {
+    (@fn reset $how:tt) => {
         fn reset(
             &self,
             mode: $crate::hybrid::Mode,
             index: usize,
             t: f64,
-            x_minus: &[f64],
+            x: &[f64],
             u: &[f64],
             x_plus: &mut [f64],
         ) -> $crate::hybrid::Jump {
-            self.$with(mode, t, x_minus, u, |inner, x, u| {
-                inner.reset(mode, index, t, x, u, x_plus)
-            })
+            $crate::hybrid::delegate_hybrid_methods!(@call $how self, mode, t, x, u =>
+                reset(mode, index, t, x, u, x_plus))
         }
     };
-    (@via check $with:ident) => {
+    (@fn check $how:tt) => {
         fn check(
             &self,
             mode: $crate::hybrid::Mode,
@@ -361,8 +327,18 @@ macro_rules! delegate_hybrid_methods {
             x: &[f64],
             u: &[f64],
         ) -> Option<$crate::hybrid::Termination> {
-            self.$with(mode, t, x, u, |inner, x, u| inner.check(mode, t, x, u))
+            $crate::hybrid::delegate_hybrid_methods!(@call $how self, mode, t, x, u =>
+                check(mode, t, x, u))
         }
+    };
+    (@call [to |$s:ident| $inner:expr] $me:ident, $mode:ident, $t:ident, $x:ident, $u:ident =>
+        $method:ident($($arg:ident),*)) => {{
+        let $s = $me;
+        $inner.$method($($arg),*)
+    }};
+    (@call [via $with:ident] $me:ident, $mode:ident, $t:ident, $x:ident, $u:ident =>
+        $method:ident($($arg:ident),*)) => {
+        $me.$with($mode, $t, $x, $u, |inner, $x, $u| inner.$method($($arg),*))
     };
 }
 pub(crate) use delegate_hybrid_methods;
