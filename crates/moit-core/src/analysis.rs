@@ -29,12 +29,13 @@
 //! assert!((fp.multipliers[0].0 - wheel.return_map_slope()).abs() < 1e-5);
 //! ```
 
-use std::borrow::Cow;
-
 use nalgebra::{DMatrix, DVector};
 
 use crate::Error;
-use crate::hybrid::{Direction, GuardSpec, HybridSystem, Jump, Mode, Termination, TerminationKind};
+use crate::hybrid::{
+    Direction, GuardSpec, HybridSystem, Jump, Mode, Termination, TerminationKind,
+    delegate_hybrid_methods,
+};
 use crate::sim::{Outcome, SimOptions, Simulation};
 
 /// Where a Poincaré map samples the flow.
@@ -114,24 +115,8 @@ struct WithPlane<'a, S: ?Sized> {
 }
 
 impl<S: HybridSystem + ?Sized> HybridSystem for WithPlane<'_, S> {
-    fn dim(&self) -> usize {
-        self.inner.dim()
-    }
-    fn input_dim(&self) -> usize {
-        self.inner.input_dim()
-    }
-    fn state_name(&self, i: usize) -> Cow<'static, str> {
-        self.inner.state_name(i)
-    }
-    fn mode_count(&self) -> usize {
-        self.inner.mode_count()
-    }
-    fn mode_name(&self, mode: Mode) -> Cow<'static, str> {
-        self.inner.mode_name(mode)
-    }
-    fn flow(&self, mode: Mode, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
-        self.inner.flow(mode, t, x, u, dx)
-    }
+    delegate_hybrid_methods!(|s| s.inner =>
+        dim, input_dim, state_name, mode_count, mode_name, flow, check);
     fn guards(&self, mode: Mode) -> &[GuardSpec] {
         &self.guards[mode]
     }
@@ -157,9 +142,6 @@ impl<S: HybridSystem + ?Sized> HybridSystem for WithPlane<'_, S> {
             xp.copy_from_slice(x);
             Jump::To(mode)
         }
-    }
-    fn check(&self, mode: Mode, t: f64, x: &[f64], u: &[f64]) -> Option<Termination> {
-        self.inner.check(mode, t, x, u)
     }
 }
 
@@ -769,6 +751,35 @@ pub struct BasinCell {
     pub y: f64,
     /// What happened from there.
     pub result: Convergence,
+}
+
+/// The edge of the region where `holds` is true, by bisection: from `ok` (where it holds)
+/// and `bad` (where it does not; on either side of `ok`), halve the bracket until it is at
+/// most `tol` wide (or cannot be halved further) and return its `ok` end, the last value
+/// seen to hold. `holds` is called at midpoints only, so the ends are taken on trust.
+///
+/// ```
+/// use moit_core::analysis::bisect;
+///
+/// let root2 = bisect(0.0, 2.0, 1e-9, |x| x * x <= 2.0);
+/// assert!(root2 <= std::f64::consts::SQRT_2 && std::f64::consts::SQRT_2 - root2 < 1e-9);
+/// // The bracket may run downwards: the smallest x with x³ >= 8.
+/// let two = bisect(3.0, 0.0, 1e-6, |x| x * x * x >= 8.0);
+/// assert!(two >= 2.0 && two - 2.0 < 1e-6);
+/// ```
+pub fn bisect(mut ok: f64, mut bad: f64, tol: f64, mut holds: impl FnMut(f64) -> bool) -> f64 {
+    while (bad - ok).abs() > tol {
+        let mid = 0.5 * (ok + bad);
+        if mid == ok || mid == bad {
+            break;
+        }
+        if holds(mid) {
+            ok = mid;
+        } else {
+            bad = mid;
+        }
+    }
+    ok
 }
 
 /// Eigenvalues `(re, im)` of a square matrix, largest modulus first (empty for a
