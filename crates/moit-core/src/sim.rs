@@ -876,6 +876,7 @@ impl<S: HybridSystem> Simulation<S> {
     /// shared by the mode's guards.
     /// With `cheap`, interior samples read the cubic Hermite interpolant of the step's
     /// ends instead (see [`Stepper::samples_from_ends`]).
+    #[inline(always)]
     fn guard_at_sample(&mut self, j: usize, s: usize, samples: usize, h: f64, cheap: bool) -> f64 {
         let theta = self.sample_theta[s - 1];
         if s > samples {
@@ -922,6 +923,8 @@ impl<S: HybridSystem> Simulation<S> {
     /// Sample every guard of the mode over the current step (`cheap`: interior samples
     /// from the ends' Hermite interpolant) and, with `refine`, locate the earliest
     /// crossing; without, return the first bracket's end as soon as one is found.
+    // Inlined into its two call sites, so `cheap` and `refine` are constants there.
+    #[inline(always)]
     fn scan_guards(&mut self, h: f64, cheap: bool, refine: bool) -> Option<(f64, usize)> {
         let mode = self.mode;
         let n_guards = self.system.guards(mode).len();
