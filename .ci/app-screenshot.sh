@@ -9,6 +9,8 @@
 # target/app-shot.png. Needs the apt packages
 #   mesa-vulkan-drivers libvulkan1 libegl1 libegl-mesa0 libgl1-mesa-dri xvfb xauth
 #   libxkbcommon-x11-0 libx11-xcb1 libxcursor1 libxi6 libxrandr2 imagemagick
+# With xdotool installed it also clicks "Export PNG" and checks the exported phase
+# portrait (EXPORT_CHECK=0 skips that).
 # Environment: WAIT (seconds before the shot, default 9), DISPLAY_NUM (default 99),
 # MIN_STDDEV (blank threshold, default 0.02). The app's stderr (with its frame-time log,
 # MOIT_APP_FRAME_LOG=1: every 2 s the mean, p50 and p95 frame time, fps, ui() time and
@@ -58,7 +60,11 @@ kill -0 "$XVFB_PID" 2>/dev/null || fail "Xvfb :$DISPLAY_NUM did not start (displ
 SETTINGS_DIR=$(mktemp -d)
 export XDG_DATA_HOME=$SETTINGS_DIR XDG_CONFIG_HOME=$SETTINGS_DIR
 # shellcheck disable=SC2086
-DISPLAY=":$DISPLAY_NUM" MOIT_APP_FRAME_LOG=1 WAYLAND_DISPLAY='' "$BIN" $SCENARIO 2>"$LOG" &
+# The app runs in the settings directory, so the export check below writes there.
+BIN_ABS=$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")
+LOG_ABS=$(cd "$(dirname "$LOG")" && pwd)/$(basename "$LOG")
+(cd "$SETTINGS_DIR" && DISPLAY=":$DISPLAY_NUM" MOIT_APP_FRAME_LOG=1 WAYLAND_DISPLAY='' \
+    exec "$BIN_ABS" $SCENARIO 2>"$LOG_ABS") &
 APP_PID=$!
 
 sleep "$WAIT"
@@ -89,4 +95,23 @@ fi
 awk -v s="$stddev" -v m="$MIN_STDDEV" 'BEGIN { exit !(s > m) }' \
     || fail "the screenshot looks blank (standard deviation $stddev <= $MIN_STDDEV)"
 [ "$colors" -gt 16 ] || fail "the screenshot has only $colors colours: nothing was drawn"
+# "Export PNG" on the real renderer: click the top bar's button (its place in the default
+# 1280x760 window) and check the phase portrait's PNG appears and is not blank. Needs
+# xdotool; skipped without it.
+if command -v xdotool >/dev/null && [ "${EXPORT_CHECK:-1}" = 1 ]; then
+    DISPLAY=":$DISPLAY_NUM" xdotool mousemove 886 12 click 1 || fail "xdotool could not click"
+    png="$SETTINGS_DIR/moit-export-phase.png"
+    for _ in $(seq 50); do
+        [ -s "$png" ] && break
+        sleep 0.1
+    done
+    [ -s "$png" ] || fail "Export PNG wrote no $png"
+    sleep 0.5
+    pstd=$(convert "$png" -format '%[fx:standard_deviation]' info:) || fail "convert could not read $png"
+    size=$(convert "$png" -format '%wx%h' info:)
+    echo "app-screenshot: Export PNG wrote the phase portrait, $size, standard deviation $pstd"
+    awk -v s="$pstd" -v m="$MIN_STDDEV" 'BEGIN { exit !(s > m) }' \
+        || fail "the exported phase portrait looks blank (standard deviation $pstd)"
+    kill -0 "$APP_PID" 2>/dev/null || fail "moit-app died while exporting"
+fi
 echo "app-screenshot: OK"
