@@ -59,10 +59,14 @@ kill -0 "$XVFB_PID" 2>/dev/null || fail "Xvfb :$DISPLAY_NUM did not start (displ
 # A fresh settings directory, so a previous run's last scenario does not leak in.
 SETTINGS_DIR=$(mktemp -d)
 export XDG_DATA_HOME=$SETTINGS_DIR XDG_CONFIG_HOME=$SETTINGS_DIR
-# shellcheck disable=SC2086
-# The app runs in the settings directory, so the export check below writes there.
+# The app runs in the settings directory, so the export check below writes there; a
+# scenario given as a relative file path is made absolute first.
 BIN_ABS=$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")
 LOG_ABS=$(cd "$(dirname "$LOG")" && pwd)/$(basename "$LOG")
+if [ -n "$SCENARIO" ] && [ -f "$SCENARIO" ]; then
+    SCENARIO=$(cd "$(dirname "$SCENARIO")" && pwd)/$(basename "$SCENARIO")
+fi
+# shellcheck disable=SC2086
 (cd "$SETTINGS_DIR" && DISPLAY=":$DISPLAY_NUM" MOIT_APP_FRAME_LOG=1 WAYLAND_DISPLAY='' \
     exec "$BIN_ABS" $SCENARIO 2>"$LOG_ABS") &
 APP_PID=$!
@@ -96,8 +100,9 @@ awk -v s="$stddev" -v m="$MIN_STDDEV" 'BEGIN { exit !(s > m) }' \
     || fail "the screenshot looks blank (standard deviation $stddev <= $MIN_STDDEV)"
 [ "$colors" -gt 16 ] || fail "the screenshot has only $colors colours: nothing was drawn"
 # "Export PNG" on the real renderer: click the top bar's button (its place in the default
-# 1280x760 window) and check the phase portrait's PNG appears and is not blank. Needs
-# xdotool; skipped without it.
+# 1280x760 window at the screen's corner, as Xvfb without a window manager puts it; the
+# top bar is the same for every scenario) and check the phase portrait's PNG appears and
+# is not blank. Needs xdotool; skipped without it.
 if command -v xdotool >/dev/null && [ "${EXPORT_CHECK:-1}" = 1 ]; then
     DISPLAY=":$DISPLAY_NUM" xdotool mousemove 886 12 click 1 || fail "xdotool could not click"
     png="$SETTINGS_DIR/moit-export-phase.png"
@@ -105,7 +110,10 @@ if command -v xdotool >/dev/null && [ "${EXPORT_CHECK:-1}" = 1 ]; then
         [ -s "$png" ] && break
         sleep 0.1
     done
-    [ -s "$png" ] || fail "Export PNG wrote no $png"
+    if [ ! -s "$png" ]; then
+        tail -n 20 "$LOG" >&2
+        fail "Export PNG wrote no $png"
+    fi
     sleep 0.5
     pstd=$(convert "$png" -format '%[fx:standard_deviation]' info:) || fail "convert could not read $png"
     size=$(convert "$png" -format '%wx%h' info:)

@@ -431,17 +431,81 @@ fn dop853_builds_its_dense_output_only_for_steps_with_a_crossing() {
         "{evals} evaluations in {} steps",
         sim.steps()
     );
-    // With guards at ±0.5 (seven crossings in 20 s) each event step builds it (3 more
-    // evaluations) and the jump re-evaluates the derivative (1 more).
+    // With guards at ±0.5 (seven crossings in 20 s) the event steps build it, and so do
+    // the steps near a crossing where a guard comes closer to zero than it moves in the
+    // step (see `grazing_crossings_are_not_lost_to_dop853s_cheap_samples`): against the
+    // same run sampling only the steps' ends (no cheap pass; the integration is the same),
+    // 3 more evaluations for each such close call, a few per crossing and far fewer than
+    // the steps.
     let busy = SpringWithGuards {
         spring: unit_spring(),
         level0: 0.5,
         level1: -0.5,
     };
-    let mut sim = Simulation::new(&busy, 0, &[1.0, 0.0], opts).unwrap();
-    let mut log = EventLog::default();
-    assert!(sim.run_until(20.0, &mut log).is_none());
-    assert_eq!(log.events.len(), 7);
-    let evals = sim.rhs_evals();
-    assert_eq!((evals - 2 - 4 * 7) % 12, 0, "{evals} evaluations");
+    let run = |samples: usize| {
+        let opts = SimOptions {
+            guard_samples: samples,
+            ..opts
+        };
+        let mut sim = Simulation::new(&busy, 0, &[1.0, 0.0], opts).unwrap();
+        let mut log = EventLog::default();
+        assert!(sim.run_until(20.0, &mut log).is_none());
+        assert_eq!(log.events.len(), 7);
+        (sim.rhs_evals(), sim.steps())
+    };
+    let ((ends_only, steps0), (sampled, steps)) = (run(0), run(opts.guard_samples));
+    assert_eq!(steps, steps0);
+    let extra = sampled - ends_only;
+    let close = (extra / 3) as usize;
+    assert!(
+        extra % 3 == 0 && close <= 8 * 7 && close < steps / 4,
+        "{sampled} vs {ends_only} evaluations: {close} close calls in {steps} steps"
+    );
+}
+
+#[test]
+fn grazing_crossings_are_not_lost_to_dop853s_cheap_samples() {
+    // q = cos t dips below -a for only 2 acos(a) s at each trough (0.28 s for a = 0.99,
+    // 0.09 s for 0.999), and Dop853 at loose tolerances takes steps of about a second:
+    // the cheap Hermite samples are then off by more than the overshoot. Every trough in
+    // 200 s must still be found, as on the method's own dense output, at its time.
+    for (rtol, a, samples) in [(1e-5, 0.99, 2), (1e-5, 0.99, 8), (1e-7, 0.999, 8)] {
+        let sys = SpringWithGuards {
+            spring: unit_spring(),
+            level0: -a,
+            level1: 10.0,
+        };
+        let opts = SimOptions {
+            guard_samples: samples,
+            t_max: 200.0,
+            max_events: 1000,
+            ..SimOptions::with_method(Method::Dop853 {
+                rtol,
+                atol: rtol,
+                h_max: 10.0,
+            })
+        };
+        let mut sim = Simulation::new(&sys, 0, &[1.0, 0.0], opts).unwrap();
+        let mut log = EventLog::default();
+        sim.run_until(200.0, &mut log);
+        let first = PI - a.acos();
+        let want: Vec<f64> = (0..)
+            .map(|k| first + 2.0 * PI * k as f64)
+            .take_while(|&t| t < 200.0)
+            .collect();
+        let got: Vec<f64> = log.events.iter().map(|e| e.t).collect();
+        assert_eq!(
+            got.len(),
+            want.len(),
+            "rtol {rtol}, a {a}, {samples} samples: {} of {} troughs found",
+            got.len(),
+            want.len()
+        );
+        for (g, w) in got.iter().zip(&want) {
+            assert!(
+                (g - w).abs() < 1e-2,
+                "rtol {rtol}, a {a}: event at {g}, want {w}"
+            );
+        }
+    }
 }

@@ -10,6 +10,13 @@
 //! discs) to a paint callback that draws their triangles with a shader that only writes
 //! the vertex colour, blended as egui blends; the order of what is drawn is kept. The
 //! frame then takes ~10.5 ms of CPU, 6 of them in shaders.
+//!
+//! Limits (the app's settings meet them; change them and this needs work): the pipeline
+//! is built for eframe's defaults, one sample per pixel and no depth buffer, and the
+//! shader writes gamma-space colours as egui does for a non-sRGB surface (lavapipe's is
+//! Bgra8Unorm). Runs are put back in place of `Shape::Noop` markers, so a layer with a
+//! transform after tessellation (egui's `Scene`), whose shapes pass through unchanged,
+//! must not hold top-level `Noop`s; the app has no such layer.
 
 use std::sync::{Arc, OnceLock};
 

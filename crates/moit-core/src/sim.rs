@@ -11,7 +11,8 @@
 //!      safe side (> 0 for Falling) and then at or past zero (Dop853, whose dense output
 //!      costs three more evaluations, samples the free cubic Hermite interpolant of the
 //!      step's ends first and builds its own interpolant, sampled again, only for a step
-//!      where those samples bracket a crossing)
+//!      where those samples bracket a crossing or a guard comes closer to zero than it
+//!      moves over the step)
 //!   3. refine each bracket by Illinois regula falsi on g(x(t)) to |Δt| ≤ event_tol
 //!   4. the earliest root wins; the trace gets the state just before and just after the jump
 //! ```
@@ -912,7 +913,9 @@ impl<S: HybridSystem> Simulation<S> {
             // Sample the free interpolant first; only a step where it brackets a
             // crossing pays for the method's dense output, sampled again from scratch.
             let found = self.scan_guards(h, true, false).is_some();
-            if self.guard_nan.is_some() || !found {
+            // A NaN on the Hermite interpolant is not the method's: the dense pass decides.
+            let nan = self.guard_nan.take().is_some();
+            if !found && !nan {
                 return None;
             }
             self.sample_filled = 0;
@@ -923,6 +926,15 @@ impl<S: HybridSystem> Simulation<S> {
     /// Sample every guard of the mode over the current step (`cheap`: interior samples
     /// from the ends' Hermite interpolant) and, with `refine`, locate the earliest
     /// crossing; without, return the first bracket's end as soon as one is found.
+    ///
+    /// The cheap pass is conservative: the Hermite interpolant is off the method's own
+    /// by `O(h⁴)` everywhere in the step, so a guard that grazes zero could be on its
+    /// safe side on one and past zero on the other. It therefore also reports a guard
+    /// that comes closer to zero, at the step's start, a sample or its end, than its
+    /// own variation over those points (`min |g| <= max g - min g`), and the dense pass
+    /// then samples that step again. The interpolants' difference in `g` is smaller
+    /// than `g`'s variation over the step by a factor of about `h³ x⁗ / (384 |ẋ|)`
+    /// (some 1e-4 on a walker step), so only guards well clear of zero skip it.
     // Inlined into its two call sites, so `cheap` and `refine` are constants there.
     #[inline(always)]
     fn scan_guards(&mut self, h: f64, cheap: bool, refine: bool) -> Option<(f64, usize)> {
@@ -941,6 +953,12 @@ impl<S: HybridSystem> Simulation<S> {
             let mut safe: Option<(f64, Option<f64>)> =
                 if side != 0.0 { Some((0.0, None)) } else { None };
             let mut bracket: Option<(f64, Option<f64>, f64, f64)> = None;
+            // The cheap pass's closeness test: least |g| and the range of g seen.
+            let (mut near, mut lo, mut hi) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+            if cheap {
+                let g0 = self.system.guard(mode, j, self.t, &self.x, &self.u);
+                (near, lo, hi) = (g0.abs(), g0, g0);
+            }
             for s in 1..=samples + 1 {
                 let theta = self.sample_theta[s - 1];
                 if best.is_some_and(|(b, _)| theta > b + dtheta) {
@@ -950,6 +968,9 @@ impl<S: HybridSystem> Simulation<S> {
                 if g.is_nan() {
                     self.guard_nan = Some(j);
                     return None;
+                }
+                if cheap {
+                    (near, lo, hi) = (near.min(g.abs()), lo.min(g), hi.max(g));
                 }
                 if side == 0.0 {
                     if g.abs() > zero_tol {
@@ -972,6 +993,9 @@ impl<S: HybridSystem> Simulation<S> {
                     break;
                 }
                 safe = Some((theta, Some(side * g)));
+            }
+            if cheap && near <= hi - lo {
+                return Some((1.0, j)); // too close a call for the cheap interpolant
             }
             if let Some((a, fa, b, fb)) = bracket {
                 if !refine {

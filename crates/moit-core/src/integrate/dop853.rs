@@ -23,8 +23,9 @@
 //! [`Dop853::build_dense`] on a kept step only when something interpolates it (a crossing
 //! to locate, an observer that asks for states inside the step). Guards are sampled inside
 //! a step on the free cubic Hermite interpolant of its ends first, and only a step where
-//! those samples bracket a crossing builds the dense output and is sampled again on it
-//! (see `Simulation`'s event location), so a step with nothing to locate costs 12.
+//! those samples bracket a crossing or come close to one builds the dense output and is
+//! sampled again on it (see `Simulation`'s event location), so a step with nothing near
+//! a guard costs 12.
 //! After a rejected attempt [`Dop853::dense`] still describes the last step it was built
 //! for. (A NaN norm counts as rejected.)
 //!

@@ -8,7 +8,7 @@
 //! |---|---|---|---|---|
 //! | [`Method::Rk4`] | 4 | fixed `dt` | cubic Hermite, order 3 (local error O(h⁴)) | real time, games: same cost every frame, deterministic |
 //! | [`Method::Dopri5`] | 5(4) | adaptive | Dormand–Prince continuous extension, order 4 | analysis, sweeps (default) |
-//! | [`Method::Dop853`] | 8(5,3) | adaptive | order-7 continuous extension | tight tolerances (rtol ≤ 1e-10); the walker scenarios (a kneed-walker step at 1e-10 costs 2.7× less than with Dopri5) |
+//! | [`Method::Dop853`] | 8(5,3) | adaptive | order-7 continuous extension | tight tolerances (rtol ≤ 1e-10); the walker scenarios (a kneed-walker step at 1e-10 costs 2.1× less than with Dopri5) |
 //!
 //! All three are deterministic: the same inputs give bit-identical results.
 
@@ -299,11 +299,11 @@ impl Stepper {
     /// Whether guard samples inside a step should first read the cubic Hermite
     /// interpolant of the step's ends ([`hermite`], free) instead of the method's dense
     /// output: true for Dop853, whose dense output costs three more evaluations per step.
-    /// The driver builds the real dense output and samples again only for a step where
-    /// the cheap samples bracket a crossing, so event times and states come from the
-    /// method's own interpolant; a crossing the cheap samples miss but the dense output
-    /// would show is a dip of the order of the interpolants' difference (`O(h⁴)`)
-    /// between two samples, below what the samples resolve anyway.
+    /// The driver builds the real dense output and samples again for a step where the
+    /// cheap samples bracket a crossing or come close to one (a guard nearer zero than
+    /// its variation over the step), so event times and states come from the method's
+    /// own interpolant and grazing crossings are not lost to the interpolants'
+    /// `O(h⁴)` difference.
     pub(crate) fn samples_from_ends(&self) -> bool {
         matches!(self, Stepper::Dop853(_))
     }
