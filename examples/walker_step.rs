@@ -3,12 +3,15 @@
 //!
 //! ```text
 //! cargo build --release --example walker_step
-//! target/release/examples/walker_step [dopri5|dop853] [RTOL] [REPEATS]
+//! target/release/examples/walker_step [dopri5|dop853] [RTOL] [REPEATS] [fresh|walk]
 //! valgrind --tool=callgrind target/release/examples/walker_step dop853 1e-8 1000
 //! ```
 //!
 //! Prints the mean wall time of a step (the criterion bench `walkers` is the measurement
 //! of record), the integrator's step and evaluation counts, and the state after the step.
+//! `fresh` (the default) starts a new simulation for every step, as the bench's
+//! `kneed-walker step` does; `walk` takes `REPEATS` steps in one simulation (the step size
+//! carries over from step to step, as in any walk), as the bench's `walk step` does.
 
 use std::hint::black_box;
 
@@ -21,10 +24,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let method = args.next().unwrap_or_else(|| "dop853".into());
     let rtol: f64 = args.next().map_or(Ok(1e-8), |s| s.parse())?;
     let repeats: usize = args.next().map_or(Ok(1000), |s| s.parse())?;
+    let walk = match args.next().as_deref() {
+        None | Some("fresh") => false,
+        Some("walk") => true,
+        Some(other) => return Err(format!("mode '{other}': expected fresh or walk").into()),
+    };
     let method = match method.as_str() {
         "dopri5" => Method::dopri5(rtol),
         "dop853" => Method::dop853(rtol),
         other => return Err(format!("method '{other}': expected dopri5 or dop853").into()),
+    };
+    let method = match (
+        method,
+        std::env::var("MOIT_HMAX")
+            .ok()
+            .and_then(|v| v.parse::<f64>().ok()),
+    ) {
+        (Method::Dop853 { rtol, atol, .. }, Some(h_max)) => Method::Dop853 { rtol, atol, h_max },
+        (m, _) => m,
     };
     let opts = SimOptions::with_method(method);
     opts.validate()?;
@@ -33,7 +50,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let x0 = w.post_heel_strike_state(c[0], c[3], c[4]);
     let start = std::time::Instant::now();
     let mut last = None;
-    for _ in 0..repeats.max(1) {
+    if walk {
+        let mut sim = Simulation::new(&w, KneedWalker::KNEE_FREE, black_box(&x0), opts)?;
+        let mut t = 0.0;
+        for _ in 0..repeats.max(1) {
+            let t_next = sim
+                .run_to_event(t + 10.0, &mut (), KneedWalker::is_heel_strike)
+                .map_err(|o| format!("the step did not end in a heel strike: {o}"))?;
+            last = Some((
+                t_next - t,
+                sim.steps(),
+                sim.rhs_evals(),
+                sim.state()[..6].to_vec(),
+            ));
+            t = t_next;
+        }
+    }
+    for _ in 0..if walk { 0 } else { repeats.max(1) } {
         let mut sim = Simulation::new(&w, KneedWalker::KNEE_FREE, black_box(&x0), opts)?;
         let t = sim
             .run_to_event(10.0, &mut (), KneedWalker::is_heel_strike)
@@ -42,6 +75,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let per_step = start.elapsed().as_secs_f64() / repeats.max(1) as f64;
     if let Some((t, steps, rhs, x)) = last {
+        let (steps, rhs) = if walk {
+            (
+                steps as f64 / repeats.max(1) as f64,
+                rhs as f64 / repeats.max(1) as f64,
+            )
+        } else {
+            (steps as f64, rhs as f64)
+        };
         println!(
             "{method}: {:.2} µs a step; {steps} steps, {rhs} evaluations, period {t:.12} s, \
              state {x:.10?}",

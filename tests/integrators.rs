@@ -469,7 +469,13 @@ fn grazing_crossings_are_not_lost_to_dop853s_cheap_samples() {
     // 0.09 s for 0.999), and Dop853 at loose tolerances takes steps of about a second:
     // the cheap Hermite samples are then off by more than the overshoot. Every trough in
     // 200 s must still be found, as on the method's own dense output, at its time.
-    for (rtol, a, samples) in [(1e-5, 0.99, 2), (1e-5, 0.99, 8), (1e-7, 0.999, 8)] {
+    for (rtol, a, samples) in [
+        (1e-5, 0.99, 2),
+        (1e-5, 0.995, 2),
+        (1e-5, 0.99, 8),
+        (1e-6, 0.999, 2),
+        (1e-7, 0.999, 8),
+    ] {
         let sys = SpringWithGuards {
             spring: unit_spring(),
             level0: -a,

@@ -48,6 +48,23 @@ use crate::Error;
 use crate::hybrid::{Direction, HybridSystem, Jump, Mode, Termination};
 use crate::integrate::{Method, Stepper, initial_step};
 
+/// How close to zero, against its variation over the step, a guard may come at an
+/// interior sample of the cheap Hermite interpolant before the step is sampled again on
+/// the method's dense output (see `Simulation::scan_guards`).
+///
+/// The two interpolants agree at the step's ends and differ inside by the cubic
+/// Hermite's error, `h⁴ θ²(1-θ)² x⁗ / 24`, at most `h⁴ x⁗ / 384`. A guard grazing zero
+/// varies over the step by at least about `g̈ h² / 8` (least when its minimum is at the
+/// step's middle), so the interpolants' difference in `g` is below its variation by a
+/// factor of about `(h/T)² / 48` for motion on the time scale `T`: under 1/16 while a
+/// step is shorter than `1.7 T`, which an accurate step is (Dop853 at rtol 1e-8 takes
+/// `h/T` of 0.1-0.4 on the walkers, about 1 at 1e-5 on a unit spring; the tests cover
+/// both). A guard that only starts or ends at zero (just reset, or about to fire in the
+/// next step) is not a close call: its interior samples are a fixed share of its
+/// variation (`θ²` for one leaving zero with zero rate, 1/9 at the first of two
+/// samples), above 1/16.
+const CLOSE_CALL: f64 = 1.0 / 16.0;
+
 /// Settings of a simulation run. Every run is bounded by `t_max`, `max_steps` and
 /// `max_events`.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -381,6 +398,10 @@ pub struct Simulation<S: HybridSystem> {
     /// evaluated it there (NaN otherwise), so arming after the step need not evaluate it
     /// again.
     g_end: Vec<f64>,
+    /// Per guard: its value at the current state (NaN when not known): set where a mode
+    /// starts and carried over from `g_end` after a plain step, so the cheap pass of
+    /// event location need not evaluate it again at the next step's start.
+    g_start: Vec<f64>,
     /// Size of the step just accepted (the one event location and the dense output
     /// describe).
     step_h: f64,
@@ -470,6 +491,7 @@ impl<S: HybridSystem> Simulation<S> {
                 .map(|s| s as f64 / (options.guard_samples + 1) as f64)
                 .collect(),
             g_end: vec![f64::NAN; max_guards],
+            g_start: vec![f64::NAN; max_guards],
             step_h: 0.0,
             dense_ready: false,
             xp: z,
@@ -600,6 +622,7 @@ impl<S: HybridSystem> Simulation<S> {
         for (j, spec) in guards.iter().enumerate() {
             let was = if same_mode { self.armed[j] } else { 0.0 };
             let g = sys.guard(self.mode, j, self.t, &self.x, &self.u);
+            self.g_start[j] = g;
             let want = |v: f64| match spec.direction {
                 Direction::Falling => 1.0,
                 Direction::Rising => -1.0,
@@ -801,11 +824,12 @@ impl<S: HybridSystem> Simulation<S> {
                 // A disarmed guard arms once it is seen strictly on its safe side.
                 let zero_tol = self.options.zero_tol;
                 for (j, spec) in self.system.guards(mode).iter().enumerate() {
+                    self.g_start[j] = if ends_agree { self.g_end[j] } else { f64::NAN };
                     if self.armed[j] != 0.0 {
                         continue;
                     }
-                    let g = if ends_agree && !self.g_end[j].is_nan() {
-                        self.g_end[j]
+                    let g = if !self.g_start[j].is_nan() {
+                        self.g_start[j]
                     } else {
                         self.system.guard(mode, j, self.t, &self.x, &self.u)
                     };
@@ -928,13 +952,14 @@ impl<S: HybridSystem> Simulation<S> {
     /// crossing; without, return the first bracket's end as soon as one is found.
     ///
     /// The cheap pass is conservative: the Hermite interpolant is off the method's own
-    /// by `O(h⁴)` everywhere in the step, so a guard that grazes zero could be on its
-    /// safe side on one and past zero on the other. It therefore also reports a guard
-    /// that comes closer to zero, at the step's start, a sample or its end, than its
-    /// own variation over those points (`min |g| <= max g - min g`), and the dense pass
-    /// then samples that step again. The interpolants' difference in `g` is smaller
-    /// than `g`'s variation over the step by a factor of about `h³ x⁗ / (384 |ẋ|)`
-    /// (some 1e-4 on a walker step), so only guards well clear of zero skip it.
+    /// by `O(h⁴)` inside the step, so a guard that grazes zero could be on its safe side
+    /// at an interior sample of one and past zero on the other. It therefore also
+    /// reports a guard that comes closer to zero at an interior sample than
+    /// [`CLOSE_CALL`] times its variation over the step's start, samples and end
+    /// (`min |g_interior| <= CLOSE_CALL · (max g - min g)`), and the dense pass then
+    /// samples that step again. The step's ends are the same points on both
+    /// interpolants, so a guard at zero there (one just reset, or about to fire in the
+    /// next step) is not by itself a close call.
     // Inlined into its two call sites, so `cheap` and `refine` are constants there.
     #[inline(always)]
     fn scan_guards(&mut self, h: f64, cheap: bool, refine: bool) -> Option<(f64, usize)> {
@@ -956,8 +981,11 @@ impl<S: HybridSystem> Simulation<S> {
             // The cheap pass's closeness test: least |g| and the range of g seen.
             let (mut near, mut lo, mut hi) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY);
             if cheap {
-                let g0 = self.system.guard(mode, j, self.t, &self.x, &self.u);
-                (near, lo, hi) = (g0.abs(), g0, g0);
+                let g0 = match self.g_start[j] {
+                    g if !g.is_nan() => g,
+                    _ => self.system.guard(mode, j, self.t, &self.x, &self.u),
+                };
+                (lo, hi) = (g0, g0);
             }
             for s in 1..=samples + 1 {
                 let theta = self.sample_theta[s - 1];
@@ -970,7 +998,10 @@ impl<S: HybridSystem> Simulation<S> {
                     return None;
                 }
                 if cheap {
-                    (near, lo, hi) = (near.min(g.abs()), lo.min(g), hi.max(g));
+                    (lo, hi) = (lo.min(g), hi.max(g));
+                    if s <= samples {
+                        near = near.min(g.abs());
+                    }
                 }
                 if side == 0.0 {
                     if g.abs() > zero_tol {
@@ -994,7 +1025,7 @@ impl<S: HybridSystem> Simulation<S> {
                 }
                 safe = Some((theta, Some(side * g)));
             }
-            if cheap && near <= hi - lo {
+            if cheap && near <= CLOSE_CALL * (hi - lo) {
                 return Some((1.0, j)); // too close a call for the cheap interpolant
             }
             if let Some((a, fa, b, fb)) = bracket {

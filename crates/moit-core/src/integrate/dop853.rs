@@ -452,8 +452,7 @@ impl Dop853 {
         }
         f(t + h, x1, k_last);
 
-        let e5 = super::error_norm(&self.err5, x, x1, rtol, atol);
-        let e3 = super::error_norm(&self.err3, x, x1, rtol, atol);
+        let (e5, e3) = super::error_norm2(&self.err5, &self.err3, x, x1, rtol, atol);
         let deno = (e5 * e5 + 0.01 * e3 * e3).sqrt();
         if deno > 0.0 {
             h.abs() * e5 * e5 / deno

@@ -145,6 +145,30 @@ pub(crate) fn error_norm(err: &[f64], y0: &[f64], y1: &[f64], rtol: f64, atol: f
     (sum / n).sqrt()
 }
 
+/// [`error_norm`] of two error vectors against the same states, in one pass (the same
+/// sums in the same order, so the same bits as two calls).
+#[inline]
+pub(crate) fn error_norm2(
+    a: &[f64],
+    b: &[f64],
+    y0: &[f64],
+    y1: &[f64],
+    rtol: f64,
+    atol: f64,
+) -> (f64, f64) {
+    let m = a.len().min(b.len());
+    let n = m.max(1) as f64;
+    let (a, b, y0, y1) = (&a[..m], &b[..m], &y0[..m], &y1[..m]);
+    let (mut sa, mut sb) = (0.0, 0.0);
+    for i in 0..m {
+        let sk = atol + rtol * y0[i].abs().max(y1[i].abs());
+        let (ra, rb) = (a[i] / sk, b[i] / sk);
+        sa += ra * ra;
+        sb += rb * rb;
+    }
+    ((sa / n).sqrt(), (sb / n).sqrt())
+}
+
 /// Cubic Hermite interpolation at `t0 + theta·h` through `(x0, f0)` and `(x1, f1)`, the
 /// ends of a step of size `h` and their derivatives (order 3, local error `O(h⁴)`): RK4's
 /// dense output, and the cheap interpolant Dop853's guard samples read (see

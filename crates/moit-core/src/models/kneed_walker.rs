@@ -570,8 +570,15 @@ impl KneedWalker {
 
     #[inline(always)]
     fn qdd(&self, mode: Mode, x: &[f64], u: &[f64]) -> [f64; 3] {
-        let uu = |i: usize| u.get(i).copied().unwrap_or(0.0);
-        let u = [uu(0), uu(1), uu(2)];
+        let u = match *u {
+            [u1, u2, u3, ..] => [u1, u2, u3],
+            _ => {
+                let uu = |i: usize| u.get(i).copied().unwrap_or(0.0);
+                [uu(0), uu(1), uu(2)]
+            }
+        };
+        // One length check for the six angles and rates read below.
+        let x = &x[..6];
         if Self::is_knee_locked(mode) {
             let [r1, r2] = self.qdd_locked(mode, [x[0], x[1]], [x[3], x[4]], u);
             [r1, r2, r2]
@@ -954,8 +961,16 @@ fn sin_cos(x: f64) -> (f64, f64) {
         let c = one_minus_hz + (((1.0 - one_minus_hz) - hz) + z * r);
         (s, c)
     } else {
-        x.sin_cos()
+        sin_cos_std(x)
     }
+}
+
+/// The general case of [`sin_cos`], out of line: a call in the inlined fast path would
+/// make the flow keep its live values on the stack around it.
+#[cold]
+#[inline(never)]
+fn sin_cos_std(x: f64) -> (f64, f64) {
+    x.sin_cos()
 }
 
 fn solve2(a: &Matrix2<f64>, b: &Vector2<f64>) -> Vector2<f64> {
@@ -1003,6 +1018,8 @@ impl HybridSystem for KneedWalker {
     }
     fn flow(&self, mode: Mode, _t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
         let a = self.qdd(mode, x, u);
+        // One length check each instead of one per component.
+        let (x, dx) = (&x[..6], &mut dx[..8]);
         dx[0] = x[3];
         dx[1] = x[4];
         dx[2] = if Self::is_knee_locked(mode) {
@@ -1030,7 +1047,10 @@ impl HybridSystem for KneedWalker {
                 let (s, h) = self.swing_foot(mode, x);
                 h.max(-s)
             }
-            _ => self.hip_height(x),
+            // The hip reaches the slope when the stance leg, at q1 + γ from the slope's
+            // normal, passes horizontal: π/2 - |q1 + γ| has the sign of the hip height
+            // cos(q1 + γ) (and the same zero) wherever a gait can be, without a cosine.
+            _ => std::f64::consts::FRAC_PI_2 - (x[0] + self.slope).abs(),
         }
     }
     fn reset(
