@@ -231,6 +231,29 @@ pub enum OffsetPolicy {
         /// moving the state by a fraction of it.
         distance: f64,
     },
+    /// The capture controller (thesis 6.4.2: "basin of attraction of the walking limit
+    /// cycle is transformed to capture the current state"): at every heel strike the
+    /// offset is the rotation that puts the gait's post-strike stance angle on the
+    /// state's, `b = q1⁺ - stance_angle`, corrected by the stance rate error,
+    /// `+ rate_gain (q̇1⁺ - stance_rate)`, and kept within `max_change` of the last
+    /// step's offset. It reads the state, not the terrain: on a constant slope `γ` the
+    /// gait rotated by `gait_slope - γ` is its fixed point; after a corner the walker's
+    /// own step on the new ground shows the change in `q1⁺` and the offset follows it
+    /// (see the module docs).
+    Capture {
+        /// Slope of the gait walked everywhere (rad): where [`TerrainWalker::start`]
+        /// puts the walker (`b = gait_slope - slope`).
+        gait_slope: f64,
+        /// The gait's `q1` just after a heel strike, in its own frame (rad).
+        stance_angle: f64,
+        /// The gait's `q̇1` just after a heel strike (rad/s).
+        stance_rate: f64,
+        /// Offset per unit of stance rate error (s): a step that starts faster than the
+        /// gait (`q̇1⁺ < stance_rate`) gets a shallower effective slope.
+        rate_gain: f64,
+        /// Largest change of the offset from one step to the next (rad).
+        max_change: f64,
+    },
 }
 
 impl OffsetPolicy {
@@ -243,6 +266,51 @@ impl OffsetPolicy {
                 gait_slope,
                 distance,
             } => gait_slope - terrain.mean_slope(x_foot, x_foot + distance),
+            OffsetPolicy::Capture { gait_slope, .. } => gait_slope - terrain.slope_at(x_foot),
+        }
+    }
+
+    /// The offset for the step that starts just after a heel strike, from the
+    /// post-strike state `x` (`[q1, q2, q3, q̇1, q̇2, q̇3, x_foot, ..]`) and the offset
+    /// `previous` of the step that ended (every policy but [`OffsetPolicy::Capture`]
+    /// reads only the stance foot's position `x[6]`).
+    pub fn next_offset(&self, terrain: &Terrain, x: &[f64], previous: f64) -> f64 {
+        match *self {
+            OffsetPolicy::Capture {
+                stance_angle,
+                stance_rate,
+                rate_gain,
+                max_change,
+                ..
+            } => {
+                let capture = x[0] - stance_angle + rate_gain * (x[3] - stance_rate);
+                // clamp would panic on a negative or NaN bound; min/max do not.
+                capture
+                    .min(previous + max_change)
+                    .max(previous - max_change)
+            }
+            _ => self.offset(terrain, x[6]),
+        }
+    }
+
+    /// The capture policy around the gait `gait` of `gait_slope` (its state just after a
+    /// heel strike, in its own frame: `gait[0] = q1`, `gait[3] = q̇1`).
+    pub fn capture(gait: &[f64], gait_slope: f64, rate_gain: f64, max_change: f64) -> Self {
+        OffsetPolicy::Capture {
+            gait_slope,
+            stance_angle: gait.first().copied().unwrap_or(0.0),
+            stance_rate: gait.get(3).copied().unwrap_or(0.0),
+            rate_gain,
+            max_change,
+        }
+    }
+
+    /// The slope of the gait the policy rotates (`None` for the passive and fixed ones).
+    pub fn gait_slope(&self) -> Option<f64> {
+        match *self {
+            OffsetPolicy::LookAhead { gait_slope, .. }
+            | OffsetPolicy::Capture { gait_slope, .. } => Some(gait_slope),
+            OffsetPolicy::Passive | OffsetPolicy::Fixed { .. } => None,
         }
     }
 }
@@ -574,7 +642,7 @@ impl<S: TerrainPlant> HybridSystem for TerrainWalker<S> {
         if KneedWalker::is_heel_strike(mode, index) && matches!(jump, Jump::To(_)) {
             let n = self.walker.dim();
             xp[n] = self.terrain.slope_at(xp[6]);
-            xp[n + 1] = self.policy.offset(&self.terrain, xp[6]);
+            xp[n + 1] = self.policy.next_offset(&self.terrain, xp, x[n + 1]);
         }
         jump
     }
@@ -629,7 +697,41 @@ pub const KNEED_WALKER_TERRAIN_PARAMS: &[ParamSpec] = &[
         "how far past the new stance foot the controller averages the slope (0: that step's)",
     )
     .live(),
+    ParamSpec::new(
+        "capture",
+        "on/off",
+        0.0,
+        0.0,
+        1.0,
+        "with look_ahead on: 1 = capture the post-strike state (offset = q1 - gait's q1 + gain (q1_dot - gait's)) instead of looking at the terrain",
+    ),
+    ParamSpec::new(
+        "capture_rate_gain",
+        "s",
+        DEFAULT_CAPTURE_RATE_GAIN,
+        0.0,
+        1.0,
+        "capture: offset per unit of stance rate error (a faster start gets a shallower effective slope)",
+    ),
+    ParamSpec::new(
+        "capture_max_change",
+        "rad",
+        DEFAULT_CAPTURE_MAX_CHANGE,
+        0.0,
+        0.78,
+        "capture: largest change of the offset from one step to the next",
+    ),
 ];
+
+/// Default `capture_rate_gain` (s): the middle of the gains (0.2-0.4 s) with which the
+/// entrained walker crosses the thesis's terrain in both orders (tests/
+/// thesis_6_4_terrain_cpg.rs).
+pub const DEFAULT_CAPTURE_RATE_GAIN: f64 = 0.3;
+
+/// Default `capture_max_change` (rad): above the largest change the capture takes on the
+/// thesis's terrain (0.236 rad, the first step after the 0.28 to 0.4 rad corner), so the
+/// bound only stops a runaway offset.
+pub const DEFAULT_CAPTURE_MAX_CHANGE: f64 = 0.3;
 
 /// Default `gait_slope`: the slope of Chen's passive gait, whose entrained version has
 /// the widest basin of the gaits tried (0.03, 0.0504, 0.07 rad on the hills terrain).
@@ -691,22 +793,60 @@ impl TerrainWalker<KneedWalkerCpg> {
                 let _ = cpg.set(spec.key, v);
             }
         }
-        let policy = if p.get("look_ahead") >= 0.5 {
+        let walker = KneedWalkerCpg::from_params(&cpg);
+        let gait_slope = p.get("gait_slope");
+        let policy = if p.get("look_ahead") < 0.5 {
+            OffsetPolicy::Passive
+        } else if p.try_get("capture").is_ok_and(|c| c >= 0.5) {
+            let gain = p
+                .try_get("capture_rate_gain")
+                .unwrap_or(DEFAULT_CAPTURE_RATE_GAIN);
+            let max_change = p
+                .try_get("capture_max_change")
+                .unwrap_or(DEFAULT_CAPTURE_MAX_CHANGE);
+            OffsetPolicy::capture(
+                &Self::entrained_gait(&walker, gait_slope),
+                gait_slope,
+                gain,
+                max_change,
+            )
+        } else {
             OffsetPolicy::LookAhead {
-                gait_slope: p.get("gait_slope"),
+                gait_slope,
                 distance: p.get("look_ahead_distance"),
             }
-        } else {
-            OffsetPolicy::Passive
         };
-        Self::new(KneedWalkerCpg::from_params(&cpg), terrain, policy)
+        Self::new(walker, terrain, policy)
+    }
+
+    /// The entrained cycle of `walker` on `gait_slope` just after a heel strike (its
+    /// full state), found by Newton on the step map from the stored fixed points
+    /// ([`KneedWalkerCpg::default_initial`]); that guess when the search fails.
+    pub fn entrained_gait(walker: &KneedWalkerCpg, gait_slope: f64) -> Vec<f64> {
+        let on_gait = walker.with_walker(KneedWalker {
+            slope: gait_slope,
+            ..*walker.walker()
+        });
+        let (_, guess) = on_gait.default_initial();
+        let options = SimOptions {
+            t_max: 1e4,
+            ..SimOptions::with_method(crate::integrate::Method::dop853(1e-9))
+        };
+        let free = crate::models::walker_cpg::STEP_MAP_FREE;
+        let y: Vec<f64> = free.iter().map(|&i| guess[i]).collect();
+        on_gait
+            .step_map(&guess, options)
+            .and_then(|m| m.fixed_point(&y, &crate::analysis::NewtonOptions::default()))
+            .map(|fp| fp.x)
+            .unwrap_or(guess)
     }
 
     /// A start on the entrained gait of the policy's gait slope (the terrain's slope at
     /// 0 without the controller), rotated onto the terrain at path distance 0.
     pub fn default_initial(&self) -> (Mode, Vec<f64>) {
         let gait_slope = match self.policy {
-            OffsetPolicy::LookAhead { gait_slope, .. } => gait_slope,
+            OffsetPolicy::LookAhead { gait_slope, .. }
+            | OffsetPolicy::Capture { gait_slope, .. } => gait_slope,
             OffsetPolicy::Fixed { offset } => self.terrain.slope_at(0.0) + offset,
             OffsetPolicy::Passive => self.terrain.slope_at(0.0),
         };
@@ -737,7 +877,24 @@ pub fn largest_slope_change<S: TerrainPlant + Clone>(
         gait_slope,
         distance: 0.0,
     };
-    crate::analysis::bisect(0.0, 0.3, 1e-3, |d| {
+    largest_slope_change_with(walker, gait, policy, sign, 0.3, options)
+}
+
+/// [`largest_slope_change`] under any policy rotating a gait, bisecting on `d` in
+/// `[0, up_to]` (the corner is `sign · d` away from the policy's gait slope; 0 for a
+/// policy without one; `up_to` when the walker survives that too).
+pub fn largest_slope_change_with<S: TerrainPlant + Clone>(
+    walker: &S,
+    gait: &[f64],
+    policy: OffsetPolicy,
+    sign: f64,
+    up_to: f64,
+    options: SimOptions,
+) -> f64 {
+    let Some(gait_slope) = policy.gait_slope() else {
+        return 0.0;
+    };
+    crate::analysis::bisect(0.0, up_to, 1e-3, |d| {
         Terrain::steps(&[gait_slope, gait_slope + sign * d], 2.5)
             .map(|t| {
                 let tw = TerrainWalker::new(walker.clone(), t, policy);
