@@ -9,9 +9,10 @@
 ///   5% (the level gait's slow speed mode, |λ| = 0.876); the thesis sees the whole gait
 ///   back "within next a few period".
 /// - 6.4.2: on the thesis's terrain walked from 0.08 to 0.4 rad (each change 0.09-0.12
-///   rad steeper) the entrained walker falls at the first corner: moit's CPG absorbs
-///   0.052 rad towards steeper (the passive walker 0.026), the thesis's never let the
-///   state escape.
+///   rad steeper) the entrained walker with the look-ahead offset alone falls at the
+///   first corner: moit's CPG absorbs 0.052 rad towards steeper (the passive walker
+///   0.026), the thesis's never let the state escape. With the capture controller (the
+///   offset from the post-strike state) it crosses that order, and that row agrees.
 const KNOWN: &[(&str, &str)] = &[
     ("6.2.1", "steps until the step length stays within"),
     (

@@ -132,8 +132,9 @@ fn entrainment_absorbs_larger_slope_changes() {
 /// to 0.12 rad): the entrained walker with the look-ahead offset crosses all four and
 /// settles back on its gait's step length on the last; the passive walker with the same
 /// controller falls at the first corner. In the other order (each change steeper) both
-/// fall at the first corner: the thesis's CPG crossed it, moit's does not (its steeper
-/// basin is 0.052 rad, see above).
+/// fall at the first corner: the thesis's CPG crossed it, moit's does not with the
+/// look-ahead alone (its steeper basin is 0.052 rad, see above); the capture controller
+/// crosses it (`capture_crosses_the_steeper_order`).
 #[test]
 fn thesis_non_smooth_terrain_with_the_cpg() {
     let s = Scenario::builtin("kneed-walker-terrain-steps").unwrap();
@@ -243,7 +244,8 @@ fn off_cycle<S: TerrainPlant>(tw: &TerrainWalker<S>, x: &[f64], g: &[f64]) -> f6
 /// 0.12 rad towards steeper): the look-ahead alone falls at the first corner, the capture
 /// controller crosses all four segments and ends on the gait rotated by the last
 /// segment's offset. The offset never moves by more than its bound in a step; the
-/// largest move (0.236 rad) is the first capture step after the last corner.
+/// largest move (0.236 rad) is the first capture step after the last corner. The walk is
+/// deterministic (the same bits twice).
 #[test]
 fn capture_crosses_the_steeper_order() {
     let g = cpg_gait(0.0504);
@@ -271,6 +273,10 @@ fn capture_crosses_the_steeper_order() {
         "{}",
         last[oi]
     );
+    // Deterministic: the same walk again, bit for bit.
+    let again = tw.walk(&tw.start(&g, 0.0), 60, opts()).unwrap();
+    let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&again.end), bits(&walk.end));
 }
 
 /// Each of the thesis's corners followed by a long segment (3 m on the old slope, 30 m
@@ -378,7 +384,6 @@ fn capture_respects_its_bound() {
 /// towards steeper and 0.194 towards shallower (look-ahead: 0.052 and 0.127); passive
 /// 0.129 and 0.127 (look-ahead: 0.026 and 0.078).
 #[test]
-#[ignore = "release check (~2 s in release): cargo test --release --test thesis_6_4_terrain_cpg -- --ignored"]
 fn capture_absorbs_larger_slope_changes() {
     let (p, c) = (passive_gait(), cpg_gait(0.0504));
     let change = |sign: f64| {

@@ -743,11 +743,15 @@ fn cost_table() -> Result<Experiment, Error> {
 
 /// Thesis 6.4.2 (fig. 6.44): the entrained walker with the look-ahead offset on the
 /// non-smooth terrain, against the passive walker with the same controller, and the
-/// slope change each survives at a corner.
+/// slope change each survives at a corner; the capture controller (`OffsetPolicy::
+/// Capture`) on the same terrain in both orders, entrained and passive.
 fn terrain_experiment() -> Result<Experiment, Error> {
     use crate::models::walker_actions::walker_fixed_point;
     use crate::models::{KneedWalker, KneedWalkerCpg, ModelKind};
-    use crate::terrain::{OffsetPolicy, Terrain, TerrainWalker, largest_slope_change};
+    use crate::terrain::{
+        DEFAULT_CAPTURE_MAX_CHANGE, DEFAULT_CAPTURE_RATE_GAIN, OffsetPolicy, Terrain,
+        TerrainWalker, largest_slope_change,
+    };
 
     let analysis = |e: AnalysisError| Error::Invalid {
         field: "experiment 6.4.2".into(),
@@ -796,8 +800,24 @@ fn terrain_experiment() -> Result<Experiment, Error> {
     let pw = pw_sys.walk(&pw_sys.start(&passive, 0.0), 60, opts)?;
     let mut steeper = terrain.clone();
     steeper.segments.reverse();
-    let sw = TerrainWalker::new(cpg.clone(), steeper, policy);
+    let sw = TerrainWalker::new(cpg.clone(), steeper.clone(), policy);
     let rw = sw.walk(&sw.start(&entrained, 0.0), 60, opts)?;
+    // The capture controller (the offset from the post-strike state) with the registry
+    // model's defaults, in both orders, and the passive walker under it.
+    let capture = |gait: &[f64]| {
+        OffsetPolicy::capture(
+            gait,
+            gait_slope,
+            DEFAULT_CAPTURE_RATE_GAIN,
+            DEFAULT_CAPTURE_MAX_CHANGE,
+        )
+    };
+    let cs = TerrainWalker::new(cpg.clone(), steeper.clone(), capture(&entrained));
+    let csw = cs.walk(&cs.start(&entrained, 0.0), 60, opts)?;
+    let ch = TerrainWalker::new(cpg.clone(), terrain.clone(), capture(&entrained));
+    let chw = ch.walk(&ch.start(&entrained, 0.0), 60, opts)?;
+    let ps = TerrainWalker::new(KneedWalker::default(), steeper, capture(&passive));
+    let psw = ps.walk(&ps.start(&passive, 0.0), 60, opts)?;
     let change = |sign: f64| {
         (
             largest_slope_change(&KneedWalker::default(), &passive, gait_slope, sign, opts),
@@ -805,13 +825,24 @@ fn terrain_experiment() -> Result<Experiment, Error> {
         )
     };
     let (st, sh) = (change(1.0), change(-1.0));
+    let capture_change = |sign: f64| {
+        crate::terrain::largest_slope_change_with(
+            &cpg,
+            &entrained,
+            capture(&entrained),
+            sign,
+            0.6,
+            opts,
+        )
+    };
+    let (cst, csh) = (capture_change(1.0), capture_change(-1.0));
     let mut sim = s.simulation()?;
     let mut trace = Trace::sampled(&sim, 0.01);
     sim.run_until(20.0, &mut trace);
     trace.close(&sim);
     Ok(Experiment {
         section: "6.4.2",
-        claim: "with the CPG and the look-ahead offset the walker crosses terrain of varying slopes (0.08, 0.17, 0.28, 0.4 rad); without the CPG it fails",
+        claim: "with the CPG and the offset action the walker crosses terrain of varying slopes (0.08, 0.17, 0.28, 0.4 rad); without the CPG it fails",
         rows: vec![
             Comparison {
                 quantity: "entrained + look-ahead, slopes 0.4, 0.28, 0.17, 0.08 (3 m each)".into(),
@@ -828,8 +859,26 @@ fn terrain_experiment() -> Result<Experiment, Error> {
             Comparison {
                 quantity: "entrained + look-ahead, slopes 0.08, 0.17, 0.28, 0.4 (each change steeper)".into(),
                 moit: walk_text(&rw),
-                reference: "walks on".into(),
+                reference: "walks on (the basins of entrainment are big enough)".into(),
                 agrees: !rw.fell(),
+            },
+            Comparison {
+                quantity: "entrained + capture (offset from the post-strike state), slopes 0.08, 0.17, 0.28, 0.4".into(),
+                moit: walk_text(&csw),
+                reference: "walks on (\"basin of attraction ... transformed to capture the current state\")".into(),
+                agrees: !csw.fell(),
+            },
+            Comparison {
+                quantity: "entrained + capture, slopes 0.4, 0.28, 0.17, 0.08".into(),
+                moit: walk_text(&chw),
+                reference: "walks on".into(),
+                agrees: !chw.fell(),
+            },
+            Comparison {
+                quantity: "passive + capture, slopes 0.08, 0.17, 0.28, 0.4".into(),
+                moit: walk_text(&psw),
+                reference: "varying the slope results in walking failure".into(),
+                agrees: psw.fell(),
             },
             Comparison {
                 quantity: "largest slope change survived at a corner, towards steeper: passive / entrained".into(),
@@ -842,6 +891,12 @@ fn terrain_experiment() -> Result<Experiment, Error> {
                 moit: format!("{:.3} / {:.3} rad", sh.0, sh.1),
                 reference: "entrainment's basin larger".into(),
                 agrees: sh.1 > 1.5 * sh.0,
+            },
+            Comparison {
+                quantity: "largest slope change survived at a corner, entrained + capture: towards steeper / shallower".into(),
+                moit: format!("{cst:.3} / {csh:.3} rad"),
+                reference: "covers the terrain's changes (0.09-0.12 rad)".into(),
+                agrees: cst.min(csh) > 0.12,
             },
         ],
         trace: Some((

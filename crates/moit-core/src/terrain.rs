@@ -16,6 +16,8 @@
 //!            γ⁺ = slope_at(x_foot⁺),  b⁺ = policy(terrain, x_foot⁺)
 //!   look-ahead policy: b⁺ = γ_gait - mean slope over [x_foot⁺, x_foot⁺ + d]
 //!                     (d = 0: the slope of the step just starting)
+//!   capture policy:    b⁺ = q1⁺ - q1* + k (q̇1⁺ - q̇1*), within Δ of the last b
+//!                     (q1*, q̇1*: the gait's post-strike stance angle and rate)
 //! ```
 //!
 //! **The ground model is per step**: the swing foot lands on the line of slope `γ` through
@@ -41,6 +43,31 @@
 //! 0.4, 0.28, 0.17, 0.08 rad; in the other order (changes of 0.09-0.12 rad towards
 //! steeper) it falls at the first corner.
 //!
+//! **The capture controller** ([`OffsetPolicy::Capture`]; the thesis: "basin of
+//! attraction of the walking limit cycle is transformed to capture the current state
+//! ... More complex control method can be designed"). The offset is a rotation of the
+//! virtual vertical (gravity enters as `N(q - b)`), so it can be chosen from the state
+//! rather than from the terrain: at each heel strike `b⁺ = q1⁺ - q1*` puts the gait's
+//! post-strike stance angle on the state's (the rotated cycle nearest the state in the
+//! stance angle), and `+ k (q̇1⁺ - q̇1*)` trims the energy (a stance leg faster than the
+//! gait's gets a shallower effective slope `γ + b`, which feeds less energy per step).
+//! On a constant slope the rotated gait is its fixed point (`b = γ_gait - γ`). Why not
+//! the look-ahead's jump or a slow ramp: with the walker on the old rotated cycle, the
+//! look-ahead jumps the virtual vertical by the slope change (0.09 rad is outside the
+//! entrained basin of 0.052), and keeping the old offset puts the walker on an
+//! effective slope 0.09-0.12 rad steeper than its gait, where the entrained walker has
+//! no gait beyond about 0.1 rad (it falls on the second step; ramps of 0.0025-0.03 rad
+//! per step, with look-ahead distances up to 3 m, fall as well). The capture lets the
+//! first step on the new slope happen at the old offset, reads its outcome in `q1⁺`
+//! and then rotates by about twice the slope change in one step (0.18-0.24 rad on the
+//! thesis's terrain). With `k = 0.3 s` (the walker crosses in both orders for 0.2-0.4 s)
+//! the entrained walker takes single corners of 0.159 rad towards steeper and 0.194
+//! towards shallower, and crosses the thesis's terrain in both orders; the passive
+//! walker takes 0.129 and 0.127 but falls on the thesis's terrain towards steeper at any
+//! gain tried (0-1 s). After a corner the step length is within 5% in 2-5 strikes, the
+//! state within 1e-3 of the rotated cycle in 14-22 (the tail is the gait's own slowest
+//! multiplier, about 0.75).
+//!
 //! ```
 //! use moit_core::models::{KneedWalkerCpg, ModelKind};
 //! use moit_core::scenario::Scenario;
@@ -56,6 +83,19 @@
 //! let walk = tw.walk(&s.initial, 30, s.sim).unwrap();
 //! assert!(!walk.fell());
 //! assert!(walk.steps[29].x_foot > 6.0); // past the second corner
+//!
+//! // The other order (each change steeper) with the capture controller, selected by the
+//! // registry model's `capture` parameter.
+//! let mut s = s.clone();
+//! s.set("capture=1").unwrap();
+//! let mut steeper = s.terrain.clone().unwrap();
+//! steeper.segments.reverse();
+//! let tw = TerrainWalker::<KneedWalkerCpg>::from_params(&s.params, steeper);
+//! assert!(matches!(tw.policy, OffsetPolicy::Capture { .. }));
+//! let (_, x0) = tw.default_initial();
+//! let walk = tw.walk(&x0, 30, s.sim).unwrap();
+//! assert!(!walk.fell());
+//! assert!(walk.steps[29].x_foot > 9.0); // on the 0.4 rad segment
 //! ```
 
 use std::borrow::Cow;
