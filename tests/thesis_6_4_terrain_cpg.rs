@@ -432,3 +432,20 @@ fn capture_from_params() {
     let (_, x0) = tw.default_initial();
     assert!(tw.crosses(&x0, 60, opts()));
 }
+
+/// The built-in scenario of the steeper-going order selects the capture controller and,
+/// run as the CLI and the app run it, walks past the last corner (9 m) without falling.
+#[test]
+fn the_steeper_going_scenario_crosses_with_capture() {
+    let s = Scenario::builtin("kneed-walker-terrain-steps-up").unwrap();
+    let t = s.terrain.as_ref().unwrap();
+    let slopes: Vec<f64> = t.segments.iter().map(|g| g.slope).collect();
+    assert_eq!(slopes, [0.08, 0.17, 0.28, 0.4]);
+    let mut sim = s.simulation().unwrap();
+    let outcome = sim.run(&mut ());
+    assert!(
+        matches!(outcome, moit::sim::Outcome::TimeUp { .. }),
+        "{outcome}"
+    );
+    assert!(sim.state()[6] > 9.5, "walked {} m", sim.state()[6]);
+}

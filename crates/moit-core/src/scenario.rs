@@ -99,6 +99,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         include_str!("../../../scenarios/kneed-walker-terrain-steps.toml"),
     ),
     (
+        "kneed-walker-terrain-steps-up",
+        include_str!("../../../scenarios/kneed-walker-terrain-steps-up.toml"),
+    ),
+    (
         "compass-gait",
         include_str!("../../../scenarios/compass-gait.toml"),
     ),
