@@ -90,6 +90,29 @@ fn one_step(c: &mut Criterion) {
             })
         });
     }
+    // A step inside a walk: one simulation walks on from step to step, so the step size
+    // carries over from the previous step (as in every walk, sweep and game) instead of
+    // starting from Hairer's initial estimate. The gait is the fixed point, so every
+    // step is the same step.
+    for (name, method) in [("dop853 rtol 1e-8", Method::dop853(1e-8))] {
+        let opts = SimOptions {
+            // The largest bounds `SimOptions::validate` allows: criterion takes many steps.
+            t_max: 1e7,
+            max_steps: 1_000_000_000,
+            max_events: 100_000_000,
+            ..SimOptions::with_method(method)
+        };
+        let mut sim = Simulation::new(&w, KneedWalker::KNEE_FREE, &x0, opts).unwrap();
+        let mut t = 0.0;
+        g.bench_function(format!("{name}, inside a walk"), |b| {
+            b.iter(|| {
+                t = sim
+                    .run_to_event(t + 10.0, &mut (), KneedWalker::is_heel_strike)
+                    .unwrap();
+                black_box(t)
+            })
+        });
+    }
     g.finish();
 }
 

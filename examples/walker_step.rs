@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! cargo build --release --example walker_step
-//! target/release/examples/walker_step [dopri5|dop853] [RTOL] [REPEATS] [fresh|walk]
+//! target/release/examples/walker_step [dopri5|dop853] [RTOL] [REPEATS] [fresh|walk] [H_MAX]
 //! valgrind --tool=callgrind target/release/examples/walker_step dop853 1e-8 1000
 //! ```
 //!
@@ -34,13 +34,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "dop853" => Method::dop853(rtol),
         other => return Err(format!("method '{other}': expected dopri5 or dop853").into()),
     };
-    let method = match (
-        method,
-        std::env::var("MOIT_HMAX")
-            .ok()
-            .and_then(|v| v.parse::<f64>().ok()),
-    ) {
+    // An optional largest step (s), for both methods (default: the library's 0.05 s).
+    let method = match (method, args.next().map(|s| s.parse::<f64>()).transpose()?) {
         (Method::Dop853 { rtol, atol, .. }, Some(h_max)) => Method::Dop853 { rtol, atol, h_max },
+        (Method::Dopri5 { rtol, atol, .. }, Some(h_max)) => Method::Dopri5 { rtol, atol, h_max },
         (m, _) => m,
     };
     let opts = SimOptions::with_method(method);
