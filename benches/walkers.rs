@@ -93,19 +93,29 @@ fn one_step(c: &mut Criterion) {
     // A step inside a walk: one simulation walks on from step to step, so the step size
     // carries over from the previous step (as in every walk, sweep and game) instead of
     // starting from Hairer's initial estimate. The gait is the fixed point, so every
-    // step is the same step.
+    // step is the same step; the walk restarts at t = 0 every ~1,800 steps, because the
+    // event time's rounding tolerance grows with `t` (one fresh start in 1,800 moves the
+    // mean by under 0.1%).
     for (name, method) in [("dop853 rtol 1e-8", Method::dop853(1e-8))] {
-        let opts = SimOptions {
-            // The largest bounds `SimOptions::validate` allows: criterion takes many steps.
-            t_max: 1e7,
-            max_steps: 1_000_000_000,
-            max_events: 100_000_000,
-            ..SimOptions::with_method(method)
-        };
-        let mut sim = Simulation::new(&w, KneedWalker::KNEE_FREE, &x0, opts).unwrap();
-        let mut t = 0.0;
+        let opts = SimOptions::with_method(method);
+        let walk = || Simulation::new(&w, KneedWalker::KNEE_FREE, &x0, opts).unwrap();
+        let (mut sim, mut t) = (walk(), 0.0);
+        let n = 100;
+        for _ in 0..n {
+            t = sim
+                .run_to_event(t + 10.0, &mut (), KneedWalker::is_heel_strike)
+                .unwrap();
+        }
+        eprintln!(
+            "kneed-walker step {name}, inside a walk: {:.2} steps, {:.1} rhs evaluations a step",
+            sim.steps() as f64 / n as f64,
+            sim.rhs_evals() as f64 / n as f64
+        );
         g.bench_function(format!("{name}, inside a walk"), |b| {
             b.iter(|| {
+                if t > 1e3 {
+                    (sim, t) = (walk(), 0.0);
+                }
                 t = sim
                     .run_to_event(t + 10.0, &mut (), KneedWalker::is_heel_strike)
                     .unwrap();

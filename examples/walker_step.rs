@@ -11,7 +11,7 @@
 //! of record), the integrator's step and evaluation counts, and the state after the step.
 //! `fresh` (the default) starts a new simulation for every step, as the bench's
 //! `kneed-walker step` does; `walk` takes `REPEATS` steps in one simulation (the step size
-//! carries over from step to step, as in any walk), as the bench's `walk step` does.
+//! carries over from step to step, as in any walk), as the bench's `…, inside a walk` does.
 
 use std::hint::black_box;
 

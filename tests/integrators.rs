@@ -432,8 +432,9 @@ fn dop853_builds_its_dense_output_only_for_steps_with_a_crossing() {
         sim.steps()
     );
     // With guards at ±0.5 (seven crossings in 20 s) the event steps build it, and so do
-    // the steps near a crossing where a guard comes closer to zero than it moves in the
-    // step (see `grazing_crossings_are_not_lost_to_dop853s_cheap_samples`): against the
+    // the steps near a crossing where a guard comes close to zero at an interior sample
+    // (against its variation over the step; see `sim::CLOSE_CALL` and
+    // `dop853s_cheap_pass_finds_what_its_dense_output_finds`): against the
     // same run sampling only the steps' ends (no cheap pass; the integration is the same),
     // 3 more evaluations for each such close call, a few per crossing and far fewer than
     // the steps.
@@ -512,6 +513,64 @@ fn grazing_crossings_are_not_lost_to_dop853s_cheap_samples() {
                 (g - w).abs() < 1e-2,
                 "rtol {rtol}, a {a}: event at {g}, want {w}"
             );
+        }
+    }
+}
+
+/// [`EventLog`] with the dense output built for every step, so that Dop853's event
+/// location samples the method's own interpolant directly, without the cheap pass.
+#[derive(Default)]
+struct DenseEventLog(EventLog);
+
+impl moit::sim::Observer for DenseEventLog {
+    fn uses_dense_output(&self) -> bool {
+        true
+    }
+    fn on_event(&mut self, e: &moit::sim::Event<'_>) {
+        self.0.on_event(e)
+    }
+}
+
+#[test]
+fn dop853s_cheap_pass_finds_what_its_dense_output_finds() {
+    // Whatever the cheap Hermite pass lets through unsampled, the dense output's own
+    // samples would not have found either: the same events at the same times, at every
+    // tolerance `validate` allows down to rtol 1e-2 (steps of up to ~3.4 s on this unit
+    // spring, where the two interpolants differ most), for guards grazing their trough
+    // by 0.1% to 20% of its depth, with few and many samples.
+    for rtol in [1e-2, 1e-3, 1e-4, 1e-5, 1e-7, 1e-9] {
+        for a in [0.8, 0.9, 0.97, 0.99, 0.995, 0.999] {
+            for samples in [1, 2, 3, 8] {
+                let sys = SpringWithGuards {
+                    spring: unit_spring(),
+                    level0: -a,
+                    level1: 0.3,
+                };
+                let opts = SimOptions {
+                    guard_samples: samples,
+                    t_max: 100.0,
+                    max_events: 1000,
+                    ..SimOptions::with_method(Method::Dop853 {
+                        rtol,
+                        atol: rtol,
+                        h_max: 10.0,
+                    })
+                };
+                let mut cheap = EventLog::default();
+                let mut dense = DenseEventLog::default();
+                let mut sim = Simulation::new(&sys, 0, &[1.0, 0.0], opts).unwrap();
+                sim.run_until(100.0, &mut cheap);
+                let mut sim = Simulation::new(&sys, 0, &[1.0, 0.0], opts).unwrap();
+                sim.run_until(100.0, &mut dense);
+                let times = |log: &EventLog| -> Vec<(f64, usize)> {
+                    log.events.iter().map(|e| (e.t, e.guard)).collect()
+                };
+                assert_eq!(
+                    times(&cheap),
+                    times(&dense.0),
+                    "rtol {rtol}, a {a}, {samples} samples"
+                );
+            }
         }
     }
 }

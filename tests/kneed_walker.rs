@@ -1041,6 +1041,23 @@ fn default_initial_state_check_and_drawing() {
         w.check_initial(KNEE_FREE, &[2.0, 0.2, 0.2, 0.0, 0.0, 0.0, 0.0, 0.0])
             .is_err()
     );
+    // A stance angle wound by a full turn has its hip above the slope too, but the
+    // hip-ground guard (π/2 - |q1 + γ|) could never fire from there: refused, named.
+    let wound = [
+        0.19 + std::f64::consts::TAU,
+        -0.29,
+        -0.29,
+        -1.1,
+        -0.06,
+        -0.06,
+        0.0,
+        0.0,
+    ];
+    let err = w.check_initial(KNEE_FREE, &wound).unwrap_err().to_string();
+    assert!(
+        err.contains("initial.q1") && err.contains("hip above the slope"),
+        "{err}"
+    );
     assert_eq!(w.mode_name(KNEE_LOCKED), "knee-locked");
     assert_eq!(w.state_name(6), "x_foot");
     assert_eq!(w.phase_pairs(), vec![(0, 3), (1, 4), (2, 5)]);

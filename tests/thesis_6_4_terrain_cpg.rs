@@ -449,3 +449,25 @@ fn the_steeper_going_scenario_crosses_with_capture() {
     );
     assert!(sim.state()[6] > 9.5, "walked {} m", sim.state()[6]);
 }
+
+/// The default rate gain (0.3 s) sits inside a range: at 0.2 s and 0.4 s the entrained
+/// walker with the capture controller crosses the thesis's terrain in both orders too
+/// (the module docs' claim), and without the rate term (gain 0) it does not cross the
+/// steeper order.
+#[test]
+fn capture_crosses_for_a_range_of_rate_gains() {
+    let g = cpg_gait(0.0504);
+    let up = Terrain::steps(&[0.08, 0.17, 0.28, 0.4], 3.0).unwrap();
+    let down = Terrain::steps(&[0.4, 0.28, 0.17, 0.08], 3.0).unwrap();
+    let crosses_with = |gain: f64, terrain: &Terrain| {
+        let policy = OffsetPolicy::capture(&g, 0.0504, gain, DEFAULT_CAPTURE_MAX_CHANGE);
+        let tw = TerrainWalker::new(cpg(), terrain.clone(), policy);
+        let walk = tw.walk(&tw.start(&g, 0.0), 60, opts()).unwrap();
+        !walk.fell() && walk.end[6] > 20.0
+    };
+    for gain in [0.2, 0.4] {
+        assert!(crosses_with(gain, &up), "gain {gain}, steeper order");
+        assert!(crosses_with(gain, &down), "gain {gain}, shallower order");
+    }
+    assert!(!crosses_with(0.0, &up), "gain 0 crossed the steeper order");
+}

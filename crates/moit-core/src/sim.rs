@@ -50,19 +50,22 @@ use crate::integrate::{Method, Stepper, initial_step};
 
 /// How close to zero, against its variation over the step, a guard may come at an
 /// interior sample of the cheap Hermite interpolant before the step is sampled again on
-/// the method's dense output (see `Simulation::scan_guards`).
+/// the method's dense output (see `Simulation::scan_guards`): the least factor, used on
+/// steps that are short against the motion (`Simulation::close_call_factor` raises it, to
+/// 1 at most, on long ones).
 ///
 /// The two interpolants agree at the step's ends and differ inside by the cubic
 /// Hermite's error, `h⁴ θ²(1-θ)² x⁗ / 24`, at most `h⁴ x⁗ / 384`. A guard grazing zero
 /// varies over the step by at least about `g̈ h² / 8` (least when its minimum is at the
 /// step's middle), so the interpolants' difference in `g` is below its variation by a
-/// factor of about `(h/T)² / 48` for motion on the time scale `T`: under 1/16 while a
-/// step is shorter than `1.7 T`, which an accurate step is (Dop853 at rtol 1e-8 takes
-/// `h/T` of 0.1-0.4 on the walkers, about 1 at 1e-5 on a unit spring; the tests cover
-/// both). A guard that only starts or ends at zero (just reset, or about to fire in the
-/// next step) is not a close call: its interior samples are a fixed share of its
-/// variation (`θ²` for one leaving zero with zero rate, 1/9 at the first of two
-/// samples), above 1/16.
+/// factor of about `(h/T)² / 48` for motion on the time scale `T`: under 1/16 with a
+/// margin of 3 while `h < T`, and the factor grows as `(h/T)²` beyond (Dop853 takes `h/T`
+/// of 0.1-0.4 on the walkers at rtol 1e-8, up to about 3 on a unit spring at rtol 1e-2;
+/// `tests/integrators.rs` checks that the cheap pass then finds exactly the events the
+/// dense output finds). A guard that only starts or ends at zero (just reset, or about
+/// to fire in the next step) is not a close call with up to two samples: its interior
+/// samples are a fixed share of its variation (`θ²` for one leaving zero with zero rate:
+/// 1/9 at the first of two samples), above 1/16.
 const CLOSE_CALL: f64 = 1.0 / 16.0;
 
 /// Settings of a simulation run. Every run is bounded by `t_max`, `max_steps` and
@@ -402,6 +405,8 @@ pub struct Simulation<S: HybridSystem> {
     /// starts and carried over from `g_end` after a plain step, so the cheap pass of
     /// event location need not evaluate it again at the next step's start.
     g_start: Vec<f64>,
+    /// The close-call factor of the step being located ([`Self::close_call_factor`]).
+    close_call: f64,
     /// Size of the step just accepted (the one event location and the dense output
     /// describe).
     step_h: f64,
@@ -492,6 +497,7 @@ impl<S: HybridSystem> Simulation<S> {
                 .collect(),
             g_end: vec![f64::NAN; max_guards],
             g_start: vec![f64::NAN; max_guards],
+            close_call: CLOSE_CALL,
             step_h: 0.0,
             dense_ready: false,
             xp: z,
@@ -789,6 +795,10 @@ impl<S: HybridSystem> Simulation<S> {
             self.h = self.h.max(h_try);
         }
 
+        if obs.uses_dense_output() {
+            // Built anyway for the observer: event location then samples it directly.
+            self.ensure_dense();
+        }
         let event = self.locate_event(h_try);
         if let Some(j) = self.guard_nan.take() {
             let name = self.system.guards(mode)[j].name;
@@ -801,9 +811,6 @@ impl<S: HybridSystem> Simulation<S> {
             Some((theta, j)) => self.apply_event(theta, j, h_try, obs),
             None => {
                 let t1 = if clipped { t_stop } else { self.t + h_try };
-                if obs.uses_dense_output() {
-                    self.ensure_dense();
-                }
                 {
                     let view = StepView {
                         t0: self.t,
@@ -934,6 +941,7 @@ impl<S: HybridSystem> Simulation<S> {
         }
         self.sample_filled = 0;
         if self.options.guard_samples > 0 && self.stepper.samples_from_ends() && !self.dense_ready {
+            self.close_call = self.close_call_factor();
             // Sample the free interpolant first; only a step where it brackets a
             // crossing pays for the method's dense output, sampled again from scratch.
             let found = self.scan_guards(h, true, false).is_some();
@@ -945,6 +953,36 @@ impl<S: HybridSystem> Simulation<S> {
             self.sample_filled = 0;
         }
         self.scan_guards(h, false, true)
+    }
+
+    /// The close-call factor of the step just accepted (see [`CLOSE_CALL`]): `ρ²` between
+    /// 1/16 and 1, with `ρ = ‖f(t + h) - f(t)‖ / max(‖f(t)‖, ‖f(t + h)‖)` in the error
+    /// norm's weights. `ρ` measures `h/T` from the step's ends (`2 sin(h/2T)` on a
+    /// rotation of period `2πT`), so the factor stays some 48 times above the
+    /// interpolants' estimated difference, `(h/T)² / 48` of the guard's variation, on long
+    /// steps at loose tolerances too; below `ρ = 1/4` the floor 1/16 holds.
+    fn close_call_factor(&self) -> f64 {
+        let (rtol, atol) = match self.options.integrator {
+            Method::Dopri5 { rtol, atol, .. } | Method::Dop853 { rtol, atol, .. } => (rtol, atol),
+            Method::Rk4 { .. } => return 1.0,
+        };
+        let n = self.x.len();
+        let (x0, x1, f0, f1) = (&self.x[..n], &self.x1[..n], &self.f0[..n], &self.f1[..n]);
+        let (mut d, mut a, mut b) = (0.0, 0.0, 0.0);
+        for i in 0..n {
+            let w = 1.0 / (atol + rtol * x0[i].abs().max(x1[i].abs()));
+            let (p, q) = (f0[i] * w, f1[i] * w);
+            d += (q - p) * (q - p);
+            a += p * p;
+            b += q * q;
+        }
+        let rho2 = d / a.max(b).max(f64::MIN_POSITIVE);
+        // NaN (a non-finite derivative) takes the old rule's factor, 1.
+        if rho2.is_nan() {
+            1.0
+        } else {
+            rho2.clamp(CLOSE_CALL, 1.0)
+        }
     }
 
     /// Sample every guard of the mode over the current step (`cheap`: interior samples
@@ -1025,7 +1063,7 @@ impl<S: HybridSystem> Simulation<S> {
                 }
                 safe = Some((theta, Some(side * g)));
             }
-            if cheap && near <= CLOSE_CALL * (hi - lo) {
+            if cheap && near <= self.close_call * (hi - lo) + zero_tol {
                 return Some((1.0, j)); // too close a call for the cheap interpolant
             }
             if let Some((a, fa, b, fb)) = bracket {

@@ -57,15 +57,18 @@
 //! entrained basin of 0.052), and keeping the old offset puts the walker on an
 //! effective slope 0.09-0.12 rad steeper than its gait, where the entrained walker has
 //! no gait beyond about 0.1 rad (it falls on the second step; ramps of 0.0025-0.03 rad
-//! per step, with look-ahead distances up to 3 m, fall as well). The capture lets the
+//! per step, with look-ahead distances up to 3 m, fell as well when the controller was
+//! designed: these ramp runs are not repeated by the tests). The capture lets the
 //! first step on the new slope happen at the old offset, reads its outcome in `q1⁺`
 //! and then rotates by about twice the slope change in one step (0.18-0.24 rad on the
-//! thesis's terrain). With `k = 0.3 s` (the walker crosses in both orders for 0.2-0.4 s)
+//! thesis's terrain). With `k = 0.3 s` (the walker crosses in both orders at 0.2, 0.3
+//! and 0.4 s, and not with `k = 0` towards steeper: tests/thesis_6_4_terrain_cpg.rs)
 //! the entrained walker takes single corners of 0.159 rad towards steeper and 0.194
 //! towards shallower, and crosses the thesis's terrain in both orders; the passive
-//! walker takes 0.129 and 0.127 but falls on the thesis's terrain towards steeper at any
-//! gain tried (0-1 s). After a corner the step length is within 5% in 2-5 strikes, the
-//! state within 1e-3 of the rotated cycle in 14-22 (the tail is the gait's own slowest
+//! walker takes 0.129 and 0.127 but falls on the thesis's terrain towards steeper (at
+//! 0.3 s in `moit reproduce`'s 6.4.2 rows; at every gain from 0 to 1 s tried when the
+//! controller was designed). After a corner the step length is within 5% in 2-5 strikes,
+//! the state within 1e-3 of the rotated cycle in 14-22 (the tail is the gait's own slowest
 //! multiplier, about 0.75).
 //!
 //! ```
@@ -324,10 +327,10 @@ impl OffsetPolicy {
                 ..
             } => {
                 let capture = x[0] - stance_angle + rate_gain * (x[3] - stance_rate);
-                // clamp would panic on a negative or NaN bound; min/max do not.
-                capture
-                    .min(previous + max_change)
-                    .max(previous - max_change)
+                // clamp would panic on a negative or NaN bound; min/max do not, and a
+                // negative or NaN bound is read as 0 (the offset then stays put).
+                let m = max_change.max(0.0);
+                capture.min(previous + m).max(previous - m)
             }
             _ => self.offset(terrain, x[6]),
         }
@@ -763,8 +766,8 @@ pub const KNEED_WALKER_TERRAIN_PARAMS: &[ParamSpec] = &[
     ),
 ];
 
-/// Default `capture_rate_gain` (s): the middle of the gains (0.2-0.4 s) with which the
-/// entrained walker crosses the thesis's terrain in both orders (tests/
+/// Default `capture_rate_gain` (s): between gains (0.2 and 0.4 s) with which the
+/// entrained walker also crosses the thesis's terrain in both orders (tests/
 /// thesis_6_4_terrain_cpg.rs).
 pub const DEFAULT_CAPTURE_RATE_GAIN: f64 = 0.3;
 
@@ -922,7 +925,7 @@ pub fn largest_slope_change<S: TerrainPlant + Clone>(
 
 /// [`largest_slope_change`] under any policy rotating a gait, bisecting on `d` in
 /// `[0, up_to]` (the corner is `sign · d` away from the policy's gait slope; 0 for a
-/// policy without one; `up_to` when the walker survives that too).
+/// policy without one; within 1e-3 of `up_to` when the walker survives that too).
 pub fn largest_slope_change_with<S: TerrainPlant + Clone>(
     walker: &S,
     gait: &[f64],

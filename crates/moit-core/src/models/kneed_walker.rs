@@ -810,7 +810,9 @@ impl KneedWalker {
                 got: x.len(),
             });
         }
-        if self.hip_height(x) <= 0.0 {
+        // The hip-ground guard's range (not `cos(q1 + γ) > 0`, which a stance angle wound
+        // by a full turn also passes and the guard could then never fire).
+        if (x[0] + self.slope).abs() >= std::f64::consts::FRAC_PI_2 || x[0].is_nan() {
             return Err(crate::Error::OutOfRange {
                 field: "initial.q1".into(),
                 value: x[0],
