@@ -518,6 +518,37 @@ fn entrainment(opts: &MetricsOptions) -> Result<Experiment, AnalysisError> {
         reference: format!("a few (at most {FEW_STEPS}) for a push; \"several steps\" for a pull"),
         agrees: worst <= FEW_STEPS,
     });
+    // The same pushes and pulls on the entrained gait of the thesis's slope (0.0504 rad,
+    // the "normal stable gait" the thesis's characters start from), where the slowest
+    // mode is faster (|λ|max 0.53 against the level gait's 0.88).
+    let slope = Scenario::builtin("kneed-walker-cpg-slope")?;
+    let cs = scenario_cycle(&slope, opts)?;
+    for (what, dv, at) in PUSHES.iter().map(|&(w, dv, f)| (w, dv, f * cs.period())) {
+        let r = push_recovery(&slope, &cs, dv, at)?;
+        let n =
+            |n: Option<usize>| n.map_or(format!("more than {}", tol.horizon), |n| n.to_string());
+        rows.push(Comparison {
+            quantity: format!(
+                "slope gait (0.0504 rad): {what} dq1_dot = {dv:+} rad/s, {at:.3} s after heel strike: rhythm and stride back"
+            ),
+            moit: match &r.failure {
+                Some(why) => format!("fell: {why}"),
+                None => format!(
+                    "steps off the period (2%): {}, off the step length (5%): {}; within {:.0e} of the cycle after {} steps",
+                    n(r.period_after),
+                    n(r.step_after),
+                    tol.state,
+                    n(r.converged_after)
+                ),
+            },
+            reference: format!(
+                "within a few (at most {FEW_STEPS}) steps (\"converges to the limit cycle within next a few period\")"
+            ),
+            agrees: r.failure.is_none()
+                && r.period_after.is_some_and(|n| n <= FEW_STEPS)
+                && r.step_after.is_some_and(|n| n <= FEW_STEPS),
+        });
+    }
     Ok(Experiment {
         section: "6.2.1",
         claim: "on level ground the passive walker stops or falls; with the CPG at the hip it settles to a smaller stable cycle and recovers from pushes and pulls within a few steps",
