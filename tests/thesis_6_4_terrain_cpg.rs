@@ -471,3 +471,30 @@ fn capture_crosses_for_a_range_of_rate_gains() {
     }
     assert!(!crosses_with(0.0, &up), "gain 0 crossed the steeper order");
 }
+
+/// The capture controller tracks the entrained gait of its own gait slope, found by
+/// Newton, not the stored cycles' interpolation: one step from it on that slope comes
+/// back to it (on 0.02 and 0.08 rad the interpolated guess is off by 0.03-0.04 rad in
+/// q1, so this fails if the search gives up).
+#[test]
+fn the_capture_gait_is_the_entrained_cycle_of_its_slope() {
+    let w = cpg();
+    for slope in [0.02, 0.08] {
+        let g = TerrainWalker::entrained_gait(&w, slope);
+        let on = w.with_walker(KneedWalker {
+            slope,
+            ..*w.walker()
+        });
+        let map = on.step_map(&g, opts()).unwrap();
+        let free = moit::models::walker_cpg::STEP_MAP_FREE;
+        let y: Vec<f64> = free.iter().map(|&i| g[i]).collect();
+        let back = map.apply(&y).unwrap();
+        let err = back
+            .y
+            .iter()
+            .zip(&y)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(err < 1e-6, "slope {slope}: |P(y) - y| = {err:.1e}");
+    }
+}

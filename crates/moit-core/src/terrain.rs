@@ -864,16 +864,20 @@ impl TerrainWalker<KneedWalkerCpg> {
 
     /// The entrained cycle of `walker` on `gait_slope` just after a heel strike (its
     /// full state), found by Newton on the step map from the stored fixed points
-    /// ([`KneedWalkerCpg::default_initial`]); that guess when the search fails.
+    /// ([`KneedWalkerCpg::default_initial`], interpolated in the slope); that guess when
+    /// the search fails (with the default gains it succeeds from 0 to 0.1 rad; below 0
+    /// the extrapolated guess falls before the section).
     pub fn entrained_gait(walker: &KneedWalkerCpg, gait_slope: f64) -> Vec<f64> {
         let on_gait = walker.with_walker(KneedWalker {
             slope: gait_slope,
             ..*walker.walker()
         });
         let (_, guess) = on_gait.default_initial();
+        // Tight enough that the map's rounding noise stays below Newton's 1e-10 residual
+        // (at rtol 1e-9 the search stalls near 2e-9 on every slope and the guess was kept).
         let options = SimOptions {
             t_max: 1e4,
-            ..SimOptions::with_method(crate::integrate::Method::dop853(1e-9))
+            ..SimOptions::with_method(crate::integrate::Method::dop853(1e-11))
         };
         let free = crate::models::walker_cpg::STEP_MAP_FREE;
         let y: Vec<f64> = free.iter().map(|&i| guess[i]).collect();
