@@ -7,7 +7,8 @@
 /// - 6.2.1: after a push or a pull on level ground the entrained walker's rhythm is back
 ///   within 2% in at most 5 steps, but its step length needs 6-17 steps to stay within
 ///   5% (the level gait's slow speed mode, |λ| = 0.876); the thesis sees the whole gait
-///   back "within next a few period".
+///   back "within next a few period". From the slope gait (|λ|max 0.534) the stride is
+///   back in 0-2 steps, and those rows agree.
 /// - 6.4.2: on the thesis's terrain walked from 0.08 to 0.4 rad (each change 0.09-0.12
 ///   rad steeper) the entrained walker with the look-ahead offset alone falls at the
 ///   first corner: moit's CPG absorbs 0.052 rad towards steeper (the passive walker
