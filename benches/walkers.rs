@@ -93,9 +93,9 @@ fn one_step(c: &mut Criterion) {
     // A step inside a walk: one simulation walks on from step to step, so the step size
     // carries over from the previous step (as in every walk, sweep and game) instead of
     // starting from Hairer's initial estimate. The gait is the fixed point, so every
-    // step is the same step; the walk restarts at t = 0 every ~1,800 steps, because the
-    // event time's rounding tolerance grows with `t` (one fresh start in 1,800 moves the
-    // mean by under 0.1%).
+    // step is the same step; the walk restarts at t = 0 every ~180 steps (100 s), because
+    // the event time's rounding tolerance (4 ulp of `t`) grows with `t` (one fresh start
+    // in 180 moves the mean by under 1%).
     for (name, method) in [("dop853 rtol 1e-8", Method::dop853(1e-8))] {
         let opts = SimOptions::with_method(method);
         let walk = || Simulation::new(&w, KneedWalker::KNEE_FREE, &x0, opts).unwrap();
@@ -113,7 +113,7 @@ fn one_step(c: &mut Criterion) {
         );
         g.bench_function(format!("{name}, inside a walk"), |b| {
             b.iter(|| {
-                if t > 1e3 {
+                if t > 100.0 {
                     (sim, t) = (walk(), 0.0);
                 }
                 t = sim

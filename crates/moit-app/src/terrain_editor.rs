@@ -109,4 +109,16 @@ pub(crate) fn terrain_editor(ui: &mut egui::Ui, state: &mut AppState) {
             let _ = state.set_param("look_ahead", if look { 1.0 } else { 0.0 });
         }
     }
+    if let Ok(on) = state.scenario().params.try_get("capture") {
+        let mut capture = on >= 0.5;
+        if ui
+            .checkbox(&mut capture, "Capture controller")
+            .on_hover_text(
+                "with the look-ahead on: offset from the post-strike state,                  q1 - gait's q1 + capture_rate_gain (q1_dot - gait's), so the walker                  also crosses changes towards steeper (thesis 6.4.2)",
+            )
+            .changed()
+        {
+            let _ = state.set_param("capture", if capture { 1.0 } else { 0.0 });
+        }
+    }
 }

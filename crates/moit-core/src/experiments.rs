@@ -551,7 +551,7 @@ fn entrainment(opts: &MetricsOptions) -> Result<Experiment, AnalysisError> {
     }
     Ok(Experiment {
         section: "6.2.1",
-        claim: "on level ground the passive walker stops or falls; with the CPG at the hip it settles to a smaller stable cycle and recovers from pushes and pulls within a few steps",
+        claim: "on level ground the passive walker stops or falls; with the CPG at the hip it settles to a smaller stable cycle; the entrained walker recovers from pushes and pulls within a few steps (level gait and slope gait)",
         rows,
         trace: Some((
             "kneed-walker-cpg".into(),

@@ -59,13 +59,14 @@ use crate::integrate::{Method, Stepper, initial_step};
 /// varies over the step by at least about `g̈ h² / 8` (least when its minimum is at the
 /// step's middle), so the interpolants' difference in `g` is below its variation by a
 /// factor of about `(h/T)² / 48` for motion on the time scale `T`: under 1/16 with a
-/// margin of 3 while `h < T`, and the factor grows as `(h/T)²` beyond (Dop853 takes `h/T`
-/// of 0.1-0.4 on the walkers at rtol 1e-8, up to about 3 on a unit spring at rtol 1e-2;
-/// `tests/integrators.rs` checks that the cheap pass then finds exactly the events the
-/// dense output finds). A guard that only starts or ends at zero (just reset, or about
-/// to fire in the next step) is not a close call with up to two samples: its interior
-/// samples are a fixed share of its variation (`θ²` for one leaving zero with zero rate:
-/// 1/9 at the first of two samples), above 1/16.
+/// margin of 3 while `h < T`; the factor used grows as `(h/T)²` from `h = T/4` and is 1
+/// from `h ≈ T` on (Dop853 takes `h/T` of 0.1-0.4 on the walkers at rtol 1e-8, up to
+/// about 3 on a unit spring at rtol 1e-2; this module's unit test checks that the cheap
+/// pass finds exactly the events the dense output finds there). A guard that only
+/// starts or ends at zero (just reset, or about to fire in the next step) is not a close
+/// call on a short step with up to two samples: its interior samples are a fixed share
+/// of its variation (`θ²` for one leaving zero with zero rate: 1/9 at the first of two
+/// samples), above 1/16.
 const CLOSE_CALL: f64 = 1.0 / 16.0;
 
 /// Settings of a simulation run. Every run is bounded by `t_max`, `max_steps` and
@@ -407,6 +408,9 @@ pub struct Simulation<S: HybridSystem> {
     g_start: Vec<f64>,
     /// The close-call factor of the step being located ([`Self::close_call_factor`]).
     close_call: f64,
+    /// Whether Dop853's guard samples read the cheap Hermite interpolant first (always,
+    /// but in the unit test that compares the two passes).
+    cheap_pass: bool,
     /// Size of the step just accepted (the one event location and the dense output
     /// describe).
     step_h: f64,
@@ -498,6 +502,7 @@ impl<S: HybridSystem> Simulation<S> {
             g_end: vec![f64::NAN; max_guards],
             g_start: vec![f64::NAN; max_guards],
             close_call: CLOSE_CALL,
+            cheap_pass: true,
             step_h: 0.0,
             dense_ready: false,
             xp: z,
@@ -795,10 +800,6 @@ impl<S: HybridSystem> Simulation<S> {
             self.h = self.h.max(h_try);
         }
 
-        if obs.uses_dense_output() {
-            // Built anyway for the observer: event location then samples it directly.
-            self.ensure_dense();
-        }
         let event = self.locate_event(h_try);
         if let Some(j) = self.guard_nan.take() {
             let name = self.system.guards(mode)[j].name;
@@ -811,6 +812,9 @@ impl<S: HybridSystem> Simulation<S> {
             Some((theta, j)) => self.apply_event(theta, j, h_try, obs),
             None => {
                 let t1 = if clipped { t_stop } else { self.t + h_try };
+                if obs.uses_dense_output() {
+                    self.ensure_dense();
+                }
                 {
                     let view = StepView {
                         t0: self.t,
@@ -940,7 +944,11 @@ impl<S: HybridSystem> Simulation<S> {
             return None;
         }
         self.sample_filled = 0;
-        if self.options.guard_samples > 0 && self.stepper.samples_from_ends() && !self.dense_ready {
+        if self.options.guard_samples > 0
+            && self.cheap_pass
+            && self.stepper.samples_from_ends()
+            && !self.dense_ready
+        {
             self.close_call = self.close_call_factor();
             // Sample the free interpolant first; only a step where it brackets a
             // crossing pays for the method's dense output, sampled again from scratch.
@@ -958,9 +966,12 @@ impl<S: HybridSystem> Simulation<S> {
     /// The close-call factor of the step just accepted (see [`CLOSE_CALL`]): `ρ²` between
     /// 1/16 and 1, with `ρ = ‖f(t + h) - f(t)‖ / max(‖f(t)‖, ‖f(t + h)‖)` in the error
     /// norm's weights. `ρ` measures `h/T` from the step's ends (`2 sin(h/2T)` on a
-    /// rotation of period `2πT`), so the factor stays some 48 times above the
-    /// interpolants' estimated difference, `(h/T)² / 48` of the guard's variation, on long
-    /// steps at loose tolerances too; below `ρ = 1/4` the floor 1/16 holds.
+    /// rotation of period `2πT`), so up to `h ≈ T` the factor stays some 48 times above
+    /// the interpolants' estimated difference, `(h/T)² / 48` of the guard's variation;
+    /// beyond, at 1, the margin shrinks as `48 / (h/T)²` (about 4 at the unit spring's
+    /// 3.4 s steps at rtol 1e-2). Below `ρ = 1/4` the floor 1/16 holds. A heuristic, not a
+    /// bound: the unit test `the_cheap_pass_finds_what_the_dense_output_finds` measures
+    /// it.
     fn close_call_factor(&self) -> f64 {
         let (rtol, atol) = match self.options.integrator {
             Method::Dopri5 { rtol, atol, .. } | Method::Dop853 { rtol, atol, .. } => (rtol, atol),
@@ -977,7 +988,7 @@ impl<S: HybridSystem> Simulation<S> {
             b += q * q;
         }
         let rho2 = d / a.max(b).max(f64::MIN_POSITIVE);
-        // NaN (a non-finite derivative) takes the old rule's factor, 1.
+        // NaN (a non-finite derivative) takes the most conservative factor, 1.
         if rho2.is_nan() {
             1.0
         } else {
@@ -992,9 +1003,10 @@ impl<S: HybridSystem> Simulation<S> {
     /// The cheap pass is conservative: the Hermite interpolant is off the method's own
     /// by `O(h⁴)` inside the step, so a guard that grazes zero could be on its safe side
     /// at an interior sample of one and past zero on the other. It therefore also
-    /// reports a guard that comes closer to zero at an interior sample than
-    /// [`CLOSE_CALL`] times its variation over the step's start, samples and end
-    /// (`min |g_interior| <= CLOSE_CALL · (max g - min g)`), and the dense pass then
+    /// reports a guard that comes closer to zero at an interior sample than the step's
+    /// close-call factor (at least [`CLOSE_CALL`], see [`Self::close_call_factor`]) times
+    /// its variation over the step's start, samples and end
+    /// (`min |g_interior| <= factor · (max g - min g) + zero_tol`), and the dense pass then
     /// samples that step again. The step's ends are the same points on both
     /// interpolants, so a guard at zero there (one just reset, or about to fire in the
     /// next step) is not by itself a close call.
@@ -1627,7 +1639,104 @@ impl Observer for EventLog {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::hybrid::GuardSpec;
     use crate::models::{BouncingBall, MassSpring};
+
+    /// A unit spring (`q = cos t` from `(1, 0)`) with a guard falling through `-depth`
+    /// (grazing the troughs at `-1`) and one rising through 0.3.
+    struct Grazing {
+        depth: f64,
+    }
+
+    const GRAZING_GUARDS: [GuardSpec; 2] = [GuardSpec::falling("down"), GuardSpec::rising("up")];
+
+    impl HybridSystem for Grazing {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn state_name(&self, i: usize) -> Cow<'static, str> {
+            ["q", "v"][i].into()
+        }
+        fn flow(&self, _m: Mode, _t: f64, x: &[f64], _u: &[f64], dx: &mut [f64]) {
+            dx[0] = x[1];
+            dx[1] = -x[0];
+        }
+        fn guards(&self, _m: Mode) -> &[GuardSpec] {
+            &GRAZING_GUARDS
+        }
+        fn guard(&self, _m: Mode, i: usize, _t: f64, x: &[f64], _u: &[f64]) -> f64 {
+            if i == 0 {
+                x[0] + self.depth
+            } else {
+                x[0] - 0.3
+            }
+        }
+        fn reset(
+            &self,
+            m: Mode,
+            _i: usize,
+            _t: f64,
+            x: &[f64],
+            _u: &[f64],
+            xp: &mut [f64],
+        ) -> Jump {
+            xp.copy_from_slice(x);
+            Jump::To(m)
+        }
+    }
+
+    /// Whatever Dop853's cheap Hermite pass lets through unsampled, the dense output's
+    /// own samples would not have found either: with and without the cheap pass, the
+    /// same events at the same times (to the bit), from rtol 1e-9 to 1e-2 (steps of up to
+    /// ~3.4 s on this spring, where the two interpolants differ most), for guards grazing
+    /// their trough by 0.1% to 20% of its depth, with few and many samples. With a
+    /// constant factor of 1/16 (no `close_call_factor`) 16 of these 144 runs lose
+    /// events. The cheap runs must also be cheaper, so the pass is not simply off.
+    #[test]
+    fn the_cheap_pass_finds_what_the_dense_output_finds() {
+        let mut saved = 0u64;
+        for rtol in [1e-2, 1e-3, 1e-4, 1e-5, 1e-7, 1e-9] {
+            for depth in [0.8, 0.9, 0.97, 0.99, 0.995, 0.999] {
+                for samples in [1, 2, 3, 8] {
+                    let opts = SimOptions {
+                        guard_samples: samples,
+                        t_max: 100.0,
+                        max_events: 1000,
+                        ..SimOptions::with_method(Method::Dop853 {
+                            rtol,
+                            atol: rtol,
+                            h_max: 10.0,
+                        })
+                    };
+                    let run = |cheap: bool| {
+                        let mut sim = Simulation::new(Grazing { depth }, 0, &[1.0, 0.0], opts)
+                            .expect("valid options");
+                        sim.cheap_pass = cheap;
+                        let mut log = EventLog::default();
+                        assert!(sim.run_until(100.0, &mut log).is_none());
+                        let events: Vec<(u64, usize)> = log
+                            .events
+                            .iter()
+                            .map(|e| (e.t.to_bits(), e.guard))
+                            .collect();
+                        (events, sim.rhs_evals())
+                    };
+                    let ((cheap, n_cheap), (dense, n_dense)) = (run(true), run(false));
+                    assert!(!dense.is_empty());
+                    assert_eq!(
+                        cheap, dense,
+                        "rtol {rtol}, depth {depth}, {samples} samples"
+                    );
+                    assert!(n_cheap <= n_dense);
+                    saved += n_dense - n_cheap;
+                }
+            }
+        }
+        assert!(
+            saved > 10_000,
+            "the cheap pass saved only {saved} evaluations"
+        );
+    }
 
     /// The dense output is built only when something interpolates it; building it or not
     /// must not change a single bit of the trajectory, and a Dop853 step with nothing to

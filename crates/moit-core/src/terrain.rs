@@ -327,6 +327,9 @@ impl OffsetPolicy {
                 ..
             } => {
                 let capture = x[0] - stance_angle + rate_gain * (x[3] - stance_rate);
+                if !capture.is_finite() {
+                    return previous; // nothing to capture: the offset stays put
+                }
                 // clamp would panic on a negative or NaN bound; min/max do not, and a
                 // negative or NaN bound is read as 0 (the offset then stays put).
                 let m = max_change.max(0.0);

@@ -324,8 +324,9 @@ impl Stepper {
     /// interpolant of the step's ends ([`hermite`], free) instead of the method's dense
     /// output: true for Dop853, whose dense output costs three more evaluations per step.
     /// The driver builds the real dense output and samples again for a step where the
-    /// cheap samples bracket a crossing or come close to one (a guard nearer zero than
-    /// its variation over the step), so event times and states come from the method's
+    /// cheap samples bracket a crossing or come close to one (a guard near zero at an
+    /// interior sample, against its variation over the step; see `sim::CLOSE_CALL`), so
+    /// event times and states come from the method's
     /// own interpolant and grazing crossings are not lost to the interpolants'
     /// `O(h⁴)` difference.
     pub(crate) fn samples_from_ends(&self) -> bool {
