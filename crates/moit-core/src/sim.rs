@@ -406,7 +406,8 @@ pub struct Simulation<S: HybridSystem> {
     /// starts and carried over from `g_end` after a plain step, so the cheap pass of
     /// event location need not evaluate it again at the next step's start.
     g_start: Vec<f64>,
-    /// The close-call factor of the step being located ([`Self::close_call_factor`]).
+    /// The close-call factor of the step being located ([`Self::close_call_factor`]; NaN
+    /// until a guard needs it).
     close_call: f64,
     /// Whether Dop853's guard samples read the cheap Hermite interpolant first (always,
     /// but in the unit test that compares the two passes).
@@ -949,7 +950,7 @@ impl<S: HybridSystem> Simulation<S> {
             && self.stepper.samples_from_ends()
             && !self.dense_ready
         {
-            self.close_call = self.close_call_factor();
+            self.close_call = f64::NAN; // computed when a guard first needs it
             // Sample the free interpolant first; only a step where it brackets a
             // crossing pays for the method's dense output, sampled again from scratch.
             let found = self.scan_guards(h, true, false).is_some();
@@ -961,6 +962,14 @@ impl<S: HybridSystem> Simulation<S> {
             self.sample_filled = 0;
         }
         self.scan_guards(h, false, true)
+    }
+
+    /// [`Self::close_call_factor`] of the step being located, computed once.
+    fn step_close_call(&mut self) -> f64 {
+        if self.close_call.is_nan() {
+            self.close_call = self.close_call_factor();
+        }
+        self.close_call
     }
 
     /// The close-call factor of the step just accepted (see [`CLOSE_CALL`]): `ρ²` between
@@ -1075,7 +1084,11 @@ impl<S: HybridSystem> Simulation<S> {
                 }
                 safe = Some((theta, Some(side * g)));
             }
-            if cheap && near <= self.close_call * (hi - lo) + zero_tol {
+            // The factor is at most 1: most guards are decided without computing it.
+            if cheap
+                && near <= (hi - lo) + zero_tol
+                && near <= self.step_close_call() * (hi - lo) + zero_tol
+            {
                 return Some((1.0, j)); // too close a call for the cheap interpolant
             }
             if let Some((a, fa, b, fb)) = bracket {
