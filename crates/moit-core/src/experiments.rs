@@ -772,6 +772,18 @@ fn cost_table() -> Result<Experiment, Error> {
     })
 }
 
+/// Walk `walker` over `terrain` under `policy` from its `gait` at path distance 0, 60 steps.
+fn walk_terrain<S: crate::terrain::TerrainPlant>(
+    walker: S,
+    terrain: &crate::terrain::Terrain,
+    policy: crate::terrain::OffsetPolicy,
+    gait: &[f64],
+    opts: SimOptions,
+) -> Result<crate::terrain::Walk, Error> {
+    let tw = crate::terrain::TerrainWalker::new(walker, terrain.clone(), policy);
+    tw.walk(&tw.start(gait, 0.0), 60, opts)
+}
+
 /// Thesis 6.4.2 (fig. 6.44): the entrained walker with the look-ahead offset on the
 /// non-smooth terrain, against the passive walker with the same controller, and the
 /// slope change each survives at a corner; the capture controller (`OffsetPolicy::
@@ -781,7 +793,7 @@ fn terrain_experiment() -> Result<Experiment, Error> {
     use crate::models::{KneedWalker, KneedWalkerCpg, ModelKind};
     use crate::terrain::{
         DEFAULT_CAPTURE_MAX_CHANGE, DEFAULT_CAPTURE_RATE_GAIN, OffsetPolicy, Terrain,
-        TerrainWalker, largest_slope_change,
+        largest_slope_change,
     };
 
     let analysis = |e: AnalysisError| Error::Invalid {
@@ -825,16 +837,10 @@ fn terrain_experiment() -> Result<Experiment, Error> {
             o.code()
         ),
     };
-    let tw = TerrainWalker::new(cpg.clone(), terrain.clone(), policy);
-    let cw = tw.walk(&tw.start(&entrained, 0.0), 60, opts)?;
-    let pw_sys = TerrainWalker::new(KneedWalker::default(), terrain.clone(), policy);
-    let pw = pw_sys.walk(&pw_sys.start(&passive, 0.0), 60, opts)?;
     let mut steeper = terrain.clone();
     steeper.segments.reverse();
-    let sw = TerrainWalker::new(cpg.clone(), steeper.clone(), policy);
-    let rw = sw.walk(&sw.start(&entrained, 0.0), 60, opts)?;
     // The capture controller (the offset from the post-strike state) with the registry
-    // model's defaults, in both orders, and the passive walker under it.
+    // model's defaults.
     let capture = |gait: &[f64]| {
         OffsetPolicy::capture(
             gait,
@@ -843,12 +849,47 @@ fn terrain_experiment() -> Result<Experiment, Error> {
             DEFAULT_CAPTURE_MAX_CHANGE,
         )
     };
-    let cs = TerrainWalker::new(cpg.clone(), steeper.clone(), capture(&entrained));
-    let csw = cs.walk(&cs.start(&entrained, 0.0), 60, opts)?;
-    let ch = TerrainWalker::new(cpg.clone(), terrain.clone(), capture(&entrained));
-    let chw = ch.walk(&ch.start(&entrained, 0.0), 60, opts)?;
-    let ps = TerrainWalker::new(KneedWalker::default(), steeper, capture(&passive));
-    let psw = ps.walk(&ps.start(&passive, 0.0), 60, opts)?;
+    let cpg_on = |t: &Terrain, p| walk_terrain(cpg.clone(), t, p, &entrained, opts);
+    let passive_on = |t: &Terrain, p| walk_terrain(KneedWalker::default(), t, p, &passive, opts);
+    // (quantity, walk, the thesis's words, whether the thesis has it walk on)
+    let walks = [
+        (
+            "entrained + look-ahead, slopes 0.4, 0.28, 0.17, 0.08 (3 m each)",
+            cpg_on(&terrain, policy)?,
+            "walks on (the state never escaped the basin)",
+            true,
+        ),
+        (
+            "passive + look-ahead, the same terrain",
+            passive_on(&terrain, policy)?,
+            "varying the slope results in walking failure",
+            false,
+        ),
+        (
+            "entrained + look-ahead, slopes 0.08, 0.17, 0.28, 0.4 (each change steeper)",
+            cpg_on(&steeper, policy)?,
+            "walks on (the basins of entrainment are big enough)",
+            true,
+        ),
+        (
+            "entrained + capture (offset from the post-strike state), slopes 0.08, 0.17, 0.28, 0.4",
+            cpg_on(&steeper, capture(&entrained))?,
+            "walks on (\"basin of attraction ... transformed to capture the current state\")",
+            true,
+        ),
+        (
+            "entrained + capture, slopes 0.4, 0.28, 0.17, 0.08",
+            cpg_on(&terrain, capture(&entrained))?,
+            "walks on",
+            true,
+        ),
+        (
+            "passive + capture, slopes 0.08, 0.17, 0.28, 0.4",
+            passive_on(&steeper, capture(&passive))?,
+            "varying the slope results in walking failure",
+            false,
+        ),
+    ];
     let change = |sign: f64| {
         (
             largest_slope_change(&KneedWalker::default(), &passive, gait_slope, sign, opts),
@@ -874,43 +915,15 @@ fn terrain_experiment() -> Result<Experiment, Error> {
     Ok(Experiment {
         section: "6.4.2",
         claim: "with the CPG and the offset action the walker crosses terrain of varying slopes (0.08, 0.17, 0.28, 0.4 rad); without the CPG it fails",
-        rows: vec![
-            Comparison {
-                quantity: "entrained + look-ahead, slopes 0.4, 0.28, 0.17, 0.08 (3 m each)".into(),
-                moit: walk_text(&cw),
-                reference: "walks on (the state never escaped the basin)".into(),
-                agrees: !cw.fell(),
-            },
-            Comparison {
-                quantity: "passive + look-ahead, the same terrain".into(),
-                moit: walk_text(&pw),
-                reference: "varying the slope results in walking failure".into(),
-                agrees: pw.fell(),
-            },
-            Comparison {
-                quantity: "entrained + look-ahead, slopes 0.08, 0.17, 0.28, 0.4 (each change steeper)".into(),
-                moit: walk_text(&rw),
-                reference: "walks on (the basins of entrainment are big enough)".into(),
-                agrees: !rw.fell(),
-            },
-            Comparison {
-                quantity: "entrained + capture (offset from the post-strike state), slopes 0.08, 0.17, 0.28, 0.4".into(),
-                moit: walk_text(&csw),
-                reference: "walks on (\"basin of attraction ... transformed to capture the current state\")".into(),
-                agrees: !csw.fell(),
-            },
-            Comparison {
-                quantity: "entrained + capture, slopes 0.4, 0.28, 0.17, 0.08".into(),
-                moit: walk_text(&chw),
-                reference: "walks on".into(),
-                agrees: !chw.fell(),
-            },
-            Comparison {
-                quantity: "passive + capture, slopes 0.08, 0.17, 0.28, 0.4".into(),
-                moit: walk_text(&psw),
-                reference: "varying the slope results in walking failure".into(),
-                agrees: psw.fell(),
-            },
+        rows: walks
+            .iter()
+            .map(|(quantity, walk, reference, walks_on)| Comparison {
+                quantity: (*quantity).into(),
+                moit: walk_text(walk),
+                reference: (*reference).into(),
+                agrees: walk.fell() != *walks_on,
+            })
+            .chain([
             Comparison {
                 quantity: "largest slope change survived at a corner, towards steeper: passive / entrained".into(),
                 moit: format!("{:.3} / {:.3} rad", st.0, st.1),
@@ -929,7 +942,8 @@ fn terrain_experiment() -> Result<Experiment, Error> {
                 reference: "covers the terrain's changes (0.09-0.12 rad)".into(),
                 agrees: cst.min(csh) > 0.12,
             },
-        ],
+            ])
+            .collect(),
         trace: Some((
             "kneed-walker-terrain-steps".into(),
             trace,

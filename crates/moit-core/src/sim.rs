@@ -1656,7 +1656,8 @@ mod tests {
     use crate::models::{BouncingBall, MassSpring};
 
     /// A unit spring (`q = cos t` from `(1, 0)`) with a guard falling through `-depth`
-    /// (grazing the troughs at `-1`) and one rising through 0.3.
+    /// (grazing the troughs at `-1`) and one rising through 0.3 (as the integration
+    /// tests' `SpringWithGuards`, here for the private `cheap_pass` switch).
     struct Grazing {
         depth: f64,
     }
@@ -1670,9 +1671,8 @@ mod tests {
         fn state_name(&self, i: usize) -> Cow<'static, str> {
             ["q", "v"][i].into()
         }
-        fn flow(&self, _m: Mode, _t: f64, x: &[f64], _u: &[f64], dx: &mut [f64]) {
-            dx[0] = x[1];
-            dx[1] = -x[0];
+        fn flow(&self, m: Mode, t: f64, x: &[f64], _u: &[f64], dx: &mut [f64]) {
+            MassSpring { m: 1.0, k: 1.0 }.flow(m, t, x, &[0.0], dx)
         }
         fn guards(&self, _m: Mode) -> &[GuardSpec] {
             &GRAZING_GUARDS
