@@ -843,18 +843,12 @@ impl TerrainWalker<KneedWalkerCpg> {
         let gait_slope = p.get("gait_slope");
         let policy = if p.get("look_ahead") < 0.5 {
             OffsetPolicy::Passive
-        } else if p.try_get("capture").is_ok_and(|c| c >= 0.5) {
-            let gain = p
-                .try_get("capture_rate_gain")
-                .unwrap_or(DEFAULT_CAPTURE_RATE_GAIN);
-            let max_change = p
-                .try_get("capture_max_change")
-                .unwrap_or(DEFAULT_CAPTURE_MAX_CHANGE);
+        } else if p.get("capture") >= 0.5 {
             OffsetPolicy::capture(
                 &Self::entrained_gait(&walker, gait_slope),
                 gait_slope,
-                gain,
-                max_change,
+                p.get("capture_rate_gain"),
+                p.get("capture_max_change"),
             )
         } else {
             OffsetPolicy::LookAhead {
@@ -894,12 +888,10 @@ impl TerrainWalker<KneedWalkerCpg> {
     /// A start on the entrained gait of the policy's gait slope (the terrain's slope at
     /// 0 without the controller), rotated onto the terrain at path distance 0.
     pub fn default_initial(&self) -> (Mode, Vec<f64>) {
-        let gait_slope = match self.policy {
-            OffsetPolicy::LookAhead { gait_slope, .. }
-            | OffsetPolicy::Capture { gait_slope, .. } => gait_slope,
+        let gait_slope = self.policy.gait_slope().unwrap_or(match self.policy {
             OffsetPolicy::Fixed { offset } => self.terrain.slope_at(0.0) + offset,
-            OffsetPolicy::Passive => self.terrain.slope_at(0.0),
-        };
+            _ => self.terrain.slope_at(0.0),
+        });
         let on_gait = self.walker.with_walker(KneedWalker {
             slope: gait_slope,
             ..*self.walker.walker()
