@@ -990,7 +990,7 @@ impl<S: HybridSystem> Simulation<S> {
         let (x0, x1, f0, f1) = (&self.x[..n], &self.x1[..n], &self.f0[..n], &self.f1[..n]);
         let (mut d, mut a, mut b) = (0.0, 0.0, 0.0);
         for i in 0..n {
-            let w = 1.0 / (atol + rtol * x0[i].abs().max(x1[i].abs()));
+            let w = 1.0 / crate::integrate::error_scale(x0[i], x1[i], rtol, atol);
             let (p, q) = (f0[i] * w, f1[i] * w);
             d += (q - p) * (q - p);
             a += p * p;

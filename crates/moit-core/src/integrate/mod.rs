@@ -132,13 +132,20 @@ impl std::fmt::Display for Method {
     }
 }
 
+/// The error norm's scale of one component over a step from `y0` to `y1` (Hairer's
+/// `sk = atol + rtol·max(|y0|, |y1|)`).
+#[inline(always)]
+pub(crate) fn error_scale(y0: f64, y1: f64, rtol: f64, atol: f64) -> f64 {
+    atol + rtol * y0.abs().max(y1.abs())
+}
+
 /// Weighted RMS norm used by the adaptive methods (Hairer's `sk = atol + rtol·max|y|`).
 pub(crate) fn error_norm(err: &[f64], y0: &[f64], y1: &[f64], rtol: f64, atol: f64) -> f64 {
     let n = err.len().max(1) as f64;
     let (y0, y1) = (&y0[..err.len()], &y1[..err.len()]);
     let mut sum = 0.0;
     for i in 0..err.len() {
-        let sk = atol + rtol * y0[i].abs().max(y1[i].abs());
+        let sk = error_scale(y0[i], y1[i], rtol, atol);
         let r = err[i] / sk;
         sum += r * r;
     }
@@ -161,7 +168,7 @@ pub(crate) fn error_norm2(
     let (a, b, y0, y1) = (&a[..m], &b[..m], &y0[..m], &y1[..m]);
     let (mut sa, mut sb) = (0.0, 0.0);
     for i in 0..m {
-        let sk = atol + rtol * y0[i].abs().max(y1[i].abs());
+        let sk = error_scale(y0[i], y1[i], rtol, atol);
         let (ra, rb) = (a[i] / sk, b[i] / sk);
         sa += ra * ra;
         sb += rb * rb;
