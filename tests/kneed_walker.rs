@@ -1246,3 +1246,69 @@ fn drawing_shows_which_leg_is_heavier_in_either_stance() {
     assert_eq!(v.mode_name(KNEE_LOCKED_RIGHT), "knee-locked-right");
     assert_eq!(v.mode_count(), 4);
 }
+
+#[test]
+fn the_prepared_flow_is_the_flow_bit_for_bit() {
+    // The simulator forms the walker's parameter products once per step
+    // (`flow_constants`) and evaluates `flow_prepared`; `flow` forms them itself. Both must
+    // write the same bits, in every mode, for unequal legs, and through the wrappers that
+    // forward the constants (the CPG coupling, the terrain walker).
+    use moit::hybrid::FlowConstants;
+    use moit::params::Params;
+    use moit::terrain::{Segment, Terrain, TerrainWalker};
+    fn same<S: HybridSystem>(sys: &S, x: &[f64]) {
+        let u = [0.3, -0.2, 0.1][..sys.input_dim()].to_vec();
+        for mode in 0..sys.mode_count() {
+            let (mut a, mut b) = (vec![0.0; sys.dim()], vec![0.0; sys.dim()]);
+            sys.flow(mode, 0.1, x, &u, &mut a);
+            sys.flow_prepared(mode, &sys.flow_constants(mode), 0.1, x, &u, &mut b);
+            let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&a), bits(&b), "mode {mode}");
+        }
+    }
+    let xs = [0.2, -0.25, -0.6, -1.0, 0.7, 2.0, 0.3, 0.1];
+    let balanced = KneedWalker::default();
+    let unbalanced = KneedWalker {
+        alpha_b: 1.3,
+        ..KneedWalker::default()
+    };
+    for w in [&balanced, &unbalanced] {
+        same(w, &xs);
+        // The constants are what the prepared flow reads: another walker's give another
+        // flow, and none at all are not the walker's.
+        let mut a = [0.0; 8];
+        let mut b = [0.0; 8];
+        w.flow_prepared(0, &w.flow_constants(0), 0.0, &xs, &[], &mut a);
+        let other = KneedWalker {
+            m_s: 0.1,
+            ..KneedWalker::default()
+        };
+        w.flow_prepared(0, &other.flow_constants(0), 0.0, &xs, &[], &mut b);
+        assert_ne!(a[3..6], b[3..6]);
+        assert_ne!(w.flow_constants(0), FlowConstants::default());
+    }
+    // Left and right stance differ for unequal legs.
+    assert_ne!(unbalanced.flow_constants(0), unbalanced.flow_constants(2));
+    let cpg = moit::models::KneedWalkerCpg::from_params(&Params::defaults(
+        "kneed-walker-cpg",
+        moit::models::KNEED_WALKER_CPG_PARAMS,
+    ));
+    let (_, x_cpg) = cpg.default_initial();
+    same(&cpg, &x_cpg);
+    assert_eq!(cpg.flow_constants(1), balanced.flow_constants(1));
+    let terrain = Terrain::new(vec![Segment {
+        length: 10.0,
+        slope: 0.05,
+    }])
+    .unwrap();
+    let tw = TerrainWalker::from_params(
+        &Params::defaults(
+            "kneed-walker-terrain",
+            moit::terrain::KNEED_WALKER_TERRAIN_PARAMS,
+        ),
+        terrain,
+    );
+    let mut x_tw = x_cpg.clone();
+    x_tw.extend([0.05, 0.02]);
+    same(&tw, &x_tw);
+}

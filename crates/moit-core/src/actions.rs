@@ -302,8 +302,9 @@ impl<S: Mechanical> Symmetric<S> {
 
 impl<S: Mechanical> HybridSystem for Symmetric<S> {
     delegate_hybrid_methods!(|s| s.plant =>
-        dim, input_dim, state_name, input_name, mode_count, mode_name, guards);
-    delegate_hybrid_methods!(via with_u => flow, guard, reset, check);
+        dim, input_dim, state_name, input_name, mode_count, mode_name, flow_constants,
+        guards);
+    delegate_hybrid_methods!(via with_u => flow, flow_prepared, guard, reset, check);
 }
 
 /// The conjugacy check: simulate `plant` from `x0` and the controlled system

@@ -116,7 +116,8 @@ struct WithPlane<'a, S: ?Sized> {
 
 impl<S: HybridSystem + ?Sized> HybridSystem for WithPlane<'_, S> {
     delegate_hybrid_methods!(|s| s.inner =>
-        dim, input_dim, state_name, mode_count, mode_name, flow, check);
+        dim, input_dim, state_name, mode_count, mode_name, flow, flow_constants,
+        flow_prepared, check);
     fn guards(&self, mode: Mode) -> &[GuardSpec] {
         &self.guards[mode]
     }

@@ -32,7 +32,7 @@
 use std::borrow::Cow;
 
 use crate::Error;
-use crate::hybrid::{HybridSystem, Jump, Mode, delegate_hybrid_methods};
+use crate::hybrid::{FlowConstants, HybridSystem, Jump, Mode, delegate_hybrid_methods};
 
 /// Largest plant input a [`Controlled`] system supports (inputs live on the stack).
 pub const MAX_INPUTS: usize = 16;
@@ -95,8 +95,9 @@ impl<S: HybridSystem, L: ControlLaw> Controlled<S, L> {
 }
 
 impl<S: HybridSystem, L: ControlLaw> HybridSystem for Controlled<S, L> {
-    delegate_hybrid_methods!(|s| s.plant => dim, state_name, mode_count, mode_name, guards);
-    delegate_hybrid_methods!(via with_u => flow, guard, reset, check);
+    delegate_hybrid_methods!(|s| s.plant =>
+        dim, state_name, mode_count, mode_name, flow_constants, guards);
+    delegate_hybrid_methods!(via with_u => flow, flow_prepared, guard, reset, check);
 }
 
 /// How a plant and an oscillator drive each other.
@@ -170,7 +171,7 @@ impl<P: HybridSystem, O: HybridSystem, C: Coupling> Coupled<P, O, C> {
 
 impl<P: HybridSystem, O: HybridSystem, C: Coupling> HybridSystem for Coupled<P, O, C> {
     delegate_hybrid_methods!(|s| s.plant =>
-        input_dim, input_name, mode_count, mode_name, guards);
+        input_dim, input_name, mode_count, mode_name, flow_constants, guards);
     delegate_hybrid_methods!(via with_plant => guard, check);
     fn dim(&self) -> usize {
         self.plant.dim() + self.oscillator.dim()
@@ -184,10 +185,23 @@ impl<P: HybridSystem, O: HybridSystem, C: Coupling> HybridSystem for Coupled<P, 
         }
     }
     fn flow(&self, mode: Mode, t: f64, x: &[f64], u_ext: &[f64], dx: &mut [f64]) {
+        self.flow_prepared(mode, &self.flow_constants(mode), t, x, u_ext, dx)
+    }
+    fn flow_prepared(
+        &self,
+        mode: Mode,
+        k: &FlowConstants,
+        t: f64,
+        x: &[f64],
+        u_ext: &[f64],
+        dx: &mut [f64],
+    ) {
         let n = self.plant.dim();
         let (xp, xo) = self.split(x);
         let (dxp, dxo) = dx.split_at_mut(n);
-        self.with_up(t, x, u_ext, |u| self.plant.flow(mode, t, xp, u, dxp));
+        self.with_up(t, x, u_ext, |u| {
+            self.plant.flow_prepared(mode, k, t, xp, u, dxp)
+        });
         let mut uo = [0.0; MAX_INPUTS];
         let uo = &mut uo[..self.oscillator.input_dim()];
         self.coupling.oscillator_input(t, xp, uo);

@@ -187,6 +187,29 @@ pub trait HybridSystem {
     /// The flow of `mode`: write `ẋ = f(t, x, u)` into `dx`.
     fn flow(&self, mode: Mode, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]);
 
+    /// Numbers the flow of `mode` forms from the system's parameters alone (products of
+    /// masses and lengths, say), for the simulator to form once per integration step
+    /// instead of once per stage; they are handed back to [`Self::flow_prepared`]. The
+    /// default forms none.
+    fn flow_constants(&self, _mode: Mode) -> FlowConstants {
+        FlowConstants::default()
+    }
+
+    /// [`Self::flow`] with `k = self.flow_constants(mode)` formed beforehand. It must
+    /// write the same `dx` as `flow`, bit for bit (the simulator calls this one, tests and
+    /// tools call `flow`). The default ignores `k` and calls `flow`.
+    fn flow_prepared(
+        &self,
+        mode: Mode,
+        _k: &FlowConstants,
+        t: f64,
+        x: &[f64],
+        u: &[f64],
+        dx: &mut [f64],
+    ) {
+        self.flow(mode, t, x, u, dx)
+    }
+
     /// The guards of `mode` (empty by default).
     fn guards(&self, _mode: Mode) -> &[GuardSpec] {
         &[]
@@ -220,6 +243,18 @@ pub trait HybridSystem {
     }
 }
 
+/// What a flow forms from the parameters of a system and a mode alone
+/// ([`HybridSystem::flow_constants`]): up to [`FlowConstants::LEN`] numbers, in an order
+/// the system chooses. A fixed array, so that forming them allocates nothing and the trait
+/// stays usable as `dyn HybridSystem`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FlowConstants(pub [f64; FlowConstants::LEN]);
+
+impl FlowConstants {
+    /// How many numbers there is room for.
+    pub const LEN: usize = 16;
+}
+
 /// Energy and other conserved or monitored quantities, apart from the dynamics so that
 /// tests and the app can ask for them without every system having to provide them.
 pub trait Invariants {
@@ -233,8 +268,8 @@ pub trait Invariants {
 /// ```text
 ///   delegate_hybrid_methods!(|s| inner => dim, guards, ...);
 ///       each named method forwards unchanged to `inner`, an expression of `s: &Self`
-///   delegate_hybrid_methods!(via with => flow, guard, reset, check);
-///       each named method (of these four, the ones that read a state) calls the wrapper's
+///   delegate_hybrid_methods!(via with => flow, flow_prepared, guard, reset, check);
+///       each named method (of these five, the ones that read a state) calls the wrapper's
 ///       own
 ///       `fn with<R>(&self, mode, t, x, u, f: impl FnOnce(&Inner, &[f64], &[f64]) -> R) -> R`,
 ///       which hands `f` the inner system, the inner system's part of the state and the
@@ -284,6 +319,26 @@ macro_rules! delegate_hybrid_methods {
         fn mode_name(&self, mode: $crate::hybrid::Mode) -> std::borrow::Cow<'static, str> {
             let $s = self;
             $inner.mode_name(mode)
+        }
+    };
+    (@fn flow_constants [to |$s:ident| $inner:expr]) => {
+        fn flow_constants(&self, mode: $crate::hybrid::Mode) -> $crate::hybrid::FlowConstants {
+            let $s = self;
+            $inner.flow_constants(mode)
+        }
+    };
+    (@fn flow_prepared $how:tt) => {
+        fn flow_prepared(
+            &self,
+            mode: $crate::hybrid::Mode,
+            k: &$crate::hybrid::FlowConstants,
+            t: f64,
+            x: &[f64],
+            u: &[f64],
+            dx: &mut [f64],
+        ) {
+            $crate::hybrid::delegate_hybrid_methods!(@call $how self, mode, t, x, u =>
+                flow_prepared(mode, k, t, x, u, dx))
         }
     };
     (@fn guards [to |$s:ident| $inner:expr]) => {
@@ -351,7 +406,7 @@ macro_rules! delegate_hybrid_system {
         impl<$($generics)*> $crate::hybrid::HybridSystem for $ty {
             $crate::hybrid::delegate_hybrid_methods!(|$s| $inner =>
                 dim, input_dim, state_name, input_name, mode_count, mode_name,
-                flow, guards, guard, reset, check);
+                flow, flow_constants, flow_prepared, guards, guard, reset, check);
         }
     };
 }

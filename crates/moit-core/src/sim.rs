@@ -707,6 +707,8 @@ impl<S: HybridSystem> Simulation<S> {
         };
         let mode = self.mode;
         let order = self.options.integrator.order();
+        // The flow's parameter products, once for all of this step's stages.
+        let kc = self.system.flow_constants(mode);
         if self.h <= 0.0 {
             self.h = match fixed {
                 Some(dt) => dt,
@@ -715,7 +717,7 @@ impl<S: HybridSystem> Simulation<S> {
                     let mut evals = 0u64;
                     let mut f = |t: f64, x: &[f64], dx: &mut [f64]| {
                         evals += 1;
-                        sys.flow(mode, t, x, u, dx)
+                        sys.flow_prepared(mode, &kc, t, x, u, dx)
                     };
                     let h = initial_step(
                         &mut f,
@@ -749,7 +751,7 @@ impl<S: HybridSystem> Simulation<S> {
             let mut evals = 0u64;
             let mut f = |t: f64, x: &[f64], dx: &mut [f64]| {
                 evals += 1;
-                sys.flow(mode, t, x, u, dx)
+                sys.flow_prepared(mode, &kc, t, x, u, dx)
             };
             err = self.stepper.attempt(
                 &mut f,
@@ -876,10 +878,11 @@ impl<S: HybridSystem> Simulation<S> {
             return;
         }
         let (sys, u, mode) = (&self.system, &self.u, self.mode);
+        let kc = sys.flow_constants(mode);
         let mut evals = 0u64;
         let mut f = |t: f64, x: &[f64], dx: &mut [f64]| {
             evals += 1;
-            sys.flow(mode, t, x, u, dx)
+            sys.flow_prepared(mode, &kc, t, x, u, dx)
         };
         self.stepper.build_dense(
             &mut f,

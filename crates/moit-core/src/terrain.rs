@@ -105,7 +105,7 @@ use std::borrow::Cow;
 
 use crate::Error;
 use crate::compose::Coupling;
-use crate::hybrid::{HybridSystem, Jump, Mode, delegate_hybrid_methods};
+use crate::hybrid::{FlowConstants, HybridSystem, Jump, Mode, delegate_hybrid_methods};
 use crate::models::{KNEED_WALKER_CPG_PARAMS, KneedWalker, KneedWalkerCpg};
 use crate::params::{ParamSpec, Params};
 use crate::pose::{Drawing, Role, v2};
@@ -649,6 +649,20 @@ impl<S: TerrainPlant> HybridSystem for TerrainWalker<S> {
         }
     }
     fn flow(&self, mode: Mode, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
+        self.flow_prepared(mode, &self.flow_constants(mode), t, x, u, dx)
+    }
+    fn flow_constants(&self, mode: Mode) -> FlowConstants {
+        self.walker.flow_constants(mode)
+    }
+    fn flow_prepared(
+        &self,
+        mode: Mode,
+        k: &FlowConstants,
+        t: f64,
+        x: &[f64],
+        u: &[f64],
+        dx: &mut [f64],
+    ) {
         let n = self.walker.dim();
         let b = x[n + 1];
         let mut v = [0.0; 3];
@@ -666,7 +680,8 @@ impl<S: TerrainPlant> HybridSystem for TerrainWalker<S> {
             }
         }
         // The walker's flow does not read its slope either (only guards and resets do).
-        self.walker.flow(mode, t, &x[..n], &v, &mut dx[..n]);
+        self.walker
+            .flow_prepared(mode, k, t, &x[..n], &v, &mut dx[..n]);
         dx[n] = 0.0;
         dx[n + 1] = 0.0;
     }

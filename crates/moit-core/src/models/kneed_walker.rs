@@ -137,7 +137,7 @@ use std::borrow::Cow;
 
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
-use crate::hybrid::{GuardSpec, HybridSystem, Invariants, Jump, Mode, Termination};
+use crate::hybrid::{FlowConstants, GuardSpec, HybridSystem, Invariants, Jump, Mode, Termination};
 use crate::params::{ParamSpec, Params};
 use crate::pose::{Drawing, Role, v2};
 
@@ -484,9 +484,10 @@ impl KneedWalker {
         self.g * (c1 * q[0].cos() - c2 * q[1].cos() - c3 * q[2].cos())
     }
 
-    /// The parameter products of the flow in `mode`, formed once per evaluation (the
-    /// walker's fields are public and callers build walkers on the fly, so nothing is
-    /// cached in `self`).
+    /// The parameter products of the flow in `mode`. The walker's fields are public and
+    /// callers build walkers on the fly, so nothing is cached in `self`: the simulator
+    /// forms them once per step through [`HybridSystem::flow_constants`], and a direct
+    /// [`HybridSystem::flow`] forms them for its one evaluation.
     #[inline(always)]
     fn coeffs(&self, mode: Mode) -> Coeffs {
         let legs = self.leg_masses(mode);
@@ -510,8 +511,7 @@ impl KneedWalker {
     /// same terms one by one). Three `sin_cos` (of `q1, q2, q3`; the differences by the
     /// angle-sum identities) and one division (Cramer's rule on the symmetric `M`).
     #[inline(always)]
-    fn qdd_free(&self, mode: Mode, q: [f64; 3], qd: [f64; 3], u: [f64; 3]) -> [f64; 3] {
-        let k = self.coeffs(mode);
+    fn qdd_free(k: &Coeffs, q: [f64; 3], qd: [f64; 3], u: [f64; 3]) -> [f64; 3] {
         let (s1, c1) = sin_cos(q[0]);
         let (s2, c2) = sin_cos(q[1]);
         let (s3, c3) = sin_cos(q[2]);
@@ -541,8 +541,7 @@ impl KneedWalker {
     /// `[q̈1, q̈2]` of the knee-locked phase (`q3 = q2`): `(Sᵀ M S) q̈_r = Sᵀ (u - C q̇ - N)`
     /// with `S = [[1,0],[0,1],[0,1]]`; two `sin_cos`, one division.
     #[inline(always)]
-    fn qdd_locked(&self, mode: Mode, q: [f64; 2], qd: [f64; 2], u: [f64; 3]) -> [f64; 2] {
-        let k = self.coeffs(mode);
+    fn qdd_locked(k: &Coeffs, q: [f64; 2], qd: [f64; 2], u: [f64; 3]) -> [f64; 2] {
         let (s1, c1) = sin_cos(q[0]);
         let (s2, c2) = sin_cos(q[1]);
         // q3 = q2: s13 = s12, c13 = c12, s23 = 0, c23 = 1.
@@ -570,6 +569,11 @@ impl KneedWalker {
 
     #[inline(always)]
     fn qdd(&self, mode: Mode, x: &[f64], u: &[f64]) -> [f64; 3] {
+        Self::qdd_with(&self.coeffs(mode), mode, x, u)
+    }
+
+    #[inline(always)]
+    fn qdd_with(k: &Coeffs, mode: Mode, x: &[f64], u: &[f64]) -> [f64; 3] {
         let u = match *u {
             [u1, u2, u3, ..] => [u1, u2, u3],
             _ => {
@@ -580,10 +584,10 @@ impl KneedWalker {
         // One length check for the six angles and rates read below.
         let x = &x[..6];
         if Self::is_knee_locked(mode) {
-            let [r1, r2] = self.qdd_locked(mode, [x[0], x[1]], [x[3], x[4]], u);
+            let [r1, r2] = Self::qdd_locked(k, [x[0], x[1]], [x[3], x[4]], u);
             [r1, r2, r2]
         } else {
-            self.qdd_free(mode, [x[0], x[1], x[2]], [x[3], x[4], x[5]], u)
+            Self::qdd_free(k, [x[0], x[1], x[2]], [x[3], x[4], x[5]], u)
         }
     }
 
@@ -929,6 +933,31 @@ struct Coeffs {
     g3: f64,
 }
 
+impl Coeffs {
+    fn pack(&self) -> FlowConstants {
+        let mut k = FlowConstants::default();
+        k.0[..9].copy_from_slice(&[
+            self.k12, self.k13, self.k23, self.m11, self.m22, self.m33, self.g1, self.g2, self.g3,
+        ]);
+        k
+    }
+    #[inline(always)]
+    fn unpack(k: &FlowConstants) -> Self {
+        let [k12, k13, k23, m11, m22, m33, g1, g2, g3, ..] = k.0;
+        Self {
+            k12,
+            k13,
+            k23,
+            m11,
+            m22,
+            m33,
+            g1,
+            g2,
+            g3,
+        }
+    }
+}
+
 /// fdlibm's `__kernel_sin` / `__kernel_cos` minimax coefficients on [-π/4, π/4], with
 /// fdlibm's digits (which say more than an f64 holds).
 #[allow(clippy::excessive_precision)]
@@ -1018,8 +1047,22 @@ impl HybridSystem for KneedWalker {
         }
         .into()
     }
-    fn flow(&self, mode: Mode, _t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
-        let a = self.qdd(mode, x, u);
+    fn flow(&self, mode: Mode, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
+        self.flow_prepared(mode, &self.flow_constants(mode), t, x, u, dx)
+    }
+    fn flow_constants(&self, mode: Mode) -> FlowConstants {
+        self.coeffs(mode).pack()
+    }
+    fn flow_prepared(
+        &self,
+        mode: Mode,
+        k: &FlowConstants,
+        _t: f64,
+        x: &[f64],
+        u: &[f64],
+        dx: &mut [f64],
+    ) {
+        let a = Self::qdd_with(&Coeffs::unpack(k), mode, x, u);
         // One length check each instead of one per component.
         let (x, dx) = (&x[..6], &mut dx[..8]);
         dx[0] = x[3];
