@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! cargo build --release --example walker_step
-//! target/release/examples/walker_step [dopri5|dop853] [RTOL] [REPEATS] [fresh|walk] [H_MAX]
+//! target/release/examples/walker_step [dopri5|dop853|vern7] [RTOL] [REPEATS] [fresh|walk] [H_MAX]
 //! valgrind --tool=callgrind target/release/examples/walker_step dop853 1e-8 1000
 //! ```
 //!
@@ -32,11 +32,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let method = match method.as_str() {
         "dopri5" => Method::dopri5(rtol),
         "dop853" => Method::dop853(rtol),
-        other => return Err(format!("method '{other}': expected dopri5 or dop853").into()),
+        "vern7" => Method::vern7(rtol),
+        other => {
+            return Err(format!("method '{other}': expected dopri5, dop853 or vern7").into());
+        }
     };
     // An optional largest step (s), for both methods (default: the library's 0.05 s).
     let method = match (method, args.next().map(|s| s.parse::<f64>()).transpose()?) {
         (Method::Dop853 { rtol, atol, .. }, Some(h_max)) => Method::Dop853 { rtol, atol, h_max },
+        (Method::Vern7 { rtol, atol, .. }, Some(h_max)) => Method::Vern7 { rtol, atol, h_max },
         (Method::Dopri5 { rtol, atol, .. }, Some(h_max)) => Method::Dopri5 { rtol, atol, h_max },
         (m, _) => m,
     };

@@ -21,6 +21,11 @@ fn fixed(method: &str, h: f64) -> Method {
             atol: 0.1,
             h_max: h,
         },
+        "vern7" => Method::Vern7 {
+            rtol: 0.1,
+            atol: 0.1,
+            h_max: h,
+        },
         _ => Method::Dop853 {
             rtol: 0.1,
             atol: 0.1,
@@ -75,6 +80,11 @@ fn energy_error_shrinks_at_dopri5_order() {
 }
 
 #[test]
+fn energy_error_shrinks_at_vern7_order() {
+    check_order("vern7", 0.4, 7.0);
+}
+
+#[test]
 fn energy_error_shrinks_at_dop853_order() {
     check_order("dop853", 0.5, 8.0);
 }
@@ -82,7 +92,11 @@ fn energy_error_shrinks_at_dop853_order() {
 #[test]
 fn adaptive_energy_is_conserved_to_tolerance() {
     let model = unit_spring();
-    for method in [Method::dopri5(1e-10), Method::dop853(1e-12)] {
+    for method in [
+        Method::dopri5(1e-10),
+        Method::dop853(1e-12),
+        Method::vern7(1e-12),
+    ] {
         let mut sim =
             Simulation::new(&model, 0, &[1.0, 0.0], SimOptions::with_method(method)).unwrap();
         let mut max_err: f64 = 0.0;
@@ -142,6 +156,18 @@ fn event_time_converges_at_dopri5_order() {
 }
 
 #[test]
+fn event_time_converges_at_vern7_order() {
+    // The interpolant is of order 6 (local error O(h⁷)).
+    let (a, b) = (
+        event_time_error("vern7", 0.52),
+        event_time_error("vern7", 0.26),
+    );
+    let p = order(a, b);
+    eprintln!("vern7 event-time order {p:.2} ({a:e} -> {b:e})");
+    assert!(p > 5.5, "vern7 event errors {a:e} {b:e}, order {p}");
+}
+
+#[test]
 fn event_time_converges_at_dop853_order() {
     let (a, b) = (
         event_time_error("dop853", 0.52),
@@ -159,7 +185,11 @@ fn event_time_accurate_to_1e_12_at_tight_tolerance() {
         level0: 0.5,
         level1: 10.0,
     };
-    for method in [Method::dopri5(1e-13), Method::dop853(1e-13)] {
+    for method in [
+        Method::dopri5(1e-13),
+        Method::dop853(1e-13),
+        Method::vern7(1e-13),
+    ] {
         let mut sim =
             Simulation::new(&sys, 0, &[1.0, 0.0], SimOptions::with_method(method)).unwrap();
         let mut log = EventLog::default();
@@ -392,6 +422,16 @@ fn a_dip_inside_a_step_is_located_by_every_method() {
             atol: 1e-6,
             h_max: 2.0,
         },
+        Method::Vern7 {
+            rtol: 1e-12,
+            atol: 1e-12,
+            h_max: 2.0,
+        },
+        Method::Vern7 {
+            rtol: 1e-6,
+            atol: 1e-6,
+            h_max: 2.0,
+        },
     ] {
         let opts = SimOptions {
             guard_samples: 8,
@@ -400,7 +440,7 @@ fn a_dip_inside_a_step_is_located_by_every_method() {
         let mut sim = Simulation::new(&sys, 0, &[1.0, 0.0], opts).unwrap();
         let t = sim.run_to_event(10.0, &mut (), |_, _| true).unwrap();
         let tol = match method {
-            Method::Dop853 { rtol, .. } if rtol > 1e-9 => 1e-4,
+            Method::Dop853 { rtol, .. } | Method::Vern7 { rtol, .. } if rtol > 1e-9 => 1e-4,
             _ => 1e-9,
         };
         assert!(
@@ -469,7 +509,11 @@ fn grazing_crossings_are_not_lost_to_dop853s_cheap_samples() {
     // q = cos t dips below -a for only 2 acos(a) s at each trough (0.28 s for a = 0.99,
     // 0.09 s for 0.999), and Dop853 at loose tolerances takes steps of about a second:
     // the cheap Hermite samples are then off by more than the overshoot. Every trough in
-    // 200 s must still be found, as on the method's own dense output, at its time.
+    // 200 s must still be found, as on the method's own dense output, at its time. (Vern7
+    // samples the same way; `sim`'s unit test `the_cheap_pass_finds_what_the_dense_output_finds`
+    // checks both methods' cheap passes against their dense ones. Vern7's longer steps at
+    // these tolerances put two samples a step too far apart for the 0.09 s troughs, on its
+    // own interpolant as well: `guard_samples` or `h_max` bound that, as the docs say.)
     for (rtol, a, samples) in [
         (1e-5, 0.99, 2),
         (1e-5, 0.995, 2),

@@ -701,9 +701,9 @@ impl<S: HybridSystem> Simulation<S> {
         }
         let (rtol, atol, h_max, fixed) = match self.options.integrator {
             Method::Rk4 { dt } => (0.0, 0.0, dt, Some(dt)),
-            Method::Dopri5 { rtol, atol, h_max } | Method::Dop853 { rtol, atol, h_max } => {
-                (rtol, atol, h_max, None)
-            }
+            Method::Dopri5 { rtol, atol, h_max }
+            | Method::Dop853 { rtol, atol, h_max }
+            | Method::Vern7 { rtol, atol, h_max } => (rtol, atol, h_max, None),
         };
         let mode = self.mode;
         let order = self.options.integrator.order();
@@ -986,7 +986,9 @@ impl<S: HybridSystem> Simulation<S> {
     /// it.
     fn close_call_factor(&self) -> f64 {
         let (rtol, atol) = match self.options.integrator {
-            Method::Dopri5 { rtol, atol, .. } | Method::Dop853 { rtol, atol, .. } => (rtol, atol),
+            Method::Dopri5 { rtol, atol, .. }
+            | Method::Dop853 { rtol, atol, .. }
+            | Method::Vern7 { rtol, atol, .. } => (rtol, atol),
             Method::Rk4 { .. } => return 1.0,
         };
         let n = self.x.len();
@@ -1701,7 +1703,8 @@ mod tests {
         }
     }
 
-    /// Whatever Dop853's cheap Hermite pass lets through unsampled, the dense output's
+    /// Whatever the cheap Hermite pass (Dop853's and Vern7's) lets through unsampled, the
+    /// dense output's
     /// own samples would not have found either: with and without the cheap pass, the
     /// same events at the same times (to the bit), from rtol 1e-9 to 1e-2 (steps of up to
     /// ~3.4 s on this spring, where the two interpolants differ most), for guards grazing
@@ -1711,18 +1714,29 @@ mod tests {
     #[test]
     fn the_cheap_pass_finds_what_the_dense_output_finds() {
         let mut saved = 0u64;
-        for rtol in [1e-2, 1e-3, 1e-4, 1e-5, 1e-7, 1e-9] {
+        let methods = [
+            |rtol| Method::Dop853 {
+                rtol,
+                atol: rtol,
+                h_max: 10.0,
+            },
+            |rtol| Method::Vern7 {
+                rtol,
+                atol: rtol,
+                h_max: 10.0,
+            },
+        ];
+        for (method, rtol) in methods
+            .iter()
+            .flat_map(|m| [1e-2, 1e-3, 1e-4, 1e-5, 1e-7, 1e-9].map(|r| (m(r), r)))
+        {
             for depth in [0.8, 0.9, 0.97, 0.99, 0.995, 0.999] {
                 for samples in [1, 2, 3, 8] {
                     let opts = SimOptions {
                         guard_samples: samples,
                         t_max: 100.0,
                         max_events: 1000,
-                        ..SimOptions::with_method(Method::Dop853 {
-                            rtol,
-                            atol: rtol,
-                            h_max: 10.0,
-                        })
+                        ..SimOptions::with_method(method)
                     };
                     let run = |cheap: bool| {
                         let mut sim = Simulation::new(Grazing { depth }, 0, &[1.0, 0.0], opts)
@@ -1739,17 +1753,14 @@ mod tests {
                     };
                     let ((cheap, n_cheap), (dense, n_dense)) = (run(true), run(false));
                     assert!(!dense.is_empty());
-                    assert_eq!(
-                        cheap, dense,
-                        "rtol {rtol}, depth {depth}, {samples} samples"
-                    );
+                    assert_eq!(cheap, dense, "{method}, depth {depth}, {samples} samples");
                     assert!(n_cheap <= n_dense);
                     saved += n_dense - n_cheap;
                 }
             }
         }
         assert!(
-            saved > 10_000,
+            saved > 20_000,
             "the cheap pass saved only {saved} evaluations"
         );
     }

@@ -18,10 +18,12 @@
 mod dop853;
 mod dopri5;
 mod rk4;
+mod vern7;
 
 pub(crate) use dop853::Dop853;
 pub(crate) use dopri5::Dopri5;
 pub(crate) use rk4::Rk4;
+pub(crate) use vern7::Vern7;
 
 /// Which integrator a simulation uses, with its settings.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -43,6 +45,15 @@ pub enum Method {
     },
     /// Adaptive Dormand–Prince 8(5,3) (Hairer, Nørsett & Wanner's DOP853).
     Dop853 {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance.
+        atol: f64,
+        /// Largest step allowed (seconds).
+        h_max: f64,
+    },
+    /// Adaptive Verner 7(6) ("most efficient" pair RKV76.IIa, Verner 2010).
+    Vern7 {
         /// Relative tolerance.
         rtol: f64,
         /// Absolute tolerance.
@@ -75,6 +86,14 @@ impl Method {
             h_max: 0.05,
         }
     }
+    /// Vern7 with `rtol`, `atol = rtol`, `h_max = 0.05 s`.
+    pub fn vern7(rtol: f64) -> Self {
+        Method::Vern7 {
+            rtol,
+            atol: rtol,
+            h_max: 0.05,
+        }
+    }
     /// Fixed-step RK4 with step `dt`.
     pub fn rk4(dt: f64) -> Self {
         Method::Rk4 { dt }
@@ -85,6 +104,7 @@ impl Method {
             Method::Rk4 { .. } => 4,
             Method::Dopri5 { .. } => 5,
             Method::Dop853 { .. } => 8,
+            Method::Vern7 { .. } => 7,
         }
     }
     /// Check the settings; the error names the field and the allowed range.
@@ -102,7 +122,9 @@ impl Method {
                     return bad("dt", dt, "(0, 1] s");
                 }
             }
-            Method::Dopri5 { rtol, atol, h_max } | Method::Dop853 { rtol, atol, h_max } => {
+            Method::Dopri5 { rtol, atol, h_max }
+            | Method::Dop853 { rtol, atol, h_max }
+            | Method::Vern7 { rtol, atol, h_max } => {
                 if !(rtol.is_finite() && (1e-15..=1e-1).contains(&rtol)) {
                     return bad("rtol", rtol, "[1e-15, 0.1]");
                 }
@@ -127,6 +149,9 @@ impl std::fmt::Display for Method {
             }
             Method::Dop853 { rtol, atol, h_max } => {
                 write!(f, "dop853 (rtol {rtol:e}, atol {atol:e}, h_max {h_max} s)")
+            }
+            Method::Vern7 { rtol, atol, h_max } => {
+                write!(f, "vern7 (rtol {rtol:e}, atol {atol:e}, h_max {h_max} s)")
             }
         }
     }
@@ -254,6 +279,7 @@ pub(crate) enum Stepper {
     Rk4(Rk4),
     Dopri5(Dopri5),
     Dop853(Dop853),
+    Vern7(Vern7),
 }
 
 impl Stepper {
@@ -262,6 +288,7 @@ impl Stepper {
             Method::Rk4 { .. } => Stepper::Rk4(Rk4::new(n)),
             Method::Dopri5 { .. } => Stepper::Dopri5(Dopri5::new(n)),
             Method::Dop853 { .. } => Stepper::Dop853(Dop853::new(n)),
+            Method::Vern7 { .. } => Stepper::Vern7(Vern7::new(n)),
         }
     }
 
@@ -290,6 +317,7 @@ impl Stepper {
             }
             Stepper::Dopri5(s) => s.attempt(f, t, x, f0, h, x1, f1, rtol, atol),
             Stepper::Dop853(s) => s.attempt_step(f, t, x, f0, h, x1, f1, rtol, atol),
+            Stepper::Vern7(s) => s.attempt_step(f, t, x, f0, h, x1, f1, rtol, atol),
         }
     }
 
@@ -314,6 +342,7 @@ impl Stepper {
             // Dopri5 builds its interpolant with every attempt: it costs no evaluation.
             Stepper::Dopri5(_) => {}
             Stepper::Dop853(s) => s.build_dense(f, t, x, x1, f0, f1, h),
+            Stepper::Vern7(s) => s.build_dense(f, t, x, x1, h),
         }
     }
 
@@ -324,6 +353,7 @@ impl Stepper {
             Stepper::Rk4(s) => s.dense(theta, out),
             Stepper::Dopri5(s) => s.dense(theta, out),
             Stepper::Dop853(s) => s.dense(theta, out),
+            Stepper::Vern7(s) => s.dense(theta, out),
         }
     }
 
@@ -337,7 +367,7 @@ impl Stepper {
     /// own interpolant and grazing crossings are not lost to the interpolants'
     /// `O(h⁴)` difference.
     pub(crate) fn samples_from_ends(&self) -> bool {
-        matches!(self, Stepper::Dop853(_))
+        matches!(self, Stepper::Dop853(_) | Stepper::Vern7(_))
     }
 
     /// Exponent for the step-size controller: `1 / (q + 1)` with `q` the error order.
@@ -346,6 +376,7 @@ impl Stepper {
             Stepper::Rk4(_) => 0.0,
             Stepper::Dopri5(_) => 0.2,
             Stepper::Dop853(_) => 0.125,
+            Stepper::Vern7(_) => 1.0 / 7.0,
         }
     }
 }

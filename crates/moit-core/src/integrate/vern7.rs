@@ -1,0 +1,770 @@
+//! Verner's "most efficient" 7(6) pair with its interpolant.
+//!
+//! The method is J. H. Verner's explicit Runge–Kutta pair RKV76.IIa ("Numerically
+//! optimal Runge–Kutta pairs with interpolants", Numer. Algorithms 53 (2010) 383–396): ten
+//! stages give a seventh-order solution and an embedded sixth-order one; stage 11 is
+//! `f(t + h, x1)`, which the next step reuses as its first; five more stages (12–16) feed
+//! the interpolant. The unit tests check every order condition by its rooted tree: the
+//! solution meets all 85 to order 7, the embedded one all 37 to order 6, and the
+//! interpolant, at every point of the step, all 37 to order 6 and 36 of the 48 of order 7
+//! (so its local error is `O(h⁷)`, one order below the step's, as with Dopri5). The coefficients are the floating-point ones Verner
+//! publishes (`RKV76.IIa.Efficient.00001675585.081206.CoeffsOnlyFLOAT`, his page at Simon
+//! Fraser University), each rounded to the nearest `f64` and written in its shortest
+//! round-trip form; the unit tests check the order conditions they must meet. This
+//! implementation is written from scratch around them, in the shape of [`super::Dop853`].
+//!
+//! **Why it is here.** At rtol around 1e-8 it needs fewer evaluations than Dop853 on the
+//! walkers (the kneed walker's step: ~15% fewer, at the same accuracy) and its error
+//! estimate is a plain difference of two solutions, `err = ‖h·Σ (bᵢ − b̂ᵢ)kᵢ‖`, so the
+//! controller exponent is `1/7`. At rtol 1e-10 and tighter Dop853's higher order wins.
+//!
+//! **Cost.** A rejected attempt costs 10 evaluations (stages 2–11), an accepted one 10; the
+//! interpolant 5 more, evaluated only on steps something interpolates (the driver samples
+//! guards on the cheap Hermite interpolant first, as for Dop853).
+
+// The tableau is generated, one literal per line; index loops mirror dop853.rs.
+#![allow(clippy::excessive_precision, clippy::unreadable_literal)]
+
+/// One row of the tableau: node `c` and the nonzero `a_ij` as `(j, a_ij)`, `j` 1-based.
+struct Row {
+    c: f64,
+    a: &'static [(usize, f64)],
+}
+
+/// Stages 2–10 of the step (`STEP_ROWS[s - 2]` is stage `s`).
+const STEP_ROWS: [Row; 9] = [
+    // 2
+    Row {
+        c: 0.005,
+        a: &[(1, 0.005)],
+    },
+    // 3
+    Row {
+        c: 0.10888888888888888,
+        a: &[(1, -1.07679012345679), (2, 1.185679012345679)],
+    },
+    // 4
+    Row {
+        c: 0.16333333333333333,
+        a: &[(1, 0.04083333333333333), (3, 0.1225)],
+    },
+    // 5
+    Row {
+        c: 0.4555,
+        a: &[
+            (1, 0.6389139236255726),
+            (3, -2.455672638223657),
+            (4, 2.272258714598084),
+        ],
+    },
+    // 6
+    Row {
+        c: 0.6095094489978381,
+        a: &[
+            (1, -2.6615773750187572),
+            (3, 10.804513886456137),
+            (4, -8.3539146573962),
+            (5, 0.820487594956657),
+        ],
+    },
+    // 7
+    Row {
+        c: 0.884,
+        a: &[
+            (1, 6.067741434696771),
+            (3, -24.711273635911084),
+            (4, 20.427517930788895),
+            (5, -1.9061579788166472),
+            (6, 1.006172249242068),
+        ],
+    },
+    // 8
+    Row {
+        c: 0.925,
+        a: &[
+            (1, 12.054670076253203),
+            (3, -49.75478495046899),
+            (4, 41.142888638604674),
+            (5, -4.461760149974004),
+            (6, 2.042334822239175),
+            (7, -0.09834843665406108),
+        ],
+    },
+    // 9
+    Row {
+        c: 1.0,
+        a: &[
+            (1, 10.138146522881808),
+            (3, -42.6411360317175),
+            (4, 35.76384003992257),
+            (5, -4.3480228403929075),
+            (6, 2.0098622683770357),
+            (7, 0.3487490460338272),
+            (8, -0.27143900510483127),
+        ],
+    },
+    // 10
+    Row {
+        c: 1.0,
+        a: &[
+            (1, -45.030072034298676),
+            (3, 187.3272437654589),
+            (4, -154.02882369350186),
+            (5, 18.56465306347536),
+            (6, -7.141809679295079),
+            (7, 1.3088085781613785),
+        ],
+    },
+];
+
+/// Stages 12–16 of the interpolant (stage 11 is `f(t + h, x1)`, the next step's first).
+const DENSE_ROWS: [Row; 5] = [
+    // 12
+    Row {
+        c: 0.29,
+        a: &[
+            (1, 0.0523222769159969),
+            (4, 0.22495861826705715),
+            (5, 0.017443709248776376),
+            (6, -0.007669379876829393),
+            (7, 0.03435896044073285),
+            (8, -0.0410209723009395),
+            (9, 0.025651133005205617),
+            (11, -0.0160443457),
+        ],
+    },
+    // 13
+    Row {
+        c: 0.125,
+        a: &[
+            (1, 0.053053341257859085),
+            (4, 0.12195301011401886),
+            (5, 0.017746840737602496),
+            (6, -0.0005928372667681495),
+            (7, 0.008381833970853752),
+            (8, -0.01293369259698612),
+            (9, 0.009412056815253861),
+            (11, -0.005353253107275676),
+            (12, -0.06666729992455811),
+        ],
+    },
+    // 14
+    Row {
+        c: 0.25,
+        a: &[
+            (1, 0.03887903257436304),
+            (4, -0.0024403203308301317),
+            (5, -0.0013928917214672623),
+            (6, -0.00047446291558680135),
+            (7, 0.00039207932413159514),
+            (8, -0.00040554733285128004),
+            (9, 0.00019897093147716726),
+            (11, -0.00010278198793179169),
+            (12, 0.03385661513870267),
+            (13, 0.1814893063199928),
+        ],
+    },
+    // 15
+    Row {
+        c: 0.53,
+        a: &[
+            (1, 0.05723681204690013),
+            (4, 0.22265948066761182),
+            (5, 0.12344864200186899),
+            (6, 0.04006332526666491),
+            (7, -0.05269894848581452),
+            (8, 0.04765971214244523),
+            (9, -0.02138895885042213),
+            (11, 0.015193891064036402),
+            (12, 0.12060546716289655),
+            (13, -0.022779423016187374),
+        ],
+    },
+    // 16
+    Row {
+        c: 0.79,
+        a: &[
+            (1, 0.051372038802756814),
+            (4, 0.5414214473439406),
+            (5, 0.350399806692184),
+            (6, 0.14193112269692182),
+            (7, 0.10527377478429423),
+            (8, -0.031081847805874016),
+            (9, -0.007401883149519145),
+            (11, -0.006377932504865363),
+            (12, -0.17325495908361865),
+            (13, -0.18228156777622026),
+        ],
+    },
+];
+
+/// Weights of the seventh-order solution `x1 = x + h·Σ bᵢkᵢ`.
+const B: [(usize, f64); 7] = [
+    (1, 0.04715561848627222),
+    (4, 0.25750564298434153),
+    (5, 0.2621665397741262),
+    (6, 0.15216092656738558),
+    (7, 0.49399691700324844),
+    (8, -0.29430311714032503),
+    (9, 0.0813174723249511),
+];
+
+/// `bᵢ − b̂ᵢ`: the error estimate `h·Σ (bᵢ − b̂ᵢ)kᵢ` against the embedded sixth-order solution.
+const E: [(usize, f64); 8] = [
+    (1, 0.0025470118799310465),
+    (4, -0.00965839487279574),
+    (5, 0.042064709756396895),
+    (6, -0.0666822437469301),
+    (7, 0.26500974646212816),
+    (8, -0.29430311714032503),
+    (9, 0.0813174723249511),
+    (10, -0.020295184663356284),
+];
+
+/// The interpolant `x(θ) = x0 + θ(x1 − x0) + θ(1 − θ) Σₖ θᵏ h Σᵢ QI[k][i] kᵢ`, `k = 0..6`:
+/// Verner's weights `bᵢ(θ)` less `θ bᵢ`, divided by `θ(1 − θ)` (exactly, in the published
+/// digits: the remainders are below 1e-37), so the interpolant meets both ends of the step
+/// to the last bit. Terms with a zero weight are left out.
+const QI: [&[(usize, f64)]; 6] = [
+    &[
+        (1, 0.9528443815137277),
+        (4, -0.25750564298434153),
+        (5, -0.2621665397741262),
+        (6, -0.15216092656738558),
+        (7, -0.49399691700324844),
+        (8, 0.29430311714032503),
+        (9, -0.0813174723249511),
+    ],
+    &[
+        (1, -7.460542816819039),
+        (4, 8.497416337690055),
+        (5, 8.651221046863796),
+        (6, 5.021151103280415),
+        (7, 16.30138052379371),
+        (8, -9.71169441895834),
+        (9, 2.683391361313648),
+        (11, -2.1696320280163506),
+        (12, -4.890070188793804),
+        (13, 10.862170929551967),
+        (14, -11.37286691922923),
+        (15, -5.919778732715007),
+        (16, -10.492146197961823),
+    ],
+    &[
+        (1, 26.214966067671856),
+        (4, -79.96226653228703),
+        (5, -81.40959742206839),
+        (6, -47.249964796774975),
+        (7, -153.39901947680357),
+        (8, 91.38884888626917),
+        (9, -25.251211276076813),
+        (11, 19.847064009553527),
+        (12, 17.864007185457957),
+        (13, -39.68080048827514),
+        (14, 119.41771386323794),
+        (15, 57.357020926177185),
+        (16, 94.86323905391829),
+    ],
+    &[
+        (1, -44.586624827177005),
+        (4, 266.9394973107046),
+        (5, 271.7711484996374),
+        (6, 157.73542194063234),
+        (7, 512.0947532241211),
+        (8, -305.0850662375152),
+        (9, 84.29658058530211),
+        (11, -67.05446026843596),
+        (12, -12.916334999919352),
+        (13, 28.69067991579998),
+        (14, -369.2334229146181),
+        (15, -208.07566116256078),
+        (16, -314.5765110659711),
+    ],
+    &[
+        (1, 36.060326255835975),
+        (4, -362.3185056952791),
+        (5, -368.87653347480006),
+        (6, -214.09518991572796),
+        (7, -695.0691360094796),
+        (8, 414.09370446390307),
+        (9, -114.4162307211461),
+        (11, 92.16942947017878),
+        (12, -15.713529317126602),
+        (13, 34.904006437432386),
+        (14, 462.981456413026),
+        (15, 312.0252642515003),
+        (16, 418.25493784168293),
+    ],
+    &[
+        (1, -11.133813442539243),
+        (4, 167.35886986514018),
+        (5, 170.38809442991547),
+        (6, 98.89290352172495),
+        (7, 321.06001557237494),
+        (8, -191.27439892797935),
+        (9, 52.85010499525706),
+        (11, -43.792401183280006),
+        (12, 15.655927320381801),
+        (13, -34.776056794509195),
+        (14, -201.79288044241662),
+        (15, -155.3868452824017),
+        (16, -188.0495196316683),
+    ],
+];
+
+/// Number of stages kept (1–16; stage 11 is `f(t + h, x1)`).
+const STAGES: usize = 16;
+
+/// Stages of the last attempt and the interpolant of the last step it was built for.
+#[derive(Debug, Clone)]
+pub(crate) struct Vern7 {
+    /// State length.
+    n: usize,
+    /// `k[i][j - 1]` is component `i` of stage `j` (component-major, as in Dop853: each
+    /// row's sum for one component is straight-line code over one fixed-size array).
+    k: Vec<[f64; STAGES]>,
+    /// The derivative a stage's evaluation writes, before it is spread into `k`.
+    out: Vec<f64>,
+    tmp: Vec<f64>,
+    err: Vec<f64>,
+    /// The interpolated step's start `x0`, its increment `d = x1 − x0` and
+    /// `r[k] = h·Σ QI[k][i] kᵢ`: `x(t + θh) = x0 + θ(d + (1 − θ)(r[0] + θ(r[1] + … + θ r[5])))`.
+    x0: Vec<f64>,
+    d: Vec<f64>,
+    r: [Vec<f64>; 6],
+}
+
+/// `Σ a·k_j` over the terms of one row for one component's stages `ki` (`ki[j - 1]` is
+/// stage `j`), in the row's order.
+#[inline(always)]
+fn dot(ki: &[f64; STAGES], terms: &[(usize, f64)]) -> f64 {
+    let mut s = 0.0;
+    for &(j, a) in terms {
+        s += a * ki[j - 1];
+    }
+    s
+}
+
+/// Run `$body` once per listed row index with `$row` bound to that constant row of
+/// `$rows` (unrolled, so each row's coefficients are constants after inlining).
+macro_rules! each_row {
+    ($rows:ident, $row:ident, $idx:ident, [$($r:literal),*], $body:block) => {
+        $({
+            const $idx: usize = $r;
+            let $row: &Row = &$rows[$r];
+            $body
+        })*
+    };
+}
+
+/// Write a stage's derivative `v` (length `n`) into `k` as stage `stage` (1-based).
+#[inline(always)]
+fn store(k: &mut [[f64; STAGES]], n: usize, stage: usize, v: &[f64]) {
+    for (ki, &vi) in k[..n].iter_mut().zip(&v[..n]) {
+        ki[stage - 1] = vi;
+    }
+}
+
+impl Vern7 {
+    pub(crate) fn new(n: usize) -> Self {
+        let z = vec![0.0; n];
+        Self {
+            n,
+            k: vec![[0.0; STAGES]; n],
+            out: z.clone(),
+            tmp: z.clone(),
+            err: z.clone(),
+            x0: z.clone(),
+            d: z.clone(),
+            r: std::array::from_fn(|_| z.clone()),
+        }
+    }
+
+    /// Evaluate stage `stage` (1-based) of `row` from `(t, x)`.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn stage<F: FnMut(f64, &[f64], &mut [f64])>(
+        &mut self,
+        f: &mut F,
+        t: f64,
+        x: &[f64],
+        h: f64,
+        stage: usize,
+        row: &Row,
+    ) {
+        let n = self.n;
+        let (tmp, out, x) = (&mut self.tmp[..n], &mut self.out[..n], &x[..n]);
+        for i in 0..n {
+            tmp[i] = x[i] + h * dot(&self.k[i], row.a);
+        }
+        f(t + row.c * h, tmp, out);
+        store(&mut self.k, n, stage, out);
+    }
+
+    /// One attempted step of size `h` from `(t, x)` with `k1 = f(t, x)`: stages 2–10, the
+    /// seventh-order solution in `x1`, `k_last = f(t + h, x1)` (stage 11, the next step's
+    /// first), and the error norm of the difference to the sixth-order solution (`<= 1`
+    /// means accept; NaN counts as rejected). The interpolant is left to
+    /// [`Self::build_dense`].
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn attempt_step<F: FnMut(f64, &[f64], &mut [f64])>(
+        &mut self,
+        f: &mut F,
+        t: f64,
+        x: &[f64],
+        k1: &[f64],
+        h: f64,
+        x1: &mut [f64],
+        k_last: &mut [f64],
+        rtol: f64,
+        atol: f64,
+    ) -> f64 {
+        let n = self.n;
+        store(&mut self.k, n, 1, k1);
+        each_row!(STEP_ROWS, row, S, [0, 1, 2, 3, 4, 5, 6, 7, 8], {
+            self.stage(f, t, x, h, S + 2, row);
+        });
+        let (xs, x1) = (&x[..n], &mut x1[..n]);
+        let err = &mut self.err[..n];
+        let k = &self.k[..n];
+        for i in 0..n {
+            x1[i] = xs[i] + h * dot(&k[i], &B);
+            err[i] = h * dot(&k[i], &E);
+        }
+        f(t + h, x1, k_last);
+        store(&mut self.k, n, 11, k_last);
+        super::error_norm(&self.err, x, x1, rtol, atol)
+    }
+
+    /// Stages 12–16 and the interpolant of the last attempted step from `(t, x)` to `x1`
+    /// (its stages 1–11 are still in `k`).
+    pub(crate) fn build_dense<F: FnMut(f64, &[f64], &mut [f64])>(
+        &mut self,
+        f: &mut F,
+        t: f64,
+        x: &[f64],
+        x1: &[f64],
+        h: f64,
+    ) {
+        let n = self.n;
+        each_row!(DENSE_ROWS, row, S, [0, 1, 2, 3, 4], {
+            self.stage(f, t, x, h, S + 12, row);
+        });
+        for i in 0..n {
+            self.x0[i] = x[i];
+            self.d[i] = x1[i] - x[i];
+            let ki = &self.k[i];
+            for (k, r) in self.r.iter_mut().enumerate() {
+                r[i] = h * dot(ki, QI[k]);
+            }
+        }
+    }
+
+    /// The interpolant at `t + θ·h` of the last step [`Self::build_dense`] ran for,
+    /// `θ ∈ [0, 1]` (order 6; exact at both ends).
+    pub(crate) fn dense(&self, theta: f64, out: &mut [f64]) {
+        let (r, t1) = (&self.r, 1.0 - theta);
+        for (i, o) in out.iter_mut().enumerate().take(self.n) {
+            let tail = r[0][i]
+                + theta
+                    * (r[1][i]
+                        + theta
+                            * (r[2][i] + theta * (r[3][i] + theta * (r[4][i] + theta * r[5][i]))));
+            *o = self.x0[i] + theta * (self.d[i] + t1 * tail);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One step with tolerances so loose that it counts as accepted, and its interpolant.
+    fn one_step<F: FnMut(f64, &[f64], &mut [f64])>(
+        f: &mut F,
+        s: &mut Vern7,
+        t: f64,
+        x: &[f64],
+        h: f64,
+    ) -> (Vec<f64>, Vec<f64>) {
+        let n = x.len();
+        let mut k1 = vec![0.0; n];
+        f(t, x, &mut k1);
+        let (mut x1, mut k11) = (vec![0.0; n], vec![0.0; n]);
+        let norm = s.attempt_step(f, t, x, &k1, h, &mut x1, &mut k11, 1e30, 1e30);
+        assert!(norm <= 1.0);
+        s.build_dense(f, t, x, &x1, h);
+        (x1, k11)
+    }
+
+    /// Kepler problem, started at pericentre.
+    fn kepler(_t: f64, x: &[f64], dx: &mut [f64]) {
+        let r3 = (x[0] * x[0] + x[1] * x[1]).powf(1.5);
+        dx[0] = x[2];
+        dx[1] = x[3];
+        dx[2] = -x[0] / r3;
+        dx[3] = -x[1] / r3;
+    }
+
+    fn observed_orders(errs: &[f64]) -> Vec<f64> {
+        errs.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
+    }
+
+    /// Every rooted tree with up to `max` nodes, as the list of its root's subtrees
+    /// (indices into the list, sorted so each multiset appears once), with its order.
+    fn rooted_trees(max: usize) -> Vec<(Vec<usize>, usize)> {
+        let mut trees: Vec<(Vec<usize>, usize)> = vec![(vec![], 1)];
+        for order in 2..=max {
+            // Children multisets with orders summing to order − 1, indices non-decreasing.
+            fn extend(
+                trees: &[(Vec<usize>, usize)],
+                left: usize,
+                from: usize,
+                cur: &mut Vec<usize>,
+                out: &mut Vec<Vec<usize>>,
+            ) {
+                if left == 0 {
+                    out.push(cur.clone());
+                    return;
+                }
+                for i in from..trees.len() {
+                    if trees[i].1 <= left {
+                        cur.push(i);
+                        extend(trees, left - trees[i].1, i, cur, out);
+                        cur.pop();
+                    }
+                }
+            }
+            let mut found = Vec::new();
+            extend(&trees, order - 1, 0, &mut Vec::new(), &mut found);
+            trees.extend(found.into_iter().map(|c| (c, order)));
+        }
+        trees
+    }
+
+    #[test]
+    fn tableau_meets_the_butcher_order_conditions() {
+        // Σ bᵢ Φᵢ(τ) = 1/γ(τ) for every rooted tree τ: with 1 + 1 + 2 + 4 + 9 + 20 + 48 =
+        // 85 trees to order 7 for the solution, 37 to order 6 for the embedded one, and
+        // θ^|τ|/γ(τ) for the interpolant at every θ. A digit wrong in any coefficient
+        // breaks some of these.
+        let trees = rooted_trees(7);
+        assert_eq!(trees.len(), 85);
+        let mut a = [[0.0f64; 16]; 16];
+        for (r, row) in STEP_ROWS.iter().enumerate() {
+            for &(j, v) in row.a {
+                a[r + 1][j - 1] = v;
+            }
+        }
+        for &(j, v) in &B {
+            a[10][j - 1] = v; // stage 11 evaluates at the solution
+        }
+        for (r, row) in DENSE_ROWS.iter().enumerate() {
+            for &(j, v) in row.a {
+                a[r + 11][j - 1] = v;
+            }
+        }
+        // Φᵢ(τ) per stage and γ(τ), tree by tree (subtrees come first in the list).
+        let mut phi: Vec<[f64; 16]> = Vec::new();
+        let mut gamma: Vec<f64> = Vec::new();
+        for (children, order) in &trees {
+            let mut p = [1.0; 16];
+            let mut g = *order as f64;
+            for &ch in children {
+                for i in 0..16 {
+                    p[i] *= (0..16).map(|j| a[i][j] * phi[ch][j]).sum::<f64>();
+                }
+                g *= gamma[ch];
+            }
+            phi.push(p);
+            gamma.push(g);
+        }
+        let weights =
+            |w: &dyn Fn(usize) -> f64, t: usize| (0..16).map(|i| w(i + 1) * phi[t][i]).sum::<f64>();
+        let b = |j: usize| B.iter().find(|t| t.0 == j).map_or(0.0, |t| t.1);
+        let e = |j: usize| E.iter().find(|t| t.0 == j).map_or(0.0, |t| t.1);
+        let bh = |j: usize| b(j) - e(j);
+        for (t, (_, order)) in trees.iter().enumerate() {
+            let (got, want) = (weights(&b, t), 1.0 / gamma[t]);
+            assert!(
+                (got - want).abs() < 1e-13,
+                "b, tree {t} (order {order}): {got} vs {want}"
+            );
+            if *order <= 6 {
+                let got = weights(&bh, t);
+                assert!((got - want).abs() < 1e-13, "b̂, tree {t}: {got} vs {want}");
+            }
+        }
+        // The embedded solution is of order 6 exactly: some tree of order 7 fails.
+        assert!(
+            (0..85)
+                .filter(|&t| trees[t].1 == 7)
+                .any(|t| (weights(&bh, t) - 1.0 / gamma[t]).abs() > 1e-6)
+        );
+        for theta in [0.1f64, 0.37, 0.5, 0.81] {
+            let bt = |j: usize| -> f64 {
+                let q: f64 = (0..6)
+                    .map(|k| {
+                        QI[k].iter().find(|t| t.0 == j).map_or(0.0, |t| t.1) * theta.powi(k as i32)
+                    })
+                    .sum();
+                theta * b(j) + theta * (1.0 - theta) * q
+            };
+            let mut seventh = 0;
+            for (t, (_, order)) in trees.iter().enumerate() {
+                let (got, want) = (weights(&bt, t), theta.powi(*order as i32) / gamma[t]);
+                if *order <= 6 {
+                    let msg = format!("θ {theta}, tree {t}: {got} vs {want}");
+                    assert!((got - want).abs() < 1e-12, "{msg}");
+                } else if (got - want).abs() < 1e-12 {
+                    seventh += 1;
+                }
+            }
+            // Order 6 uniformly; 36 of the 48 conditions of order 7 hold as well (the 12
+            // others miss by 1e-9..1e-7 at every θ inside the step, in exact arithmetic too).
+            assert_eq!(seventh, 36, "θ {theta}");
+        }
+    }
+
+    #[test]
+    fn global_error_is_seventh_order() {
+        // Fixed steps on y' = -2ty over [0, 2] (y = exp(-t²)); the observed order is a
+        // little above 7 at these steps.
+        let mut gauss = |t: f64, x: &[f64], dx: &mut [f64]| dx[0] = -2.0 * t * x[0];
+        let errs: Vec<f64> = [0.25, 0.125, 0.0625]
+            .iter()
+            .map(|&h| {
+                let mut s = Vern7::new(1);
+                let mut x = vec![1.0];
+                for step in 0..(2.0 / h) as usize {
+                    x = one_step(&mut gauss, &mut s, step as f64 * h, &x, h).0;
+                }
+                (x[0] - (-4.0f64).exp()).abs()
+            })
+            .collect();
+        let p = observed_orders(&errs);
+        eprintln!("errs {errs:?} orders {p:?}");
+        for p in p {
+            assert!((7.0..8.2).contains(&p), "observed order {p}");
+        }
+    }
+
+    #[test]
+    fn interpolant_converges_and_meets_the_ends() {
+        // y' = -2ty, y = exp(-t²): the largest interpolation error over a step falls like
+        // h⁸ here (a linear problem does not see the order-7 conditions the interpolant
+        // misses; in general its local error is O(h⁷), order 6).
+        let mut gauss = |t: f64, x: &[f64], dx: &mut [f64]| dx[0] = -2.0 * t * x[0];
+        let errs: Vec<f64> = [0.4, 0.2, 0.1]
+            .iter()
+            .map(|&h| {
+                let t0 = 0.7;
+                let mut s = Vern7::new(1);
+                one_step(&mut gauss, &mut s, t0, &[(-t0 * t0).exp()], h);
+                let mut out = [0.0];
+                (1..50)
+                    .map(|m| {
+                        let theta = m as f64 / 50.0;
+                        s.dense(theta, &mut out);
+                        let t = t0 + theta * h;
+                        (out[0] - (-t * t).exp()).abs()
+                    })
+                    .fold(0.0, f64::max)
+            })
+            .collect();
+        let p = observed_orders(&errs);
+        eprintln!("dense errs {errs:?} orders {p:?}");
+        for p in p {
+            assert!(p > 7.4, "observed dense local order {p}");
+        }
+        // The ends: the step's start and its solution; stage 11 is f(t + h, x1).
+        let e = 0.5f64;
+        let x = [1.0 - e, 0.0, 0.0, ((1.0 + e) / (1.0 - e)).sqrt()];
+        let mut s = Vern7::new(4);
+        let (x1, k11) = one_step(&mut kepler, &mut s, 0.0, &x, 0.1);
+        let mut out = [0.0; 4];
+        s.dense(0.0, &mut out);
+        assert_eq!(out, x);
+        s.dense(1.0, &mut out);
+        for i in 0..4 {
+            assert!(
+                (out[i] - x1[i]).abs() <= f64::EPSILON * x1[i].abs(),
+                "{out:?}"
+            );
+        }
+        let mut fx1 = [0.0; 4];
+        kepler(0.1, &x1, &mut fx1);
+        assert_eq!(fx1.to_vec(), k11);
+    }
+
+    #[test]
+    fn exact_for_degree_seven_polynomials_and_the_norm_grows_like_h7() {
+        // x' = 7t⁶: the seventh-order solution and the interpolant are exact.
+        let mut f = |t: f64, _x: &[f64], dx: &mut [f64]| dx[0] = 7.0 * t.powi(6);
+        let mut s = Vern7::new(1);
+        let (t0, h) = (0.5f64, 0.7);
+        let (x1, _) = one_step(&mut f, &mut s, t0, &[t0.powi(7)], h);
+        assert!((x1[0] - (t0 + h).powi(7)).abs() < 1e-13);
+        let mut out = [0.0];
+        for m in 0..=20 {
+            let theta = m as f64 / 20.0;
+            s.dense(theta, &mut out);
+            let exact = (t0 + theta * h).powi(7);
+            assert!((out[0] - exact).abs() < 1e-13, "θ = {theta}");
+        }
+        // y' = y: the norm grows like h⁷ (a factor near 128 per doubling) and rejects.
+        let mut g = |_t: f64, x: &[f64], dx: &mut [f64]| dx[0] = x[0];
+        let (mut x1, mut k11) = ([0.0], [0.0]);
+        let norms: Vec<f64> = [0.05, 0.1, 0.2, 0.4, 0.8]
+            .iter()
+            .map(|&h| {
+                s.attempt_step(
+                    &mut g,
+                    0.0,
+                    &[1.0],
+                    &[1.0],
+                    h,
+                    &mut x1,
+                    &mut k11,
+                    1e-12,
+                    1e-12,
+                )
+            })
+            .collect();
+        for w in norms.windows(2) {
+            assert!((90.0..140.0).contains(&(w[1] / w[0])), "{norms:?}");
+        }
+        assert!(norms[0] < 1.0 && *norms.last().unwrap() > 1.0, "{norms:?}");
+    }
+
+    #[test]
+    fn a_rejected_attempt_leaves_the_interpolant_alone() {
+        let mut count = 0usize;
+        let mut f = |_t: f64, x: &[f64], dx: &mut [f64]| {
+            count += 1;
+            dx[0] = x[0];
+        };
+        let mut s = Vern7::new(1);
+        let (x1, k11) = one_step(&mut f, &mut s, 0.0, &[1.0], 0.1);
+        // One evaluation for k1 (by one_step), 10 for the attempt, 5 for the interpolant.
+        let mut before = [0.0];
+        s.dense(0.5, &mut before);
+        let norm = s.attempt_step(
+            &mut f,
+            0.1,
+            &x1,
+            &k11,
+            5.0,
+            &mut [0.0],
+            &mut [0.0],
+            1e-6,
+            1e-6,
+        );
+        assert!(norm > 1.0);
+        assert_eq!(count, 1 + 10 + 5 + 10);
+        let mut after = [0.0];
+        s.dense(0.5, &mut after);
+        assert_eq!(before, after);
+        assert!((after[0] - 0.05f64.exp()).abs() < 1e-13);
+    }
+}
