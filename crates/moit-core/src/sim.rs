@@ -1726,9 +1726,9 @@ mod tests {
                 h_max: 10.0,
             },
         ];
-        for (method, rtol) in methods
+        for method in methods
             .iter()
-            .flat_map(|m| [1e-2, 1e-3, 1e-4, 1e-5, 1e-7, 1e-9].map(|r| (m(r), r)))
+            .flat_map(|m| [1e-2, 1e-3, 1e-4, 1e-5, 1e-7, 1e-9].map(m))
         {
             for depth in [0.8, 0.9, 0.97, 0.99, 0.995, 0.999] {
                 for samples in [1, 2, 3, 8] {
