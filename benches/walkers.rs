@@ -1,6 +1,6 @@
 //! Walker benchmarks (criterion, issue 4): one passive kneed-walker step (from the fixed
-//! point just after heel strike to the next heel strike) with Dopri5 and Dop853 at rtol
-//! 1e-8 and 1e-10; the fixed point and its Floquet multipliers by Newton from a nearby
+//! point just after heel strike to the next heel strike) with Dopri5, Dop853 and Vern7 at
+//! rtol 1e-8 and 1e-10; the fixed point and its Floquet multipliers by Newton from a nearby
 //! guess; 1,000 kneed walkers advanced by one 60 Hz frame with `game::Character` on RK4.
 //!
 //! Targets (2-core machine class): a step in 10 µs or less at rtol 1e-8, the fixed point
@@ -30,12 +30,14 @@ fn start(w: &KneedWalker) -> [f64; 8] {
     w.post_heel_strike_state(c[0], c[3], c[4])
 }
 
-fn step_methods() -> [(&'static str, Method); 4] {
+fn step_methods() -> [(&'static str, Method); 6] {
     [
         ("dopri5 rtol 1e-8", Method::dopri5(1e-8)),
         ("dopri5 rtol 1e-10", Method::dopri5(1e-10)),
         ("dop853 rtol 1e-8", Method::dop853(1e-8)),
         ("dop853 rtol 1e-10", Method::dop853(1e-10)),
+        ("vern7 rtol 1e-8", Method::vern7(1e-8)),
+        ("vern7 rtol 1e-10", Method::vern7(1e-10)),
     ]
 }
 
@@ -96,7 +98,10 @@ fn one_step(c: &mut Criterion) {
     // step is the same step; the walk restarts at t = 0 every ~180 steps (100 s), because
     // the event time's rounding tolerance (4 ulp of `t`) grows with `t` (one fresh start
     // in 180 moves the mean by under 1%).
-    for (name, method) in [("dop853 rtol 1e-8", Method::dop853(1e-8))] {
+    for (name, method) in [
+        ("dop853 rtol 1e-8", Method::dop853(1e-8)),
+        ("vern7 rtol 1e-8", Method::vern7(1e-8)),
+    ] {
         let opts = SimOptions::with_method(method);
         let walk = || Simulation::new(&w, KneedWalker::KNEE_FREE, &x0, opts).unwrap();
         let (mut sim, mut t) = (walk(), 0.0);

@@ -512,8 +512,7 @@ impl KneedWalker {
     /// angle-sum identities) and one division (Cramer's rule on the symmetric `M`).
     #[inline(always)]
     fn qdd_free(k: &Coeffs, q: [f64; 3], qd: [f64; 3], u: [f64; 3]) -> [f64; 3] {
-        let (s1, c1) = sin_cos(q[0]);
-        let (s2, c2) = sin_cos(q[1]);
+        let ((s1, c1), (s2, c2)) = sin_cos2(q[0], q[1]);
         let (s3, c3) = sin_cos(q[2]);
         let (s12, c12) = (s1 * c2 - c1 * s2, c1 * c2 + s1 * s2);
         let (s13, c13) = (s1 * c3 - c1 * s3, c1 * c3 + s1 * s3);
@@ -542,8 +541,7 @@ impl KneedWalker {
     /// with `S = [[1,0],[0,1],[0,1]]`; two `sin_cos`, one division.
     #[inline(always)]
     fn qdd_locked(k: &Coeffs, q: [f64; 2], qd: [f64; 2], u: [f64; 3]) -> [f64; 2] {
-        let (s1, c1) = sin_cos(q[0]);
-        let (s2, c2) = sin_cos(q[1]);
+        let ((s1, c1), (s2, c2)) = sin_cos2(q[0], q[1]);
         // q3 = q2: s13 = s12, c13 = c12, s23 = 0, c23 = 1.
         let (s12, c12) = (s1 * c2 - c1 * s2, c1 * c2 + s1 * s2);
         let (m12, m13) = (k.k12 * c12, k.k13 * c12);
@@ -689,8 +687,7 @@ impl KneedWalker {
         // the vertical is at θ + γ from the slope's normal (three `sin_cos`, two when the
         // knee is locked, instead of rotating the world-frame vector).
         let (l, lt, ls) = (self.leg_length(), self.thigh_length(), self.shank_length());
-        let (s1, c1) = sin_cos(x[0] + self.slope);
-        let (s2, c2) = sin_cos(x[1] + self.slope);
+        let ((s1, c1), (s2, c2)) = sin_cos2(x[0] + self.slope, x[1] + self.slope);
         let (s3, c3) = if Self::is_knee_locked(mode) {
             (s2, c2)
         } else {
@@ -996,6 +993,61 @@ fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
+/// Two lanes of `f64` for [`sin_cos2`]: elementwise arithmetic the compiler keeps in one
+/// SSE2 register (each lane does exactly the scalar operations, so the bits are the same).
+#[derive(Clone, Copy)]
+struct F2([f64; 2]);
+
+impl F2 {
+    #[inline(always)]
+    fn splat(v: f64) -> Self {
+        F2([v, v])
+    }
+}
+impl std::ops::Add for F2 {
+    type Output = F2;
+    #[inline(always)]
+    fn add(self, o: F2) -> F2 {
+        F2([self.0[0] + o.0[0], self.0[1] + o.0[1]])
+    }
+}
+impl std::ops::Sub for F2 {
+    type Output = F2;
+    #[inline(always)]
+    fn sub(self, o: F2) -> F2 {
+        F2([self.0[0] - o.0[0], self.0[1] - o.0[1]])
+    }
+}
+impl std::ops::Mul for F2 {
+    type Output = F2;
+    #[inline(always)]
+    fn mul(self, o: F2) -> F2 {
+        F2([self.0[0] * o.0[0], self.0[1] * o.0[1]])
+    }
+}
+
+/// [`sin_cos`] of two angles at once: the same kernels in two lanes (about half the
+/// instructions of two calls), bit-identical to two calls.
+#[inline(always)]
+fn sin_cos2(a: f64, b: f64) -> ((f64, f64), (f64, f64)) {
+    use std::f64::consts::FRAC_PI_4;
+    if a.abs() <= FRAC_PI_4 && b.abs() <= FRAC_PI_4 {
+        let c = F2::splat;
+        let x = F2([a, b]);
+        let z = x * x;
+        let w = z * z;
+        let r = c(S2) + z * (c(S3) + z * c(S4)) + z * w * (c(S5) + z * c(S6));
+        let s = x + z * x * (c(S1) + z * r);
+        let r = z * (c(C1) + z * (c(C2) + z * c(C3))) + w * w * (c(C4) + z * (c(C5) + z * c(C6)));
+        let hz = c(0.5) * z;
+        let one_minus_hz = c(1.0) - hz;
+        let co = one_minus_hz + (((c(1.0) - one_minus_hz) - hz) + z * r);
+        ((s.0[0], co.0[0]), (s.0[1], co.0[1]))
+    } else {
+        (sin_cos(a), sin_cos(b))
+    }
+}
+
 /// The general case of [`sin_cos`], out of line: a call in the inlined fast path would
 /// make the flow keep its live values on the stack around it.
 #[cold]
@@ -1228,5 +1280,33 @@ mod tests {
             );
         }
         assert!(sin_cos(f64::NAN).0.is_nan() && sin_cos(f64::INFINITY).1.is_nan());
+    }
+
+    #[test]
+    fn two_lane_sin_cos_is_two_calls_bit_for_bit() {
+        let xs = [
+            0.0, -0.0, 1e-300, -1e-8, 0.3, -0.6, 0.785, 0.786, 1.0, -3.0, 100.0,
+        ];
+        for &a in &xs {
+            for &b in &xs {
+                let ((sa, ca), (sb, cb)) = super::sin_cos2(a, b);
+                let bits = |p: (f64, f64)| (p.0.to_bits(), p.1.to_bits());
+                assert_eq!(
+                    (bits((sa, ca)), bits((sb, cb))),
+                    (bits(sin_cos(a)), bits(sin_cos(b)))
+                );
+            }
+        }
+        for i in 0..=10_000 {
+            let a = std::f64::consts::FRAC_PI_4 * (2.0 * i as f64 / 10_000.0 - 1.0);
+            let b = -0.37 * a + 0.1;
+            let ((sa, ca), (sb, cb)) = super::sin_cos2(a, b);
+            assert_eq!(
+                [sa, ca, sb, cb].map(f64::to_bits),
+                [sin_cos(a).0, sin_cos(a).1, sin_cos(b).0, sin_cos(b).1].map(f64::to_bits)
+            );
+        }
+        let ((s, _), (_, c)) = super::sin_cos2(f64::NAN, 0.1);
+        assert!(s.is_nan() && !c.is_nan());
     }
 }
