@@ -393,9 +393,9 @@ impl Vern7 {
         row: &Row,
     ) {
         let n = self.n;
-        let (tmp, out, x) = (&mut self.tmp[..n], &mut self.out[..n], &x[..n]);
+        let (tmp, out, x, k) = (&mut self.tmp[..n], &mut self.out[..n], &x[..n], &self.k[..n]);
         for i in 0..n {
-            tmp[i] = x[i] + h * dot(&self.k[i], row.a);
+            tmp[i] = x[i] + h * dot(&k[i], row.a);
         }
         f(t + row.c * h, tmp, out);
         store(&mut self.k, n, stage, out);
@@ -463,14 +463,17 @@ impl Vern7 {
     /// The interpolant at `t + θ·h` of the last step [`Self::build_dense`] ran for,
     /// `θ ∈ [0, 1]` (order 6; exact at both ends).
     pub(crate) fn dense(&self, theta: f64, out: &mut [f64]) {
-        let (r, t1) = (&self.r, 1.0 - theta);
-        for (i, o) in out.iter_mut().enumerate().take(self.n) {
+        let n = self.n.min(out.len());
+        let (x0, d, out) = (&self.x0[..n], &self.d[..n], &mut out[..n]);
+        let r: [&[f64]; 6] = std::array::from_fn(|k| &self.r[k][..n]);
+        let t1 = 1.0 - theta;
+        for i in 0..n {
             let tail = r[0][i]
                 + theta
                     * (r[1][i]
                         + theta
                             * (r[2][i] + theta * (r[3][i] + theta * (r[4][i] + theta * r[5][i]))));
-            *o = self.x0[i] + theta * (self.d[i] + t1 * tail);
+            out[i] = x0[i] + theta * (d[i] + t1 * tail);
         }
     }
 }
