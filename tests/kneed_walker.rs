@@ -1145,7 +1145,9 @@ fn alpha_b_one_is_the_balanced_walker_bit_for_bit() {
     // Bit patterns printed by the walker before legs of unequal mass were modelled
     // (commit 64cadda): the flows, energies and strikes at fixed states, and four steps of
     // the passive and the entrained walker (dop853, 1e-10). With α_b = 1 every leg factor
-    // is exactly 1, so the same floating-point operations run.
+    // is exactly 1, so the same floating-point operations run. (The four steps were
+    // printed again when the simulator began to enter each mode with the step size of its
+    // last entry, which changes the steps taken, not the walker: they moved by 1e-12.)
     let w = KneedWalker::default();
     assert_eq!(w.alpha_b, 1.0);
     assert_eq!(w.leg_mass_factors(), (1.0, 1.0));
@@ -1190,10 +1192,10 @@ fn alpha_b_one_is_the_balanced_walker_bit_for_bit() {
     };
     let (m, x0) = w.default_initial();
     let (t, mode, x) = walk(&w, m, &x0);
-    assert_eq!((t, mode), (f64::from_bits(0x40020ef9f11968c8), KNEE_FREE));
+    assert_eq!((t, mode), (f64::from_bits(0x40020ef9f11a2699), KNEE_FREE));
     #[rustfmt::skip]
-    let want = from_bits([0x3fc816760eb03372, 0xbfd27ebcdf340e42, 0xbfd27ebcdf340e42,
-        0xbff1c0dea53841d5, 0xbfad42843fb9c799, 0xbfad42843fb9c799, 0x3ffe40023f4fd744, 0]);
+    let want = from_bits([0x3fc816760ea7c20a, 0xbfd27ebcdf2fd590, 0xbfd27ebcdf2fd590,
+        0xbff1c0dea533b8f9, 0xbfad42843f86eae3, 0xbfad42843f86eae3, 0x3ffe40023f4c517a, 0]);
     assert_eq!(x, want);
     let c = moit::models::KneedWalkerCpg::from_params(&moit::params::Params::defaults(
         "kneed-walker-cpg",
@@ -1201,11 +1203,11 @@ fn alpha_b_one_is_the_balanced_walker_bit_for_bit() {
     ));
     let (m, x0) = c.default_initial();
     let (t, mode, x) = walk(&c, m, &x0);
-    assert_eq!((t, mode), (f64::from_bits(0x400030da602cb023), KNEE_FREE));
+    assert_eq!((t, mode), (f64::from_bits(0x400030da6041fcad), KNEE_FREE));
     #[rustfmt::skip]
-    let want = from_bits([0x3fb1f4539dc9c70e, 0xbfb1f4539dc9c6c7, 0xbfb1f4539dc9c6c7,
-        0xbfd92d63821fb5af, 0xbfb0c82d1543f912, 0xbfb0c82d1543f912, 0x3fe1f08f3917de38, 0,
-        0x3fd2f247497483b4, 0x3fd6135441d9be51, 0x3fb28f0c61587371, 0x3fa9720c556eeea7]);
+    let want = from_bits([0x3fb1f4539e3c40ba, 0xbfb1f4539e3c4085, 0xbfb1f4539e3c4085,
+        0xbfd92d63825af9df, 0xbfb0c82d134780b7, 0xbfb0c82d134780b7, 0x3fe1f08f39404e9d, 0,
+        0x3fd2f2474a1605dd, 0x3fd6135441e94775, 0x3fb28f0c5d6a55f5, 0x3fa9720c557645ba]);
     assert_eq!(x, want);
 }
 
@@ -1311,4 +1313,40 @@ fn the_prepared_flow_is_the_flow_bit_for_bit() {
     let mut x_tw = x_cpg.clone();
     x_tw.extend([0.05, 0.02]);
     same(&tw, &x_tw);
+}
+
+#[test]
+fn a_walk_enters_each_phase_with_that_phases_step() {
+    // The simulator enters a mode with the step size proposed after the first step of its
+    // last visit. The knee-locked swing ends at h_max (0.05 s); the knee-free swing after
+    // heel strike starts at about 0.03 s. Carrying 0.05 s over into it was a rejected
+    // attempt every step (10–12 evaluations). Counted over steps 2–9 of the passive
+    // gait at rtol 1e-8 (deterministic counts, not times).
+    for (method, most) in [(Method::vern7(1e-8), 183.0), (Method::dop853(1e-8), 213.0)] {
+        let w = KneedWalker::default();
+        let c = KneedWalker::PASSIVE_FIXED_POINT;
+        let x0 = w.post_heel_strike_state(c[0], c[3], c[4]);
+        let mut sim = Simulation::new(&w, KNEE_FREE, &x0, SimOptions::with_method(method)).unwrap();
+        let mut t = sim
+            .run_to_event(10.0, &mut (), KneedWalker::is_heel_strike)
+            .unwrap();
+        let (evals0, steps0) = (sim.rhs_evals(), sim.steps());
+        for _ in 0..8 {
+            t = sim
+                .run_to_event(t + 10.0, &mut (), KneedWalker::is_heel_strike)
+                .unwrap();
+        }
+        let per_step = (sim.rhs_evals() - evals0) as f64 / 8.0;
+        let steps = (sim.steps() - steps0) as f64 / 8.0;
+        eprintln!("{method}: {per_step} evaluations, {steps} steps a walker step");
+        assert!(per_step <= most, "{method}: {per_step} evaluations a step");
+        // Still the gait: the fixed point comes back, to the tolerance.
+        for i in 0..6 {
+            assert!(
+                (sim.state()[i] - c[i]).abs() < 1e-7,
+                "{method}: {:?}",
+                sim.state()
+            );
+        }
+    }
 }

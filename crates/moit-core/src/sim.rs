@@ -5,14 +5,14 @@
 //! crossings on that step's **dense output**:
 //!
 //! ```text
-//!   1. integrate [t0, t0 + h] (RK4 fixed, or Dopri5 / Dop853 adaptive)
+//!   1. integrate [t0, t0 + h] (RK4 fixed, or Dopri5 / Dop853 / Vern7 adaptive)
 //!   2. for each guard of the mode, evaluate it at `guard_samples` interior points of the
 //!      dense output and at the end; a bracket is a pair of points with the guard on its
-//!      safe side (> 0 for Falling) and then at or past zero (Dop853, whose dense output
-//!      costs three more evaluations, samples the free cubic Hermite interpolant of the
-//!      step's ends first and builds its own interpolant, sampled again, only for a step
-//!      where those samples bracket a crossing or a guard comes closer to zero than it
-//!      moves over the step)
+//!      safe side (> 0 for Falling) and then at or past zero (Dop853 and Vern7, whose
+//!      dense outputs cost three and five more evaluations, sample the free cubic Hermite
+//!      interpolant of the step's ends first and build their own interpolant, sampled
+//!      again, only for a step where those samples bracket a crossing or a guard comes
+//!      closer to zero than it moves over the step)
 //!   3. refine each bracket by Illinois regula falsi on g(x(t)) to |Δt| ≤ event_tol
 //!   4. the earliest root wins; the trace gets the state just before and just after the jump
 //! ```
@@ -24,6 +24,11 @@
 //! guard moving to its firing side (a foot scuffing right after heel strike) waits until
 //! it has been seen strictly on its safe side. A guard that starts past its threshold
 //! likewise waits.
+//!
+//! The step size carries over from step to step and across events, except into another
+//! mode: a mode is entered with the step proposed after the first step of its last visit
+//! (modes move on their own time scales; for the kneed walker, carrying the knee-locked
+//! swing's 0.05 s into the knee-free swing cost a rejected attempt every step).
 //!
 //! Every run is bounded: by time (`t_max`), by the number of steps and of events, and by
 //! Zeno detection — when `zeno_count` consecutive events are closer than `zeno_interval`,
@@ -423,6 +428,13 @@ pub struct Simulation<S: HybridSystem> {
     armed: Vec<f64>,
     stepper: Stepper,
     h: f64,
+    /// Per mode, the step size proposed after the first step of its last visit (0 before
+    /// its first visit): a mode is entered with the step its entry needed last time,
+    /// since modes move on their own time scales (the kneed walker's knee-free swing right
+    /// after heel strike takes steps of half the knee-locked swing's before it).
+    h_mode: Vec<f64>,
+    /// The current mode's first step since it was entered is still to come.
+    mode_entered: bool,
     steps: usize,
     events: usize,
     /// Times of the last few events, newest last (for Zeno detection).
@@ -482,6 +494,7 @@ impl<S: HybridSystem> Simulation<S> {
             .max()
             .unwrap_or(0);
         let stepper = Stepper::new(&options.integrator, n);
+        let mode_count = system.mode_count();
         let u = vec![0.0; system.input_dim()];
         let z = vec![0.0; n];
         let mut sim = Self {
@@ -510,6 +523,8 @@ impl<S: HybridSystem> Simulation<S> {
             armed: vec![0.0; max_guards],
             stepper,
             h: 0.0,
+            h_mode: vec![0.0; mode_count],
+            mode_entered: true,
             steps: 0,
             events: 0,
             recent_events: Vec::with_capacity(6),
@@ -801,6 +816,9 @@ impl<S: HybridSystem> Simulation<S> {
             self.h = (h_try * fac).min(h_max);
         } else if fixed.is_none() && clipped {
             self.h = self.h.max(h_try);
+        }
+        if std::mem::take(&mut self.mode_entered) {
+            self.h_mode[mode] = self.h;
         }
 
         let event = self.locate_event(h_try);
@@ -1248,6 +1266,12 @@ impl<S: HybridSystem> Simulation<S> {
                     x_before: &self.xe,
                     x_after: &self.xp,
                 });
+                if next != mode {
+                    self.mode_entered = true;
+                    if self.h_mode[next] > 0.0 {
+                        self.h = self.h_mode[next];
+                    }
+                }
                 self.mode = next;
                 std::mem::swap(&mut self.x, &mut self.xp);
                 self.start_mode(Some(j), next == mode);

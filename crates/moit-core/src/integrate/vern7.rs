@@ -393,7 +393,12 @@ impl Vern7 {
         row: &Row,
     ) {
         let n = self.n;
-        let (tmp, out, x, k) = (&mut self.tmp[..n], &mut self.out[..n], &x[..n], &self.k[..n]);
+        let (tmp, out, x, k) = (
+            &mut self.tmp[..n],
+            &mut self.out[..n],
+            &x[..n],
+            &self.k[..n],
+        );
         for i in 0..n {
             tmp[i] = x[i] + h * dot(&k[i], row.a);
         }
