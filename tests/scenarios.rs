@@ -202,3 +202,35 @@ fn terrain_in_scenario_files() {
             .is_err()
     );
 }
+
+#[test]
+fn a_scenario_can_ask_for_vern7() {
+    // The kneed walker's scenario with its integrator swapped for Vern7 at 1e-8 walks the
+    // same gait: its events come at the scenario's own (Dop853 1e-10) times to 1e-7 s.
+    let text = Scenario::builtin("kneed-walker")
+        .unwrap()
+        .to_toml()
+        .replace(
+            "method = \"dop853\"\nrtol = 0.0000000001\natol = 0.0000000001",
+            "method = \"vern7\"\nrtol = 1e-8\natol = 1e-8",
+        );
+    assert!(text.contains("vern7"), "{text}");
+    let s = Scenario::from_toml_str(&text, "kneed-walker-vern7").unwrap();
+    assert_eq!(s.sim.integrator, moit::integrate::Method::vern7(1e-8));
+    let events = |s: &Scenario| {
+        let mut sim = s.simulation().unwrap();
+        let mut log = EventLog::default();
+        let outcome = sim.run_until(5.0, &mut log);
+        assert!(outcome.is_none(), "{outcome:?}");
+        log.events.iter().map(|e| e.t).collect::<Vec<_>>()
+    };
+    let (want, got) = (
+        events(&Scenario::builtin("kneed-walker").unwrap()),
+        events(&s),
+    );
+    assert!(want.len() >= 16, "{} events", want.len());
+    assert_eq!(got.len(), want.len());
+    for (g, w) in got.iter().zip(&want) {
+        assert!((g - w).abs() < 1e-7, "event at {g}, want {w}");
+    }
+}
