@@ -15,7 +15,7 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use moit::analysis::{NewtonOptions, PoincareMap, Section};
 use moit::game::Character;
-use moit::hybrid::{GuardSpec, HybridSystem, Jump, Mode, Termination};
+use moit::hybrid::{FlowConstants, GuardSpec, HybridSystem, Jump, Mode, Termination};
 use moit::integrate::Method;
 use moit::models::{KneedWalker, ModelKind};
 use moit::scenario::Scenario;
@@ -153,6 +153,20 @@ impl HybridSystem for Counting<'_> {
     }
     fn flow(&self, mode: Mode, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
         self.inner.flow(mode, t, x, u, dx)
+    }
+    fn flow_constants(&self, mode: Mode) -> FlowConstants {
+        self.inner.flow_constants(mode)
+    }
+    fn flow_prepared(
+        &self,
+        mode: Mode,
+        k: &FlowConstants,
+        t: f64,
+        x: &[f64],
+        u: &[f64],
+        dx: &mut [f64],
+    ) {
+        self.inner.flow_prepared(mode, k, t, x, u, dx)
     }
     fn guards(&self, mode: Mode) -> &[GuardSpec] {
         self.inner.guards(mode)

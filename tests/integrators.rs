@@ -453,8 +453,9 @@ fn a_dip_inside_a_step_is_located_by_every_method() {
 #[test]
 fn dop853_builds_its_dense_output_only_for_steps_with_a_crossing() {
     // Guards at ±2 on q = cos t never fire: every evaluation is a stage of an attempt (12
-    // each) besides the first derivative and the starting-step probe, none the three
-    // extra stages of the dense output, although the guards are sampled inside every step.
+    // each; no attempt is rejected on this smooth run, a rejected one would cost 11)
+    // besides the first derivative and the starting-step probe, none the three extra
+    // stages of the dense output, although the guards are sampled inside every step.
     let quiet = SpringWithGuards {
         spring: unit_spring(),
         level0: -2.0,

@@ -1252,52 +1252,56 @@ fn drawing_shows_which_leg_is_heavier_in_either_stance() {
 #[test]
 fn the_prepared_flow_is_the_flow_bit_for_bit() {
     // The simulator forms the walker's parameter products once per step
-    // (`flow_constants`) and evaluates `flow_prepared`; `flow` forms them itself. Both must
-    // write the same bits, in every mode, for unequal legs, and through the wrappers that
-    // forward the constants (the CPG coupling, the terrain walker).
+    // (`flow_constants`) and evaluates `flow_prepared`; `flow` forms them itself. Both
+    // write the bits the flow wrote before either existed (printed at commit c50066c), in
+    // all four modes of a walker with unequal legs (α_b = 1.3; the balanced walker's are
+    // pinned in `alpha_b_one_is_the_balanced_walker_bit_for_bit`).
     use moit::hybrid::FlowConstants;
     use moit::params::Params;
     use moit::terrain::{Segment, Terrain, TerrainWalker};
-    fn same<S: HybridSystem>(sys: &S, x: &[f64]) {
-        let u = [0.3, -0.2, 0.1][..sys.input_dim()].to_vec();
-        for mode in 0..sys.mode_count() {
-            let (mut a, mut b) = (vec![0.0; sys.dim()], vec![0.0; sys.dim()]);
-            sys.flow(mode, 0.1, x, &u, &mut a);
-            sys.flow_prepared(mode, &sys.flow_constants(mode), 0.1, x, &u, &mut b);
-            let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
-            assert_eq!(bits(&a), bits(&b), "mode {mode}");
-        }
-    }
-    let xs = [0.2, -0.25, -0.6, -1.0, 0.7, 2.0, 0.3, 0.1];
-    let balanced = KneedWalker::default();
-    let unbalanced = KneedWalker {
+    let w = KneedWalker {
         alpha_b: 1.3,
         ..KneedWalker::default()
     };
-    for w in [&balanced, &unbalanced] {
-        same(w, &xs);
-        // The constants are what the prepared flow reads: another walker's give another
-        // flow, and none at all are not the walker's.
-        let mut a = [0.0; 8];
-        let mut b = [0.0; 8];
-        w.flow_prepared(0, &w.flow_constants(0), 0.0, &xs, &[], &mut a);
-        let other = KneedWalker {
-            m_s: 0.1,
-            ..KneedWalker::default()
-        };
-        w.flow_prepared(0, &other.flow_constants(0), 0.0, &xs, &[], &mut b);
-        assert_ne!(a[3..6], b[3..6]);
-        assert_ne!(w.flow_constants(0), FlowConstants::default());
+    let xs = [0.2, -0.25, -0.6, -1.0, 0.7, 2.0, 0.3, 0.1];
+    let xl = [0.2, -0.25, -0.25, -1.0, 0.7, 0.7, 0.3, 0.1];
+    let u = [0.3, -0.2, 0.1];
+    #[rustfmt::skip]
+    let want: [[u64; 8]; 4] = [
+        [0xbff0000000000000, 0x3fe6666666666666, 0x4000000000000000, 0x4009e293c4dca2d1,
+         0x3ff920b8e92ef213, 0x4068d28be095dd4a, 0, 0x3ff0000000000000],
+        [0xbff0000000000000, 0x3fe6666666666666, 0x3fe6666666666666, 0x401062013dc427d1,
+         0x402b3ebfdb239e8c, 0x402b3ebfdb239e8c, 0, 0x3ff0000000000000],
+        [0xbff0000000000000, 0x3fe6666666666666, 0x4000000000000000, 0x400e681d943769a2,
+         0x4017e4408cd18cbb, 0x4062e6fe8217692b, 0, 0x3ff0000000000000],
+        [0xbff0000000000000, 0x3fe6666666666666, 0x3fe6666666666666, 0x401291d329c91911,
+         0x402e9d977b49246e, 0x402e9d977b49246e, 0, 0x3ff0000000000000],
+    ];
+    for (mode, want) in want.iter().enumerate() {
+        let x = if mode % 2 == 0 { &xs } else { &xl };
+        let (mut a, mut b) = ([0.0; 8], [0.0; 8]);
+        w.flow(mode, 0.0, x, &u, &mut a);
+        w.flow_prepared(mode, &w.flow_constants(mode), 0.0, x, &u, &mut b);
+        assert_eq!(a.map(f64::to_bits), *want, "flow, mode {mode}");
+        assert_eq!(b.map(f64::to_bits), *want, "flow_prepared, mode {mode}");
     }
-    // Left and right stance differ for unequal legs.
-    assert_ne!(unbalanced.flow_constants(0), unbalanced.flow_constants(2));
+    // The constants are what the prepared flow reads: another walker's give another flow;
+    // left and right stance differ for unequal legs.
+    let other = KneedWalker {
+        m_s: 0.1,
+        ..KneedWalker::default()
+    };
+    let mut b = [0.0; 8];
+    w.flow_prepared(0, &other.flow_constants(0), 0.0, &xs, &u, &mut b);
+    assert_ne!(b.map(f64::to_bits), want[0]);
+    assert_ne!(w.flow_constants(0), w.flow_constants(2));
+    assert_ne!(w.flow_constants(0), FlowConstants::default());
+    // The wrappers the simulator sees forward the walker's constants, mode for mode.
+    let balanced = KneedWalker::default();
     let cpg = moit::models::KneedWalkerCpg::from_params(&Params::defaults(
         "kneed-walker-cpg",
         moit::models::KNEED_WALKER_CPG_PARAMS,
     ));
-    let (_, x_cpg) = cpg.default_initial();
-    same(&cpg, &x_cpg);
-    assert_eq!(cpg.flow_constants(1), balanced.flow_constants(1));
     let terrain = Terrain::new(vec![Segment {
         length: 10.0,
         slope: 0.05,
@@ -1310,9 +1314,12 @@ fn the_prepared_flow_is_the_flow_bit_for_bit() {
         ),
         terrain,
     );
-    let mut x_tw = x_cpg.clone();
-    x_tw.extend([0.05, 0.02]);
-    same(&tw, &x_tw);
+    for mode in 0..4 {
+        assert_eq!(cpg.flow_constants(mode), balanced.flow_constants(mode));
+        assert_eq!(tw.flow_constants(mode), balanced.flow_constants(mode));
+        let by_ref = <&moit::models::KneedWalkerCpg as HybridSystem>::flow_constants(&&cpg, mode);
+        assert_eq!(by_ref, balanced.flow_constants(mode));
+    }
 }
 
 #[test]
@@ -1322,7 +1329,8 @@ fn a_walk_enters_each_phase_with_that_phases_step() {
     // heel strike starts at about 0.03 s. Carrying 0.05 s over into it was a rejected
     // attempt every step (10–12 evaluations). Counted over steps 2–9 of the passive
     // gait at rtol 1e-8 (deterministic counts, not times).
-    for (method, most) in [(Method::vern7(1e-8), 183.0), (Method::dop853(1e-8), 213.0)] {
+    // Bounds 2% above the counts (182 and 212; without the memory 192 and 224).
+    for (method, most) in [(Method::vern7(1e-8), 186.0), (Method::dop853(1e-8), 216.0)] {
         let w = KneedWalker::default();
         let c = KneedWalker::PASSIVE_FIXED_POINT;
         let x0 = w.post_heel_strike_state(c[0], c[3], c[4]);
@@ -1340,6 +1348,22 @@ fn a_walk_enters_each_phase_with_that_phases_step() {
         let steps = (sim.steps() - steps0) as f64 / 8.0;
         eprintln!("{method}: {per_step} evaluations, {steps} steps a walker step");
         assert!(per_step <= most, "{method}: {per_step} evaluations a step");
+        // A state set by hand into another mode enters it the same way (a push from the
+        // app lands mid-swing): stop at the next knee strike, restart from the gait's
+        // heel-strike state, and the step costs no more.
+        sim.run_to_event(t + 10.0, &mut (), |m, g| m == KNEE_FREE && g == KNEE_STRIKE)
+            .unwrap();
+        assert_eq!(sim.mode(), KNEE_LOCKED);
+        let before = sim.rhs_evals();
+        sim.set_state(KNEE_FREE, &x0).unwrap();
+        let t0 = sim.time();
+        sim.run_to_event(t0 + 10.0, &mut (), KneedWalker::is_heel_strike)
+            .unwrap();
+        let restarted = (sim.rhs_evals() - before) as f64;
+        assert!(
+            restarted <= most,
+            "{method}: {restarted} evaluations after set_state"
+        );
         // Still the gait: the fixed point comes back, to the tolerance.
         for i in 0..6 {
             assert!(

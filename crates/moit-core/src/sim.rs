@@ -623,6 +623,13 @@ impl<S: HybridSystem> Simulation<S> {
             });
         }
         let same_mode = mode == self.mode;
+        if !same_mode {
+            // As when a jump enters the mode.
+            self.mode_entered = true;
+            if self.h_mode[mode] > 0.0 {
+                self.h = self.h_mode[mode];
+            }
+        }
         self.x.copy_from_slice(x);
         self.mode = mode;
         self.finished = None;
@@ -817,7 +824,9 @@ impl<S: HybridSystem> Simulation<S> {
         } else if fixed.is_none() && clipped {
             self.h = self.h.max(h_try);
         }
-        if std::mem::take(&mut self.mode_entered) {
+        // A step clipped to `t_stop` proposes nothing: the first unclipped one does.
+        if self.mode_entered && !clipped {
+            self.mode_entered = false;
             self.h_mode[mode] = self.h;
         }
 

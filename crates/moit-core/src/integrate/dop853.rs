@@ -18,8 +18,8 @@
 //! **Lazy dense output.** The three extra stages of the continuous extension are only
 //! needed on steps the driver keeps and interpolates. The unit tests' `Dop853::attempt`
 //! evaluates them and builds the interpolant only when the norm is `<= 1` (the driver
-//! accepts a step exactly then); a rejected attempt costs 12 evaluations (stages 2–13), an
-//! accepted one 15. The driver itself uses [`Dop853::attempt_step`], which never builds it, and calls
+//! accepts a step exactly then); a rejected attempt costs 11 evaluations (stages 2–12: the
+//! error estimates do not need the FSAL stage 13, so it is skipped), an accepted one 15. The driver itself uses [`Dop853::attempt_step`], which never builds it, and calls
 //! [`Dop853::build_dense`] on a kept step only when something interpolates it (a crossing
 //! to locate, an observer that asks for states inside the step). Guards are sampled inside
 //! a step on the free cubic Hermite interpolant of its ends first, and only a step where
@@ -393,8 +393,8 @@ impl Dop853 {
     }
 
     /// One attempted step of size `h` from `(t, x)` with `k1 = f(t, x)`. Writes the
-    /// eighth-order solution to `x1` and `k_last = f(t + h, x1)` (FSAL: the caller reuses it
-    /// as the next `k1`). Returns the combined 5th/3rd-order error norm of `DOP853`
+    /// eighth-order solution to `x1` and, when the norm is `<= 1`, `k_last = f(t + h, x1)`
+    /// (FSAL: the caller reuses it as the next `k1`). Returns the combined 5th/3rd-order error norm of `DOP853`
     /// (`<= 1` means accept). When the norm is `<= 1` the step is taken as accepted and the
     /// three extra stages of the dense output are evaluated here (see the module docs).
     /// The tests' one-call step; the driver uses [`Self::attempt_step`].
@@ -420,8 +420,8 @@ impl Dop853 {
         norm
     }
 
-    /// [`Self::attempt`] without the dense output: stages 2–13, the solution, `k_last` and
-    /// the error norm.
+    /// [`Self::attempt`] without the dense output: stages 2–12, the solution, the error
+    /// norm and, for an accepted attempt, `k_last` (stage 13).
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn attempt_step<F: FnMut(f64, &[f64], &mut [f64])>(
         &mut self,
@@ -450,15 +450,18 @@ impl Dop853 {
             err3[i] = bk - dot(&k[i], &BHH);
             err5[i] = dot(&k[i], &ER);
         }
-        f(t + h, x1, k_last);
-
         let (e5, e3) = super::error_norm2(&self.err5, &self.err3, x, x1, rtol, atol);
         let deno = (e5 * e5 + 0.01 * e3 * e3).sqrt();
-        if deno > 0.0 {
+        let norm = if deno > 0.0 {
             h.abs() * e5 * e5 / deno
         } else {
             0.0
+        };
+        // The estimates do not use f(t + h, x1): a rejected attempt skips it (NaN rejects).
+        if norm <= 1.0 {
+            f(t + h, x1, k_last);
         }
+        norm
     }
 
     /// Stages 14–16 and the coefficients of the order-7 interpolant (HNW `DOP853`) of the
@@ -787,7 +790,7 @@ mod tests {
             1e-6,
         );
         assert!(norm > 1.0);
-        assert_eq!(count, 15 + 12);
+        assert_eq!(count, 15 + 11);
         let mut after = [0.0];
         s.dense(0.5, &mut after);
         assert_eq!(

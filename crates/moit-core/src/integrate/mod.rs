@@ -11,7 +11,7 @@
 //! | [`Method::Dop853`] | 8(5,3) | adaptive | order-7 continuous extension | tight tolerances (rtol ≤ 1e-10); the walker scenarios (a kneed-walker step at 1e-10 costs 2.4× less than with Dopri5) |
 //! | [`Method::Vern7`] | 7(6) | adaptive | order-6 interpolant (5 more stages) | rtol around 1e-8: a kneed-walker step at 1e-8 takes 182 evaluations inside a walk against Dop853's 212, and is twice as accurate (Verner 2010) |
 //!
-//! All three are deterministic: the same inputs give bit-identical results.
+//! All four are deterministic: the same inputs give bit-identical results.
 
 // Stage loops update several arrays in lockstep; index loops read better than zips here.
 #![allow(clippy::needless_range_loop)]

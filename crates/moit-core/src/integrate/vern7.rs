@@ -18,7 +18,7 @@
 //! estimate is a plain difference of two solutions, `err = ‖h·Σ (bᵢ − b̂ᵢ)kᵢ‖`, so the
 //! controller exponent is `1/7`. At rtol 1e-10 and tighter Dop853's higher order wins.
 //!
-//! **Cost.** A rejected attempt costs 10 evaluations (stages 2–11), an accepted one 10; the
+//! **Cost.** An accepted attempt costs 10 evaluations (stages 2–11), a rejected one 9; the
 //! interpolant 5 more, evaluated only on steps something interpolates (the driver samples
 //! guards on the cheap Hermite interpolant first, as for Dop853).
 
@@ -221,7 +221,7 @@ const E: [(usize, f64); 8] = [
     (10, -0.020295184663356284),
 ];
 
-/// The interpolant `x(θ) = x0 + θ(x1 − x0) + θ(1 − θ) Σₖ θᵏ h Σᵢ QI[k][i] kᵢ`, `k = 0..6`:
+/// The interpolant `x(θ) = x0 + θ(x1 − x0) + θ(1 − θ) Σₖ θᵏ h Σᵢ QI[k][i] kᵢ`, `k = 0, …, 5`:
 /// Verner's weights `bᵢ(θ)` less `θ bᵢ`, divided by `θ(1 − θ)` (exactly, in the published
 /// digits: the remainders are below 1e-37), so the interpolant meets both ends of the step
 /// to the last bit. Terms with a zero weight are left out.
@@ -407,10 +407,10 @@ impl Vern7 {
     }
 
     /// One attempted step of size `h` from `(t, x)` with `k1 = f(t, x)`: stages 2–10, the
-    /// seventh-order solution in `x1`, `k_last = f(t + h, x1)` (stage 11, the next step's
-    /// first), and the error norm of the difference to the sixth-order solution (`<= 1`
-    /// means accept; NaN counts as rejected). The interpolant is left to
-    /// [`Self::build_dense`].
+    /// seventh-order solution in `x1`, and the error norm of the difference to the
+    /// sixth-order solution (`<= 1` means accept; NaN counts as rejected); for an accepted
+    /// attempt also `k_last = f(t + h, x1)` (stage 11, the next step's first). The
+    /// interpolant is left to [`Self::build_dense`].
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn attempt_step<F: FnMut(f64, &[f64], &mut [f64])>(
         &mut self,
@@ -436,9 +436,13 @@ impl Vern7 {
             x1[i] = xs[i] + h * dot(&k[i], &B);
             err[i] = h * dot(&k[i], &E);
         }
-        f(t + h, x1, k_last);
-        store(&mut self.k, n, 11, k_last);
-        super::error_norm(&self.err, x, x1, rtol, atol)
+        let norm = super::error_norm(&self.err, x, x1, rtol, atol);
+        // The estimate does not use stage 11: a rejected attempt skips it (NaN rejects).
+        if norm <= 1.0 {
+            f(t + h, x1, k_last);
+            store(&mut self.k, n, 11, k_last);
+        }
+        norm
     }
 
     /// Stages 12–16 and the interpolant of the last attempted step from `(t, x)` to `x1`
@@ -754,7 +758,8 @@ mod tests {
         };
         let mut s = Vern7::new(1);
         let (x1, k11) = one_step(&mut f, &mut s, 0.0, &[1.0], 0.1);
-        // One evaluation for k1 (by one_step), 10 for the attempt, 5 for the interpolant.
+        // One evaluation for k1 (by one_step), 10 for the attempt, 5 for the interpolant;
+        // the rejected attempt skips stage 11.
         let mut before = [0.0];
         s.dense(0.5, &mut before);
         let norm = s.attempt_step(
@@ -769,7 +774,7 @@ mod tests {
             1e-6,
         );
         assert!(norm > 1.0);
-        assert_eq!(count, 1 + 10 + 5 + 10);
+        assert_eq!(count, 1 + 10 + 5 + 9);
         let mut after = [0.0];
         s.dense(0.5, &mut after);
         assert_eq!(before, after);

@@ -1114,6 +1114,12 @@ impl HybridSystem for KneedWalker {
         u: &[f64],
         dx: &mut [f64],
     ) {
+        // A wrapper that forwards `flow_prepared` but not `flow_constants` would hand over
+        // the default (zero) constants: m11 is positive for every walker.
+        debug_assert!(
+            k.0[3] > 0.0,
+            "kneed walker: flow_prepared without its flow_constants"
+        );
         let a = Self::qdd_with(&Coeffs::unpack(k), mode, x, u);
         // One length check each instead of one per component.
         let (x, dx) = (&x[..6], &mut dx[..8]);
