@@ -6,7 +6,7 @@
 //!
 //! - [`hybrid`]: the [`HybridSystem`] trait (modes, flows, signed guards, resets) and
 //!   [`Invariants`];
-//! - [`integrate`] and [`sim`]: RK4, Dopri5 and Dop853 with dense output; events located
+//! - [`integrate`] and [`sim`]: RK4, Dopri5, Dop853 and Vern7 with dense output; events located
 //!   by root finding on the dense output; Zeno and time limits as named [`Outcome`]s;
 //!   traces that keep the state before and after every jump;
 //! - [`analysis`]: Poincaré maps, fixed points by damped Newton, Floquet multipliers,
