@@ -29,21 +29,15 @@
 //! After a rejected attempt [`Dop853::dense`] still describes the last step it was built
 //! for. (A NaN norm counts as rejected.)
 //!
-//! **Arithmetic.** The stages are stored component-major (`k[i][j]`, a fixed-size array per
-//! component) and the tableau rows are unrolled, so each row's sum is straight-line code
-//! with constant coefficients and no bounds checks: one attempt on the 8-dimensional
-//! kneed walker went from ~9,000 instructions (a row-driven loop over `Vec<Vec<f64>>`) to
-//! ~2,700, with the same additions in the same order (bit-identical results).
+//! **Arithmetic.** The stages are stored per component and the tableau rows are unrolled,
+//! as for Vern7 (`integrate::stages`, with the measurements); the additions are in the
+//! published order (bit-identical to the row-driven loop it replaced).
 
 // The literals keep the published digits (30 significant) so they can be checked against
 // the DOP853 source; the compiler rounds them to the nearest f64.
 #![allow(clippy::excessive_precision)]
 
-/// One row of the tableau: node `c` and the nonzero `a_ij` as `(j, a_ij)`, `j` 1-based.
-struct Row {
-    c: f64,
-    a: &'static [(usize, f64)],
-}
+use super::stages::{Row, Stages, dot, each_row};
 
 /// Stages 2–12 of the step; stage 13 is the FSAL derivative `f(t + h, x1)`.
 const STEP_ROWS: [Row; 11] = [
@@ -301,23 +295,11 @@ const D: [[(usize, f64); 12]; 4] = [
     ],
 ];
 
-/// Number of stages kept (1–16; stage 13 is the FSAL derivative).
-const STAGES: usize = 16;
-
 /// Stages of the last attempt and the dense-output coefficients of the last accepted step.
 #[derive(Debug, Clone)]
 pub(crate) struct Dop853 {
-    /// State length.
-    n: usize,
-    /// `k[i][j - 1]` is component `i` of stage `j`: component-major, so the sum over a
-    /// tableau row for one component reads one fixed-size array with constant indices
-    /// (no bounds checks, registers only); the stage loops are unrolled (see
-    /// [`each_row`]) so every row's coefficients are constants there. (Pairs of
-    /// components per array, for two-lane vector sums, measured slower.)
-    k: Vec<[f64; STAGES]>,
-    /// The derivative a stage's evaluation writes, before it is spread into `k`.
-    out: Vec<f64>,
-    tmp: Vec<f64>,
+    /// The stages (stage 13 is the FSAL derivative), stored per component.
+    s: Stages,
     err5: Vec<f64>,
     err3: Vec<f64>,
     /// Interpolant `r[0] + θ(r[1] + θ'(r[2] + θ(r[3] + θ'(r[4] + θ(r[5] + θ'(r[6] + θ r[7]))))))`
@@ -325,71 +307,15 @@ pub(crate) struct Dop853 {
     r: [Vec<f64>; 8],
 }
 
-/// `Σ a·k_j` over the terms of one row for one component's stages `ki` (`ki[j - 1]` is
-/// stage `j`), added in the row's order from 0 as in the published method.
-#[inline(always)]
-fn dot(ki: &[f64; STAGES], terms: &[(usize, f64)]) -> f64 {
-    let mut s = 0.0;
-    for &(j, a) in terms {
-        s += a * ki[j - 1];
-    }
-    s
-}
-
-/// Run `$body` once per listed row index with `$row` bound to that constant row of
-/// `$rows`: unrolled by hand, so after inlining each row's coefficients are constants
-/// and [`dot`] becomes straight-line code.
-macro_rules! each_row {
-    ($rows:ident, $row:ident, $idx:ident, [$($r:literal),*], $body:block) => {
-        $({
-            const $idx: usize = $r;
-            let $row: &Row = &$rows[$r];
-            $body
-        })*
-    };
-}
-
-/// Write a stage's derivative `v` (length `n`) into `k` as stage `stage` (1-based).
-#[inline(always)]
-fn store(k: &mut [[f64; STAGES]], n: usize, stage: usize, v: &[f64]) {
-    for (ki, &vi) in k[..n].iter_mut().zip(&v[..n]) {
-        ki[stage - 1] = vi;
-    }
-}
-
 impl Dop853 {
     pub(crate) fn new(n: usize) -> Self {
         let z = vec![0.0; n];
         Self {
-            n,
-            k: vec![[0.0; STAGES]; n],
-            out: z.clone(),
-            tmp: z.clone(),
+            s: Stages::new(n),
             err5: z.clone(),
             err3: z.clone(),
             r: std::array::from_fn(|_| z.clone()),
         }
-    }
-
-    /// Evaluate stage `stage` (1-based) of `row` from `(t, x)`.
-    #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn stage<F: FnMut(f64, &[f64], &mut [f64])>(
-        &mut self,
-        f: &mut F,
-        t: f64,
-        x: &[f64],
-        h: f64,
-        stage: usize,
-        row: &Row,
-    ) {
-        let n = self.n;
-        let (tmp, out, x) = (&mut self.tmp[..n], &mut self.out[..n], &x[..n]);
-        for i in 0..n {
-            tmp[i] = x[i] + h * dot(&self.k[i], row.a);
-        }
-        f(t + row.c * h, tmp, out);
-        store(&mut self.k, n, stage, out);
     }
 
     /// One attempted step of size `h` from `(t, x)` with `k1 = f(t, x)`. Writes the
@@ -435,14 +361,14 @@ impl Dop853 {
         rtol: f64,
         atol: f64,
     ) -> f64 {
-        let n = self.n;
-        store(&mut self.k, n, 1, k1);
+        let n = self.s.n;
+        self.s.store(1, k1);
         each_row!(STEP_ROWS, row, S, [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10], {
-            self.stage(f, t, x, h, S + 2, row);
+            self.s.eval(f, t, x, h, S + 2, row);
         });
         let (x, x1) = (&x[..n], &mut x1[..n]);
         let (err3, err5) = (&mut self.err3[..n], &mut self.err5[..n]);
-        let k = &self.k[..n];
+        let k = &self.s.k[..n];
         for i in 0..n {
             let bk = dot(&k[i], &B);
             x1[i] = x[i] + h * bk;
@@ -477,10 +403,10 @@ impl Dop853 {
         k13: &[f64],
         h: f64,
     ) {
-        let n = self.n;
-        store(&mut self.k, n, 13, k13);
+        let n = self.s.n;
+        self.s.store(13, k13);
         each_row!(DENSE_ROWS, row, S, [0, 1, 2], {
-            self.stage(f, t, x, h, S + 14, row);
+            self.s.eval(f, t, x, h, S + 14, row);
         });
         for i in 0..n {
             let ydiff = x1[i] - x[i];
@@ -489,7 +415,7 @@ impl Dop853 {
             self.r[1][i] = ydiff;
             self.r[2][i] = bspl;
             self.r[3][i] = ydiff - h * k13[i] - bspl;
-            let ki = &self.k[i];
+            let ki = &self.s.k[i];
             self.r[4][i] = h * dot(ki, &D[0]);
             self.r[5][i] = h * dot(ki, &D[1]);
             self.r[6][i] = h * dot(ki, &D[2]);

@@ -19,6 +19,7 @@
 mod dop853;
 mod dopri5;
 mod rk4;
+mod stages;
 mod vern7;
 
 pub(crate) use dop853::Dop853;

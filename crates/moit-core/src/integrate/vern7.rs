@@ -11,7 +11,8 @@
 //! publishes (`RKV76.IIa.Efficient.00001675585.081206.CoeffsOnlyFLOAT`, his page at Simon
 //! Fraser University), each rounded to the nearest `f64` and written in its shortest
 //! round-trip form; the unit tests check the order conditions they must meet. This
-//! implementation is written from scratch around them, in the shape of [`super::Dop853`].
+//! implementation is written from scratch around them, in the shape of [`super::Dop853`]
+//! (the stages and the tableau rows are `integrate::stages`, shared with it).
 //!
 //! **Why it is here.** At rtol around 1e-8 it needs fewer evaluations than Dop853 on the
 //! walkers (the kneed walker's step: ~15% fewer, at the same accuracy) and its error
@@ -25,11 +26,7 @@
 // The tableau is generated, one literal per line; index loops mirror dop853.rs.
 #![allow(clippy::excessive_precision, clippy::unreadable_literal)]
 
-/// One row of the tableau: node `c` and the nonzero `a_ij` as `(j, a_ij)`, `j` 1-based.
-struct Row {
-    c: f64,
-    a: &'static [(usize, f64)],
-}
+use super::stages::{Row, Stages, dot, each_row};
 
 /// Stages 2–10 of the step (`STEP_ROWS[s - 2]` is stage `s`).
 const STEP_ROWS: [Row; 9] = [
@@ -312,20 +309,11 @@ const QI: [&[(usize, f64)]; 6] = [
     ],
 ];
 
-/// Number of stages kept (1–16; stage 11 is `f(t + h, x1)`).
-const STAGES: usize = 16;
-
 /// Stages of the last attempt and the interpolant of the last step it was built for.
 #[derive(Debug, Clone)]
 pub(crate) struct Vern7 {
-    /// State length.
-    n: usize,
-    /// `k[i][j - 1]` is component `i` of stage `j` (component-major, as in Dop853: each
-    /// row's sum for one component is straight-line code over one fixed-size array).
-    k: Vec<[f64; STAGES]>,
-    /// The derivative a stage's evaluation writes, before it is spread into `k`.
-    out: Vec<f64>,
-    tmp: Vec<f64>,
+    /// The stages (stage 11 is `f(t + h, x1)`), stored per component.
+    s: Stages,
     err: Vec<f64>,
     /// The interpolated step's start `x0`, its increment `d = x1 − x0` and
     /// `r[k] = h·Σ QI[k][i] kᵢ`: `x(t + θh) = x0 + θ(d + (1 − θ)(r[0] + θ(r[1] + … + θ r[5])))`.
@@ -334,76 +322,16 @@ pub(crate) struct Vern7 {
     r: [Vec<f64>; 6],
 }
 
-/// `Σ a·k_j` over the terms of one row for one component's stages `ki` (`ki[j - 1]` is
-/// stage `j`), in the row's order.
-#[inline(always)]
-fn dot(ki: &[f64; STAGES], terms: &[(usize, f64)]) -> f64 {
-    let mut s = 0.0;
-    for &(j, a) in terms {
-        s += a * ki[j - 1];
-    }
-    s
-}
-
-/// Run `$body` once per listed row index with `$row` bound to that constant row of
-/// `$rows` (unrolled, so each row's coefficients are constants after inlining).
-macro_rules! each_row {
-    ($rows:ident, $row:ident, $idx:ident, [$($r:literal),*], $body:block) => {
-        $({
-            const $idx: usize = $r;
-            let $row: &Row = &$rows[$r];
-            $body
-        })*
-    };
-}
-
-/// Write a stage's derivative `v` (length `n`) into `k` as stage `stage` (1-based).
-#[inline(always)]
-fn store(k: &mut [[f64; STAGES]], n: usize, stage: usize, v: &[f64]) {
-    for (ki, &vi) in k[..n].iter_mut().zip(&v[..n]) {
-        ki[stage - 1] = vi;
-    }
-}
-
 impl Vern7 {
     pub(crate) fn new(n: usize) -> Self {
         let z = vec![0.0; n];
         Self {
-            n,
-            k: vec![[0.0; STAGES]; n],
-            out: z.clone(),
-            tmp: z.clone(),
+            s: Stages::new(n),
             err: z.clone(),
             x0: z.clone(),
             d: z.clone(),
             r: std::array::from_fn(|_| z.clone()),
         }
-    }
-
-    /// Evaluate stage `stage` (1-based) of `row` from `(t, x)`.
-    #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn stage<F: FnMut(f64, &[f64], &mut [f64])>(
-        &mut self,
-        f: &mut F,
-        t: f64,
-        x: &[f64],
-        h: f64,
-        stage: usize,
-        row: &Row,
-    ) {
-        let n = self.n;
-        let (tmp, out, x, k) = (
-            &mut self.tmp[..n],
-            &mut self.out[..n],
-            &x[..n],
-            &self.k[..n],
-        );
-        for i in 0..n {
-            tmp[i] = x[i] + h * dot(&k[i], row.a);
-        }
-        f(t + row.c * h, tmp, out);
-        store(&mut self.k, n, stage, out);
     }
 
     /// One attempted step of size `h` from `(t, x)` with `k1 = f(t, x)`: stages 2–10, the
@@ -424,14 +352,14 @@ impl Vern7 {
         rtol: f64,
         atol: f64,
     ) -> f64 {
-        let n = self.n;
-        store(&mut self.k, n, 1, k1);
+        let n = self.s.n;
+        self.s.store(1, k1);
         each_row!(STEP_ROWS, row, S, [0, 1, 2, 3, 4, 5, 6, 7, 8], {
-            self.stage(f, t, x, h, S + 2, row);
+            self.s.eval(f, t, x, h, S + 2, row);
         });
         let (xs, x1) = (&x[..n], &mut x1[..n]);
         let err = &mut self.err[..n];
-        let k = &self.k[..n];
+        let k = &self.s.k[..n];
         for i in 0..n {
             x1[i] = xs[i] + h * dot(&k[i], &B);
             err[i] = h * dot(&k[i], &E);
@@ -440,7 +368,7 @@ impl Vern7 {
         // The estimate does not use stage 11: a rejected attempt skips it (NaN rejects).
         if norm <= 1.0 {
             f(t + h, x1, k_last);
-            store(&mut self.k, n, 11, k_last);
+            self.s.store(11, k_last);
         }
         norm
     }
@@ -455,14 +383,14 @@ impl Vern7 {
         x1: &[f64],
         h: f64,
     ) {
-        let n = self.n;
+        let n = self.s.n;
         each_row!(DENSE_ROWS, row, S, [0, 1, 2, 3, 4], {
-            self.stage(f, t, x, h, S + 12, row);
+            self.s.eval(f, t, x, h, S + 12, row);
         });
         for i in 0..n {
             self.x0[i] = x[i];
             self.d[i] = x1[i] - x[i];
-            let ki = &self.k[i];
+            let ki = &self.s.k[i];
             for (k, r) in self.r.iter_mut().enumerate() {
                 r[i] = h * dot(ki, QI[k]);
             }
@@ -472,7 +400,7 @@ impl Vern7 {
     /// The interpolant at `t + θ·h` of the last step [`Self::build_dense`] ran for,
     /// `θ ∈ [0, 1]` (order 6; exact at both ends).
     pub(crate) fn dense(&self, theta: f64, out: &mut [f64]) {
-        let n = self.n.min(out.len());
+        let n = self.s.n.min(out.len());
         let (x0, d, out) = (&self.x0[..n], &self.d[..n], &mut out[..n]);
         let r: [&[f64]; 6] = std::array::from_fn(|k| &self.r[k][..n]);
         let t1 = 1.0 - theta;
