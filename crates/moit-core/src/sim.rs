@@ -1722,18 +1722,7 @@ mod tests {
                 x[0] - 0.3
             }
         }
-        fn reset(
-            &self,
-            m: Mode,
-            _i: usize,
-            _t: f64,
-            x: &[f64],
-            _u: &[f64],
-            xp: &mut [f64],
-        ) -> Jump {
-            xp.copy_from_slice(x);
-            Jump::To(m)
-        }
+        // The trait's default reset: the state and the mode stay.
     }
 
     /// Whatever the cheap Hermite pass (Dop853's and Vern7's) lets through unsampled, the

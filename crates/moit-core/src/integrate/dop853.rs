@@ -436,6 +436,7 @@ impl Dop853 {
 
 #[cfg(test)]
 mod tests {
+    use super::super::stages::test_problems::{gauss, kepler, observed_orders};
     use super::*;
 
     /// Fixed-step driver: `steps` steps of size `h` from `(t0, x0)`, tolerances so loose
@@ -460,24 +461,6 @@ mod tests {
             std::mem::swap(&mut k1, &mut k2);
         }
         x
-    }
-
-    /// y' = -2 t y, y = exp(-t²).
-    fn gauss(t: f64, x: &[f64], dx: &mut [f64]) {
-        dx[0] = -2.0 * t * x[0];
-    }
-
-    /// Kepler problem, eccentricity 0.5, started at pericentre.
-    fn kepler(_t: f64, x: &[f64], dx: &mut [f64]) {
-        let r3 = (x[0] * x[0] + x[1] * x[1]).powf(1.5);
-        dx[0] = x[2];
-        dx[1] = x[3];
-        dx[2] = -x[0] / r3;
-        dx[3] = -x[1] / r3;
-    }
-
-    fn observed_orders(errs: &[f64]) -> Vec<f64> {
-        errs.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
     }
 
     #[test]

@@ -104,3 +104,26 @@ impl Stages {
         }
     }
 }
+
+/// Test problems both pairs' unit tests integrate, and the order estimate they read.
+#[cfg(test)]
+pub(super) mod test_problems {
+    /// y' = -2 t y, y = exp(-t²).
+    pub(in crate::integrate) fn gauss(t: f64, x: &[f64], dx: &mut [f64]) {
+        dx[0] = -2.0 * t * x[0];
+    }
+
+    /// The Kepler problem (unit gravitational parameter), `x = [q1, q2, p1, p2]`.
+    pub(in crate::integrate) fn kepler(_t: f64, x: &[f64], dx: &mut [f64]) {
+        let r3 = (x[0] * x[0] + x[1] * x[1]).powf(1.5);
+        dx[0] = x[2];
+        dx[1] = x[3];
+        dx[2] = -x[0] / r3;
+        dx[3] = -x[1] / r3;
+    }
+
+    /// Observed orders `log2(e_k / e_{k+1})` of errors at halved steps.
+    pub(in crate::integrate) fn observed_orders(errs: &[f64]) -> Vec<f64> {
+        errs.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
+    }
+}

@@ -417,6 +417,7 @@ impl Vern7 {
 
 #[cfg(test)]
 mod tests {
+    use super::super::stages::test_problems::{gauss, kepler, observed_orders};
     use super::*;
 
     /// One step with tolerances so loose that it counts as accepted, and its interpolant.
@@ -435,19 +436,6 @@ mod tests {
         assert!(norm <= 1.0);
         s.build_dense(f, t, x, &x1, h);
         (x1, k11)
-    }
-
-    /// Kepler problem, started at pericentre.
-    fn kepler(_t: f64, x: &[f64], dx: &mut [f64]) {
-        let r3 = (x[0] * x[0] + x[1] * x[1]).powf(1.5);
-        dx[0] = x[2];
-        dx[1] = x[3];
-        dx[2] = -x[0] / r3;
-        dx[3] = -x[1] / r3;
-    }
-
-    fn observed_orders(errs: &[f64]) -> Vec<f64> {
-        errs.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
     }
 
     /// Every rooted tree with up to `max` nodes, as the list of its root's subtrees
@@ -570,7 +558,7 @@ mod tests {
     fn global_error_is_seventh_order() {
         // Fixed steps on y' = -2ty over [0, 2] (y = exp(-t²)); the observed order is a
         // little above 7 at these steps.
-        let mut gauss = |t: f64, x: &[f64], dx: &mut [f64]| dx[0] = -2.0 * t * x[0];
+        let mut gauss = gauss;
         let errs: Vec<f64> = [0.25, 0.125, 0.0625]
             .iter()
             .map(|&h| {
@@ -594,7 +582,7 @@ mod tests {
         // y' = -2ty, y = exp(-t²): the largest interpolation error over a step falls like
         // h⁸ here (a linear problem does not see the order-7 conditions the interpolant
         // misses; in general its local error is O(h⁷), order 6).
-        let mut gauss = |t: f64, x: &[f64], dx: &mut [f64]| dx[0] = -2.0 * t * x[0];
+        let mut gauss = gauss;
         let errs: Vec<f64> = [0.4, 0.2, 0.1]
             .iter()
             .map(|&h| {
