@@ -11,6 +11,8 @@
 //! - [`cycle`]: the limit cycle of the current parameters, computed on a background
 //!   thread (`moit_core::metrics::scenario_cycle`, then one period simulated from the
 //!   fixed point);
+//! - [`experiments`]: the thesis's experiments (`moit reproduce`'s runs) in a window, each
+//!   on a background thread, moit's numbers beside the thesis's;
 //! - [`export`]: the phase portrait's PNG (a crop of an egui screenshot);
 //! - [`solid`]: untextured shapes drawn with a one-line fragment shader (software
 //!   renderers);
@@ -22,6 +24,7 @@
 #![warn(missing_docs)]
 
 pub mod cycle;
+pub mod experiments;
 pub mod export;
 pub mod solid;
 pub mod state;
@@ -206,6 +209,8 @@ pub struct MoitApp {
     pub scenario_path: String,
     /// The "Export to" text field: `<this>.csv` and `<this>-phase.png`.
     pub export_path: String,
+    /// The thesis's experiments and their window.
+    pub experiments: experiments::Experiments,
     view: view::ViewState,
     frame_log: Option<FrameLog>,
 }
@@ -286,6 +291,7 @@ impl MoitApp {
             state,
             scenario_path: settings.scenario_path,
             export_path: settings.export_path,
+            experiments: experiments::Experiments::default(),
             view: view::ViewState::default(),
             frame_log: FrameLog::from_env(),
         }
@@ -328,11 +334,18 @@ impl MoitApp {
             ui.ctx()
                 .request_repaint_after(std::time::Duration::from_millis(100));
         }
+        self.experiments.poll();
+        if self.experiments.busy() {
+            ui.ctx()
+                .request_repaint_after(std::time::Duration::from_millis(100));
+        }
         let paths = view::Paths {
             scenario: &mut self.scenario_path,
             export: &mut self.export_path,
+            experiments_open: &mut self.experiments.open,
         };
         view::show(ui, &mut self.state, paths, &mut self.view);
+        experiments::window(ui.ctx(), &mut self.experiments);
         if let Some(log) = &mut self.frame_log {
             log.frame(frame_start, frame_start.elapsed().as_secs_f64(), running);
         }

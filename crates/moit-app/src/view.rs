@@ -46,6 +46,8 @@ const MAX_PLOT_POINTS: usize = 1500;
 pub(crate) struct Paths<'a> {
     pub(crate) scenario: &'a mut String,
     pub(crate) export: &'a mut String,
+    /// Whether the thesis-experiments window is open (a toggle in the same bar).
+    pub(crate) experiments_open: &'a mut bool,
 }
 
 /// View state that is neither logic nor persisted: the camera, the phase portrait's
@@ -416,6 +418,9 @@ fn files_bar(ui: &mut egui::Ui, state: &mut AppState, paths: Paths<'_>) -> Optio
                 png = Some(format!("{stem}-phase.png"));
             }
         }
+        ui.separator();
+        ui.toggle_value(paths.experiments_open, "Experiments")
+            .on_hover_text("the thesis's experiments, moit's numbers beside the thesis's");
     });
     png
 }

@@ -700,3 +700,60 @@ fn terrain_editor_edits_segments_and_the_controller() {
     assert_eq!(h.state().state.terrain().unwrap(), &before);
     assert!(h.state().state.error().is_some());
 }
+
+#[test]
+fn app_runs_a_thesis_experiment_in_its_window_and_shows_the_comparison() {
+    use moit_app::experiments::{ExperimentStatus, Experiments};
+    let mut h = harness(MoitApp::from_scenario(default_scenario()));
+    h.step();
+    assert!(
+        h.query_by_label("Run all").is_none(),
+        "the window starts closed"
+    );
+    h.get_by_label("Experiments").click();
+    h.run_steps(2);
+    h.get_by_label("Run all");
+    // Pick the rimless wheel's section and run it; the walker keeps running meanwhile.
+    h.get_by_label("1.3.5").click();
+    h.run_steps(2);
+    h.get_by_label("Run 1.3.5").click();
+    h.step();
+    let i = Experiments::index("1.3.5").unwrap();
+    let t0 = time(&h);
+    let start = Instant::now();
+    while matches!(
+        h.state().experiments.status(i),
+        Some(ExperimentStatus::Running)
+    ) {
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "1.3.5 never finished"
+        );
+        h.step();
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    h.run_steps(2);
+    assert!(time(&h) > t0, "the run went on while the experiment ran");
+    let Some(ExperimentStatus::Done(Ok(e))) = h.state().experiments.status(i) else {
+        panic!("{:?}", h.state().experiments.status(i));
+    };
+    assert!(e.rows.iter().all(|r| r.agrees));
+    // The table: the wheel's Floquet multiplier against cos²(2α), agreeing.
+    h.get_by_label_contains("Floquet multiplier vs cos^2(2a)");
+    assert_eq!(
+        h.query_all_by_label("0.500000").count(),
+        2,
+        "moit's and the thesis's"
+    );
+    assert_eq!(h.query_all_by_label("yes").count(), 3);
+    h.get_by_label("1 of 11 sections run (3 comparisons, 0 disagreements)");
+    h.get_by_label("Run 1.3.5 again");
+    // Closing the window keeps the result.
+    h.get_by_label("Experiments").click();
+    h.run_steps(2);
+    assert!(h.query_by_label("Run all").is_none());
+    assert!(matches!(
+        h.state().experiments.status(i),
+        Some(ExperimentStatus::Done(Ok(_)))
+    ));
+}
