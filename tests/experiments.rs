@@ -14,8 +14,16 @@
 ///   first corner: moit's CPG absorbs 0.052 rad towards steeper (the passive walker
 ///   0.026), the thesis's never let the state escape. With the capture controller (the
 ///   offset from the post-strike state) it crosses that order, and that row agrees.
+/// - 6.2.2: two of the thesis's retargeted bodies have no stable entrained cycle here
+///   (tests/thesis_6_2_2_retargeting.rs): at `α_m = 0.3` (a hip much lighter than a shank)
+///   the period-one cycle followed from `α_m = 10` exists but has lost its stability
+///   through a flip (a multiplier of -1.08); at `α_l = 0.5` (a shank twice the thigh)
+///   the cycle followed from `α_l = 1` ends near 0.59, where the knee hyperextends just
+///   after the heel strike.
 const KNOWN: &[(&str, &str)] = &[
     ("6.2.1", "steps until the step length stays within"),
+    ("6.2.2", "alpha_m = 0.3 "),
+    ("6.2.2", "alpha_l = 0.5 "),
     (
         "6.4.2",
         "entrained + look-ahead, slopes 0.08, 0.17, 0.28, 0.4",
@@ -49,6 +57,10 @@ fn every_reproduced_experiment_agrees() {
         match *section {
             // All eight rows of table 6.1 and the two claims.
             "6.5.2" => assert_eq!(e.rows.len(), moit::cost::TABLE_6_1.len() + 2),
+            // Three bodies per ratio (α_m, α_l, α_b), three slopes, the step's trend.
+            "6.2.2" => assert_eq!(e.rows.len(), 13),
+            // The passive walker on two slopes, the offset on three, the speed action twice.
+            "6.3" => assert_eq!(e.rows.len(), 7),
             // The four panels of fig. 6.46 and the CPG on 0.06 rad.
             "6.5.1" => assert!(
                 e.rows
@@ -59,7 +71,7 @@ fn every_reproduced_experiment_agrees() {
         }
     }
     assert_eq!(known_seen, KNOWN.len());
-    for s in ["6.2.1", "6.4.2", "6.5.1", "6.5.2"] {
+    for s in ["6.2.1", "6.2.2", "6.3", "6.4.2", "6.5.1", "6.5.2"] {
         assert!(moit::experiments::SECTIONS.contains(&s), "{s}");
     }
     assert!(moit::experiments::run("9.9").is_err());

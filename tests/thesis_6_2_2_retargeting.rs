@@ -1,16 +1,20 @@
 //! Thesis 6.2.2 (fig. 6.20-6.33): walking retargeting. The entrained walker of
-//! `scenarios/kneed-walker-cpg.toml` (the same CPG throughout) keeps a stable limit cycle
+//! `scenarios/kneed-walker-cpg-slope.toml` (the same CPG throughout) keeps a stable limit cycle
 //! when its body changes: the mass distribution ratio `α_m = m_h / m_s` (0.3, 5, 14; the
 //! default is 10), the leg length ratio `α_l = l_t / l_s` (0.5, 0.7, 1.3; default 1), each
 //! keeping the total mass and the leg length, and the slope. The unbalanced ratio `α_b`
 //! (left/right leg mass, a period-two gait) is in tests/thesis_6_2_2_unbalanced.rs.
 //!
-//! Each cycle: from the stored entrained cycle of the default body, returns until they
-//! settle, then Newton on the step map (10 free coordinates just after heel strike).
+//! Each body's cycle: Newton on the step map (10 free coordinates just after heel
+//! strike), continued from the stored entrained cycle of the default body in 12 geometric
+//! steps of the ratio (`KneedWalkerCpg::continued_cycle`, which `moit reproduce` and the
+//! app's experiments window use too); each slope's from its interpolated initial state.
 
 use moit::analysis::{FixedPoint, NewtonOptions};
 use moit::integrate::Method;
-use moit::models::walker_cpg::{length_ratio, mass_ratio, with_length_ratio, with_mass_ratio};
+use moit::models::walker_cpg::{
+    EntrainedCycle, length_ratio, mass_ratio, with_length_ratio, with_mass_ratio,
+};
 use moit::models::{KneedWalker, KneedWalkerCpg, ModelKind};
 use moit::scenario::Scenario;
 use moit::sim::SimOptions;
@@ -44,23 +48,23 @@ fn newton() -> NewtonOptions {
     }
 }
 
+fn row(what: String, c: EntrainedCycle) -> Row {
+    Row {
+        what,
+        fp: c.fixed_point,
+        step: c.step_length,
+    }
+}
+
 /// The entrained cycle of `m` by Newton from `guess` (free coordinates).
 fn cycle_from(what: &str, m: &KneedWalkerCpg, guess: &[f64]) -> Result<Row, String> {
-    let (_, x0) = m.default_initial();
-    let map = m.step_map(&x0, opts()).unwrap();
-    let fp = map
-        .fixed_point(guess, &newton())
-        .map_err(|e| format!("{what}: {e}"))?;
-    let step = map.apply(&fp.y).unwrap().x[6];
-    Ok(Row {
-        what: what.to_string(),
-        fp,
-        step,
-    })
+    m.entrained_cycle(guess, opts(), &newton())
+        .map(|c| row(what.to_string(), c))
+        .map_err(|e| format!("{what}: {e}"))
 }
 
 /// Continuation in a ratio: from the default body's stored cycle to `body(target)` in
-/// `n` geometric steps of the ratio, Newton from the previous fixed point each time.
+/// 12 geometric steps of the ratio (`KneedWalkerCpg::continued_cycle`).
 fn continued(
     what: String,
     m: &KneedWalkerCpg,
@@ -68,22 +72,10 @@ fn continued(
     target: f64,
     body: impl Fn(f64) -> KneedWalker,
 ) -> Result<Row, String> {
-    let n = 12;
-    let mut guess = KneedWalkerCpg::SLOPE_FIXED_POINT.to_vec();
-    let mut row = None;
-    for k in 1..=n {
-        let a = from * (target / from).powf(k as f64 / n as f64);
-        let r = cycle_from(
-            &format!("{what} (at {a:.4})"),
-            &m.with_walker(body(a)),
-            &guess,
-        )?;
-        guess = r.fp.y.clone();
-        row = Some(r);
-    }
-    let mut row = row.unwrap();
-    row.what = what;
-    Ok(row)
+    let guess = KneedWalkerCpg::SLOPE_FIXED_POINT;
+    m.continued_cycle(&guess, from, target, 12, opts(), &newton(), body)
+        .map(|c| row(what.clone(), c))
+        .map_err(|e| format!("{what} ({e})"))
 }
 
 fn table(title: &str, rows: &[Row]) {

@@ -70,20 +70,26 @@ pub fn compute(scenario: &Scenario) -> Result<LimitCycle, String> {
     let mut trace = Trace::sampled(&sim, (period / ORBIT_SAMPLES).max(1e-6));
     sim.run_until(period, &mut trace);
     trace.close(&sim);
+    let orbit = samples_of(trace);
+    Ok(LimitCycle { cycle, spec, orbit })
+}
+
+/// A trace's rows as plot samples: a jump starts a new piece (the row after it opens it).
+pub(crate) fn samples_of(trace: Trace) -> Vec<Sample> {
     let mut piece = 0;
-    let mut orbit = Vec::with_capacity(trace.rows.len());
+    let mut samples = Vec::with_capacity(trace.rows.len());
     for row in trace.rows {
         if matches!(row.kind, RowKind::AfterJump(_)) {
             piece += 1;
         }
-        orbit.push(Sample {
+        samples.push(Sample {
             t: row.t,
             x: row.x,
             u: Vec::new(),
             piece,
         });
     }
-    Ok(LimitCycle { cycle, spec, orbit })
+    samples
 }
 
 /// The background jobs: the wanted generation, the running job and the last result.

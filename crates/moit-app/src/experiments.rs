@@ -2,29 +2,35 @@
 //! (`moit_core::experiments`), each on a background thread, shown as moit's numbers beside
 //! the thesis's with the experiment's representative trace as a phase plot.
 //!
-//! Each section runs on its own thread when asked for (its button, or "Run all"); the UI
-//! polls for finished runs every frame and never waits. A run's result is kept until it is
-//! run again.
+//! A section runs on a thread of its own when asked for (its button, or "Run all"), at
+//! most [`Experiments::max_threads`] at a time (one core is left to the UI and the running
+//! model); the others wait in a queue. The UI polls for finished runs every frame and
+//! never waits. A run's result is kept until it is run again.
 
+use std::collections::VecDeque;
 use std::sync::mpsc::{self, Receiver, TryRecvError};
 
 use eframe::egui::{self, Color32, RichText};
 use egui_plot::{Legend, Line, Plot, PlotPoints};
 use moit_core::experiments::{self, Experiment, SECTIONS};
-use moit_core::sim::{RowKind, Trace};
+use moit_core::sim::Trace;
+
+use crate::cycle::samples_of;
+use crate::state::Sample;
+use crate::view::pieces;
 
 const AGREE_COLOR: Color32 = Color32::from_rgb(120, 230, 140);
 const DISAGREE_COLOR: Color32 = Color32::from_rgb(255, 110, 100);
 /// One colour for every piece of a trace, so the legend has one entry.
 const TRACE_COLOR: Color32 = Color32::from_rgb(110, 180, 255);
-/// Most points the trace plot draws (every k-th row beyond that; jumps are kept).
-const MAX_TRACE_POINTS: usize = 4000;
 
 /// Where one section's experiment stands.
 #[derive(Debug)]
 pub enum ExperimentStatus {
     /// Not run in this session.
     NotRun,
+    /// Waiting for a thread (others are running).
+    Queued,
     /// Running on a background thread.
     Running,
     /// Finished: the experiment, or why it could not run.
@@ -39,15 +45,20 @@ pub struct Experiments {
     pub selected: usize,
     status: Vec<ExperimentStatus>,
     running: Vec<Option<Receiver<Result<Experiment, String>>>>,
+    queue: VecDeque<usize>,
+    max_threads: usize,
 }
 
 impl Default for Experiments {
     fn default() -> Self {
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
         Self {
             open: false,
             selected: 0,
             status: SECTIONS.iter().map(|_| ExperimentStatus::NotRun).collect(),
             running: SECTIONS.iter().map(|_| None).collect(),
+            queue: VecDeque::new(),
+            max_threads: cores.saturating_sub(1).max(1),
         }
     }
 }
@@ -63,15 +74,32 @@ impl Experiments {
         SECTIONS.iter().position(|s| *s == section)
     }
 
-    /// Start section `i` on a background thread (nothing if it is running already or
-    /// `i` is past the end).
+    /// Most sections running at once: the cores less one, at least one.
+    pub fn max_threads(&self) -> usize {
+        self.max_threads
+    }
+
+    /// Run section `i` on a background thread, now or when a thread is free (nothing if
+    /// it is running or queued already, or `i` is past the end).
     pub fn run(&mut self, i: usize) {
-        let Some(&section) = SECTIONS.get(i) else {
-            return;
-        };
-        if self.running[i].is_some() {
+        if i >= SECTIONS.len()
+            || matches!(
+                self.status[i],
+                ExperimentStatus::Running | ExperimentStatus::Queued
+            )
+        {
             return;
         }
+        if self.running.iter().flatten().count() >= self.max_threads {
+            self.status[i] = ExperimentStatus::Queued;
+            self.queue.push_back(i);
+        } else {
+            self.spawn(i);
+        }
+    }
+
+    fn spawn(&mut self, i: usize) {
+        let section = SECTIONS[i];
         let (tx, rx) = mpsc::channel();
         let spawned = std::thread::Builder::new()
             .name(format!("moit-experiment-{section}"))
@@ -92,7 +120,7 @@ impl Experiments {
         }
     }
 
-    /// Start every section that is not running.
+    /// Run every section that is not running or queued.
     pub fn run_all(&mut self) {
         for i in 0..SECTIONS.len() {
             self.run(i);
@@ -113,24 +141,68 @@ impl Experiments {
             *status = ExperimentStatus::Done(result);
             changed = true;
         }
+        while self.running.iter().flatten().count() < self.max_threads {
+            let Some(i) = self.queue.pop_front() else {
+                break;
+            };
+            self.spawn(i);
+        }
         changed
     }
 
-    /// Whether any run is going.
+    /// Whether any section is running or queued.
     pub fn busy(&self) -> bool {
-        self.running.iter().any(Option::is_some)
+        self.running.iter().any(Option::is_some) || !self.queue.is_empty()
     }
 
-    /// `(run, comparisons, disagreements)` over the finished experiments.
-    pub fn tally(&self) -> (usize, usize, usize) {
-        let done = self.status.iter().filter_map(|s| match s {
-            ExperimentStatus::Done(Ok(e)) => Some(e),
-            _ => None,
-        });
-        done.fold((0, 0, 0), |(n, rows, bad), e| {
-            let disagree = e.rows.iter().filter(|r| !r.agrees).count();
-            (n + 1, rows + e.rows.len(), bad + disagree)
-        })
+    /// What the finished sections say.
+    pub fn tally(&self) -> Tally {
+        let mut t = Tally::default();
+        for s in &self.status {
+            match s {
+                ExperimentStatus::Done(Ok(e)) => {
+                    t.run += 1;
+                    t.comparisons += e.rows.len();
+                    t.disagreements += e.rows.iter().filter(|r| !r.agrees).count();
+                }
+                ExperimentStatus::Done(Err(_)) => {
+                    t.run += 1;
+                    t.failed += 1;
+                }
+                _ => {}
+            }
+        }
+        t
+    }
+}
+
+/// Counts over the finished sections ([`Experiments::tally`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Tally {
+    /// Sections finished (whether or not they could run).
+    pub run: usize,
+    /// Comparisons in the sections that ran.
+    pub comparisons: usize,
+    /// Comparisons that disagree.
+    pub disagreements: usize,
+    /// Sections that could not run (an error instead of comparisons).
+    pub failed: usize,
+}
+
+impl std::fmt::Display for Tally {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} of {} sections run ({} comparisons, {} disagreements",
+            self.run,
+            SECTIONS.len(),
+            self.comparisons,
+            self.disagreements
+        )?;
+        if self.failed > 0 {
+            write!(f, "; {} could not run", self.failed)?;
+        }
+        write!(f, ")")
     }
 }
 
@@ -157,19 +229,18 @@ fn contents(ui: &mut egui::Ui, ex: &mut Experiments) {
         if ui.button("Run all").clicked() {
             ex.run_all();
         }
-        let (n, rows, bad) = ex.tally();
-        let running = (0..SECTIONS.len())
-            .filter(|&i| matches!(ex.status(i), Some(ExperimentStatus::Running)))
-            .count();
-        ui.label(format!(
-            "{n} of {} sections run ({rows} comparisons, {bad} disagreements){}",
-            SECTIONS.len(),
-            if running > 0 {
-                format!("; {running} running")
-            } else {
-                String::new()
-            }
-        ));
+        let count = |want: fn(&ExperimentStatus) -> bool| {
+            (0..SECTIONS.len())
+                .filter(|&i| ex.status(i).is_some_and(want))
+                .count()
+        };
+        let running = count(|s| matches!(s, ExperimentStatus::Running));
+        let queued = count(|s| matches!(s, ExperimentStatus::Queued));
+        let mut line = ex.tally().to_string();
+        if running + queued > 0 {
+            line += &format!("; {running} running, {queued} waiting");
+        }
+        ui.label(line);
     });
     ui.separator();
     egui::Panel::left("experiment sections")
@@ -178,7 +249,7 @@ fn contents(ui: &mut egui::Ui, ex: &mut Experiments) {
         .show(ui, |ui| {
             for (i, section) in SECTIONS.iter().enumerate() {
                 let mark = match ex.status(i) {
-                    Some(ExperimentStatus::Running) => " …",
+                    Some(ExperimentStatus::Running | ExperimentStatus::Queued) => " …",
                     Some(ExperimentStatus::Done(Ok(e))) if e.rows.iter().all(|r| r.agrees) => " ok",
                     Some(ExperimentStatus::Done(_)) => " no",
                     _ => "",
@@ -200,7 +271,10 @@ fn details(ui: &mut egui::Ui, ex: &mut Experiments) {
     let section = SECTIONS[i];
     ui.horizontal(|ui| {
         ui.heading(section);
-        let running = matches!(ex.status(i), Some(ExperimentStatus::Running));
+        let running = matches!(
+            ex.status(i),
+            Some(ExperimentStatus::Running | ExperimentStatus::Queued)
+        );
         let label = if matches!(ex.status(i), Some(ExperimentStatus::NotRun)) {
             format!("Run {section}")
         } else {
@@ -219,6 +293,9 @@ fn details(ui: &mut egui::Ui, ex: &mut Experiments) {
         }
         Some(ExperimentStatus::Running) => {
             ui.label("Running…");
+        }
+        Some(ExperimentStatus::Queued) => {
+            ui.label("Waiting for a free thread…");
         }
         Some(ExperimentStatus::Done(Err(e))) => {
             ui.colored_label(DISAGREE_COLOR, format!("could not run: {e}"));
@@ -290,7 +367,7 @@ fn cell(ui: &mut egui::Ui, width: f32, text: impl Into<egui::WidgetText>) {
 }
 
 /// The trace's `(x, y)` columns (`"t"` is time), one line per piece between jumps,
-/// thinned to about [`MAX_TRACE_POINTS`] in all.
+/// thinned as the app's other plots are ([`pieces`]); empty when a column is unknown.
 fn trace_lines(trace: &Trace, x: &str, y: &str) -> Vec<Vec<[f64; 2]>> {
     // A column: `None` is time, `Some(i)` state component `i`.
     let column = |name: &str| -> Option<Option<usize>> {
@@ -303,30 +380,32 @@ fn trace_lines(trace: &Trace, x: &str, y: &str) -> Vec<Vec<[f64; 2]>> {
     let (Some(cx), Some(cy)) = (column(x), column(y)) else {
         return Vec::new();
     };
-    let value = |row: &moit_core::sim::Row, c: Option<usize>| match c {
-        None => row.t,
-        Some(i) => row.x.get(i).copied().unwrap_or(f64::NAN),
+    let value = |s: &Sample, c: Option<usize>| match c {
+        None => Some(s.t),
+        Some(i) => s.x.get(i).copied(),
     };
-    let every = trace.rows.len().div_ceil(MAX_TRACE_POINTS).max(1);
-    let mut lines: Vec<Vec<[f64; 2]>> = vec![Vec::new()];
-    let last = trace.rows.len().saturating_sub(1);
-    for (k, row) in trace.rows.iter().enumerate() {
-        if matches!(row.kind, RowKind::AfterJump(_)) {
-            lines.push(Vec::new());
-        }
-        let keep =
-            k % every == 0 || k == last || !matches!(row.kind, RowKind::Sample | RowKind::Start);
-        if keep && let Some(line) = lines.last_mut() {
-            line.push([value(row, cx), value(row, cy)]);
-        }
-    }
-    lines.retain(|l| !l.is_empty());
-    lines
+    let samples = samples_of(trace.clone());
+    pieces(samples.iter(), |s| Some([value(s, cx)?, value(s, cy)?]))
+        .into_iter()
+        .map(|line| line.into_iter().map(|(_, p)| p).collect())
+        .collect()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::view::MAX_PLOT_POINTS;
+    use moit_core::sim::RowKind;
+
+    /// Poll `ex` until nothing runs or waits (two minutes at most).
+    fn finish(ex: &mut Experiments) {
+        let start = std::time::Instant::now();
+        while ex.busy() {
+            ex.poll();
+            assert!(start.elapsed().as_secs() < 120, "the runs did not finish");
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+    }
 
     #[test]
     fn a_section_runs_in_the_background_and_reports_its_rows() {
@@ -334,13 +413,10 @@ mod tests {
         let i = Experiments::index("1.3.5").unwrap();
         assert!(matches!(ex.status(i), Some(ExperimentStatus::NotRun)));
         ex.run(i);
+        // `run` returns at once: the result is collected by a later `poll`.
         assert!(ex.busy());
-        let start = std::time::Instant::now();
-        while ex.busy() {
-            ex.poll();
-            assert!(start.elapsed().as_secs() < 120, "1.3.5 did not finish");
-            std::thread::sleep(std::time::Duration::from_millis(5));
-        }
+        assert!(matches!(ex.status(i), Some(ExperimentStatus::Running)));
+        finish(&mut ex);
         let Some(ExperimentStatus::Done(Ok(e))) = ex.status(i) else {
             panic!("1.3.5 did not run: {:?}", ex.status(i));
         };
@@ -348,7 +424,18 @@ mod tests {
         // The rimless wheel's closed forms: all three comparisons agree.
         assert_eq!(e.rows.len(), 3);
         assert!(e.rows.iter().all(|r| r.agrees));
-        assert_eq!(ex.tally(), (1, 3, 0));
+        let t = ex.tally();
+        assert_eq!(
+            (t.run, t.comparisons, t.disagreements, t.failed),
+            (1, 3, 0, 0)
+        );
+        assert_eq!(
+            t.to_string(),
+            format!(
+                "1 of {} sections run (3 comparisons, 0 disagreements)",
+                SECTIONS.len()
+            )
+        );
         // Its trace plots as pieces between the spoke strikes.
         let (_, trace, x, y) = e.trace.as_ref().unwrap();
         let lines = trace_lines(trace, x, y);
@@ -368,12 +455,47 @@ mod tests {
     }
 
     #[test]
+    fn sections_beyond_the_thread_cap_wait_their_turn() {
+        let mut ex = Experiments {
+            max_threads: 1,
+            ..Experiments::default()
+        };
+        let (a, b) = (
+            Experiments::index("1.3.5").unwrap(),
+            Experiments::index("4.3").unwrap(),
+        );
+        ex.run(a);
+        ex.run(b);
+        ex.run(b); // already waiting: not queued twice
+        assert!(matches!(ex.status(a), Some(ExperimentStatus::Running)));
+        assert!(matches!(ex.status(b), Some(ExperimentStatus::Queued)));
+        assert_eq!(ex.queue.len(), 1);
+        finish(&mut ex);
+        for i in [a, b] {
+            assert!(
+                matches!(ex.status(i), Some(ExperimentStatus::Done(Ok(_)))),
+                "{:?}",
+                ex.status(i)
+            );
+        }
+        // A section that could not run is counted as such, not as agreeing.
+        ex.status[a] = ExperimentStatus::Done(Err("no such model".into()));
+        let t = ex.tally();
+        assert_eq!((t.run, t.failed), (2, 1));
+        assert!(t.to_string().ends_with("; 1 could not run)"), "{t}");
+        // Past the end: nothing happens.
+        ex.run(SECTIONS.len());
+        assert!(!ex.busy());
+    }
+
+    #[test]
     fn an_unknown_column_plots_nothing_and_time_is_a_column() {
         let e = experiments::run("1.3.5").unwrap();
         let (_, trace, _, y) = e.trace.as_ref().unwrap();
         assert!(trace_lines(trace, "no such column", y).is_empty());
         let lines = trace_lines(trace, "t", y);
         let times: Vec<f64> = lines.iter().flatten().map(|p| p[0]).collect();
+        assert!(times.len() > 10);
         assert!(times.windows(2).all(|w| w[0] <= w[1]), "time runs forward");
     }
 
@@ -381,9 +503,9 @@ mod tests {
     fn a_long_trace_is_thinned_but_keeps_its_jumps() {
         let e = experiments::run("1.3.5").unwrap();
         let (_, mut trace, x, y) = e.trace.unwrap();
-        // The wheel's trace five times over: longer than the plot draws.
+        // The wheel's trace five times over: longer than a plot draws.
         let one = trace.rows.clone();
-        while trace.rows.len() < 5 * MAX_TRACE_POINTS {
+        while trace.rows.len() < 5 * MAX_PLOT_POINTS {
             trace.rows.extend(one.iter().cloned());
         }
         let (fx, fy) = (trace.column(&x).unwrap(), trace.column(&y).unwrap());
@@ -395,14 +517,16 @@ mod tests {
             .collect();
         assert!(!jumps.is_empty());
         let lines = trace_lines(&trace, &x, &y);
-        let points: Vec<[f64; 2]> = lines.into_iter().flatten().collect();
+        let points: Vec<[f64; 2]> = lines.iter().flatten().copied().collect();
+        // Every k-th row, plus each piece's first and last.
         assert!(
-            points.len() <= MAX_TRACE_POINTS + jumps.len() + 1,
-            "{} points from {} rows",
+            points.len() <= MAX_PLOT_POINTS + 2 * lines.len(),
+            "{} points in {} lines from {} rows",
             points.len(),
+            lines.len(),
             trace.rows.len()
         );
-        assert!(points.len() >= MAX_TRACE_POINTS / 2);
+        assert!(points.len() >= MAX_PLOT_POINTS / 2);
         // Every row before or after a jump is drawn.
         assert!(jumps.iter().all(|j| points.contains(j)));
     }

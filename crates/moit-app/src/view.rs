@@ -40,7 +40,7 @@ const PUSH_COLOR: Color32 = Color32::from_rgb(255, 90, 90);
 /// Age bands of the fading trajectory (oldest faintest).
 const FADE_BANDS: usize = 8;
 /// Most points one plotted line gets (older samples are thinned, jumps are kept).
-const MAX_PLOT_POINTS: usize = 1500;
+pub(crate) const MAX_PLOT_POINTS: usize = 1500;
 
 /// The text fields the side panel edits.
 pub(crate) struct Paths<'a> {
@@ -428,7 +428,7 @@ fn files_bar(ui: &mut egui::Ui, state: &mut AppState, paths: Paths<'_>) -> Optio
 /// Group consecutive samples of the same piece into lines, thinned to about
 /// [`MAX_PLOT_POINTS`] (every k-th sample; the first and last of each piece are kept so
 /// jumps stay sharp). Each point carries the sample's index for the fading.
-fn pieces<'a>(
+pub(crate) fn pieces<'a>(
     samples: impl ExactSizeIterator<Item = &'a Sample>,
     f: impl Fn(&Sample) -> Option<[f64; 2]>,
 ) -> Vec<Vec<(usize, [f64; 2])>> {

@@ -719,7 +719,9 @@ fn app_runs_a_thesis_experiment_in_its_window_and_shows_the_comparison() {
     h.get_by_label("Run 1.3.5").click();
     h.step();
     let i = Experiments::index("1.3.5").unwrap();
-    let t0 = time(&h);
+    // The frame that handled the click returned before the run's result was collected
+    // (a frame polls before it draws the window): the run is on another thread.
+    assert!(h.state().experiments.busy());
     let start = Instant::now();
     while matches!(
         h.state().experiments.status(i),
@@ -733,7 +735,6 @@ fn app_runs_a_thesis_experiment_in_its_window_and_shows_the_comparison() {
         std::thread::sleep(Duration::from_millis(5));
     }
     h.run_steps(2);
-    assert!(time(&h) > t0, "the run went on while the experiment ran");
     let Some(ExperimentStatus::Done(Ok(e))) = h.state().experiments.status(i) else {
         panic!("{:?}", h.state().experiments.status(i));
     };
@@ -746,7 +747,10 @@ fn app_runs_a_thesis_experiment_in_its_window_and_shows_the_comparison() {
         "moit's and the thesis's"
     );
     assert_eq!(h.query_all_by_label("yes").count(), 3);
-    h.get_by_label("1 of 11 sections run (3 comparisons, 0 disagreements)");
+    h.get_by_label(&format!(
+        "1 of {} sections run (3 comparisons, 0 disagreements)",
+        moit_core::experiments::SECTIONS.len()
+    ));
     h.get_by_label("Run 1.3.5 again");
     // Closing the window keeps the result.
     h.get_by_label("Experiments").click();

@@ -49,7 +49,8 @@ pub struct Experiment {
 
 /// The sections [`run`] knows, in order.
 pub const SECTIONS: &[&str] = &[
-    "1.3.3", "1.3.5", "3.4", "4.3", "5.1.3", "6.1", "6.2.1", "6.4.2", "6.5.1", "6.5.2", "8.2.1",
+    "1.3.3", "1.3.5", "3.4", "4.3", "5.1.3", "6.1", "6.2.1", "6.2.2", "6.3", "6.4.2", "6.5.1",
+    "6.5.2", "8.2.1",
 ];
 
 /// The basin of fig. 6.46: the range of factors `k` on the cycle's post-strike stance
@@ -368,6 +369,8 @@ pub fn run(section: &str) -> Result<Experiment, Error> {
             }
         }
         "6.2.1" => entrainment(&opts).map_err(analysis)?,
+        "6.2.2" => retargeting()?,
+        "6.3" => walker_actions().map_err(analysis)?,
         "6.5.1" => basins()?,
         "6.5.2" => cost_table()?,
         "6.4.2" => terrain_experiment()?,
@@ -436,6 +439,289 @@ fn push_recovery(s: &Scenario, c: &Cycle, dv: f64, at: f64) -> Result<GaitRecove
         at,
         &tol,
     ))
+}
+
+/// One retargeted gait as a row: period, step, speed and `|λ|max` against "a stable limit
+/// cycle"; a cycle lost on the way (or unstable) disagrees.
+fn gait_row(
+    quantity: String,
+    figure: &str,
+    gait: Result<(f64, f64, crate::analysis::FixedPoint), String>,
+) -> Comparison {
+    let reference = format!("keeps a stable limit cycle ({figure})");
+    match gait {
+        Ok((period, step, fp)) => Comparison {
+            quantity,
+            moit: format!(
+                "{period:.4} s / {step:.4} m / {:.4} m/s / {:.3}{}",
+                step / period,
+                fp.max_abs_multiplier(),
+                if fp.is_stable() { "" } else { " (unstable)" }
+            ),
+            reference,
+            agrees: fp.is_stable() && step > 0.05 && period > 0.2,
+        },
+        Err(e) => Comparison {
+            quantity,
+            moit: format!("no cycle: {e}"),
+            reference,
+            agrees: false,
+        },
+    }
+}
+
+/// Thesis 6.2.2 (fig. 6.20-6.33): the entrained walker of `kneed-walker-cpg-slope` (the
+/// same CPG throughout) retargeted to other bodies and slopes. Each body's cycle is
+/// followed from the default body's by continuation in the ratio (12 geometric steps;
+/// [`crate::models::KneedWalkerCpg::continued_cycle`]); the unbalanced walker's
+/// period-two gait by Newton on the two-step map, `α_b` raised in steps of 0.1.
+fn retargeting() -> Result<Experiment, Error> {
+    use crate::analysis::NewtonOptions;
+    use crate::integrate::Method;
+    use crate::models::walker_cpg::{with_length_ratio, with_mass_ratio, with_unbalance_ratio};
+    use crate::models::{KneedWalker, KneedWalkerCpg};
+    let s = Scenario::builtin("kneed-walker-cpg-slope")?;
+    let m = KneedWalkerCpg::from_params(&s.params);
+    let w = *m.walker();
+    let sim = SimOptions {
+        t_max: 5.0,
+        ..SimOptions::with_method(Method::dop853(1e-10))
+    };
+    let newton = NewtonOptions {
+        tol: 1e-7,
+        ..NewtonOptions::default()
+    };
+    let start = KneedWalkerCpg::SLOPE_FIXED_POINT;
+    let gait = |c: Result<crate::models::walker_cpg::EntrainedCycle, String>| {
+        c.map(|c| (c.fixed_point.period, c.step_length, c.fixed_point))
+    };
+    let mut rows = Vec::new();
+    let mut steps_by_mass = Vec::new();
+    for a in [0.3, 5.0, 10.0, 14.0] {
+        let c = m.continued_cycle(&start, 10.0, a, 12, sim, &newton, |r| {
+            with_mass_ratio(&w, r)
+        });
+        if let Ok(c) = &c {
+            steps_by_mass.push((a, c.step_length));
+        }
+        if a != 10.0 {
+            rows.push(gait_row(
+                format!("alpha_m = {a} (default 10): period / step / speed / |λ|max"),
+                "fig. 6.20-6.23",
+                gait(c),
+            ));
+        }
+    }
+    let heavier: Vec<f64> = steps_by_mass
+        .iter()
+        .filter(|(a, _)| *a >= 5.0)
+        .map(|&(_, l)| l)
+        .collect();
+    rows.push(Comparison {
+        quantity: "step length at alpha_m = 5, 10, 14".into(),
+        moit: heavier
+            .iter()
+            .map(|l| format!("{l:.4}"))
+            .collect::<Vec<_>>()
+            .join(" / ")
+            + " m",
+        reference: "a heavier hip takes a bigger step (fig. 6.20-6.23)".into(),
+        agrees: heavier.len() == 3 && heavier.windows(2).all(|p| p[0] < p[1]),
+    });
+    for a in [0.5, 0.7, 1.3] {
+        let c = m.continued_cycle(&start, 1.0, a, 12, sim, &newton, |r| {
+            with_length_ratio(&w, r)
+        });
+        rows.push(gait_row(
+            format!("alpha_l = {a} (default 1): period / step / speed / |λ|max"),
+            "fig. 6.24-6.27",
+            gait(c),
+        ));
+    }
+    let mut guess = start.to_vec();
+    for a in [1.1, 1.2, 1.3] {
+        let c = m.with_walker(with_unbalance_ratio(&w, a));
+        let (_, x0) = c.default_initial();
+        let g = c
+            .two_step_map(&x0, sim)
+            .and_then(|map| map.fixed_point(&guess, &newton))
+            .map_err(|e| e.to_string());
+        // The first of the two steps, walked from the fixed point again: the gait must split
+        // into two different steps (a period-one gait walked twice would be no answer).
+        let first = g.as_ref().ok().and_then(|fp| {
+            let mut run = Simulation::new(&c, KneedWalker::KNEE_FREE, &fp.x, sim).ok()?;
+            run.run_to_event(5.0, &mut (), KneedWalker::is_heel_strike)
+                .ok()?;
+            // From the return state, whose x_foot holds the two steps already.
+            Some(run.state()[6] - fp.x[6])
+        });
+        let both = g.as_ref().ok().map(|fp| fp.x[6]);
+        if let Ok(fp) = &g {
+            guess.clone_from(&fp.y);
+        }
+        let mut row = gait_row(
+            format!(
+                "alpha_b = {a} (left/right leg mass; period-two gait): two steps' period / \
+                 length / speed / |λ|max; the two steps"
+            ),
+            "two different steps, fig. 6.28",
+            g.map(|fp| (fp.period, fp.x[6], fp)),
+        );
+        if let (Some(l1), Some(both)) = (first, both) {
+            let split = l1 - (both - l1);
+            row.moit += &format!("; {l1:.4} + {:.4} m", both - l1);
+            row.agrees &= split.abs() > 1e-3;
+        } else {
+            row.agrees = false;
+        }
+        rows.push(row);
+    }
+    for slope in [0.0, 0.02, 0.08] {
+        let c = m.with_walker(KneedWalker { slope, ..w });
+        let (_, x0) = c.default_initial();
+        let y: Vec<f64> = crate::models::walker_cpg::STEP_MAP_FREE
+            .iter()
+            .map(|&i| x0[i])
+            .collect();
+        let g = c
+            .entrained_cycle(&y, sim, &newton)
+            .map_err(|e| e.to_string());
+        rows.push(gait_row(
+            format!("slope {slope} rad (default 0.0504): period / step / speed / |λ|max"),
+            "fig. 6.30-6.33",
+            gait(g),
+        ));
+    }
+    Ok(Experiment {
+        section: "6.2.2",
+        claim: "retargeting: the entrained walker keeps a stable limit cycle when its body \
+                changes (mass distribution alpha_m, leg length ratio alpha_l, unbalanced legs \
+                alpha_b) and on other slopes",
+        rows,
+        trace: None,
+    })
+}
+
+/// Thesis 6.3 (fig. 6.34-6.36): the passive walker falls on level ground and uphill; the
+/// offset action `u = N(q) - N(q - b)` walks the passive gait of 0.0504 rad there
+/// (rotated by `b`: the same period, step and multipliers); the speed action
+/// `u = (1 - ε²) N(q)` walks it `ε` times faster with the same steps.
+fn walker_actions() -> Result<Experiment, AnalysisError> {
+    use crate::integrate::Method;
+    use crate::models::KneedWalker;
+    use crate::models::walker_actions::{
+        offset_walker, post_strike_state, speed_walker, walker_fixed_point,
+    };
+    const GAIT_SLOPE: f64 = 0.0504;
+    let sim = SimOptions {
+        t_max: 20.0,
+        ..SimOptions::with_method(Method::dop853(1e-11))
+    };
+    let w = KneedWalker::default();
+    let fp = walker_fixed_point(w, GAIT_SLOPE, &KneedWalker::PASSIVE_FIXED_POINT, sim)?;
+    let step = |fp: &crate::analysis::FixedPoint| fp.x[6];
+    let mut rows = Vec::new();
+    for slope in [0.0, -0.02] {
+        let w = KneedWalker { slope, ..w };
+        let x0 = post_strike_state(slope, fp.y[0], fp.y[3], fp.y[4]);
+        let mut run = Simulation::new(&w, KneedWalker::KNEE_FREE, &x0, sim)?;
+        let mut log = EventLog::default();
+        let outcome = run.run(&mut log);
+        let steps = log
+            .events
+            .iter()
+            .filter(|e| e.guard_name == "heel-strike")
+            .count();
+        rows.push(Comparison {
+            quantity: format!(
+                "passive walker on {slope} rad from the 0.0504 rad gait's post-strike rates"
+            ),
+            moit: format!("{outcome} after {steps} steps"),
+            reference: "cannot walk there: falls (6.3)".into(),
+            agrees: outcome.code() == "fall",
+        });
+    }
+    // The transformed gait is the passive one: period, step and multipliers (the offset
+    // rotates it rigidly; the speed action rescales time, which leaves the step map's
+    // multipliers alone).
+    let same = |c: &crate::analysis::FixedPoint, period: f64, length: f64| {
+        c.is_stable()
+            && (c.period - period).abs() < 1e-7
+            && (step(c) - length).abs() < 1e-7
+            && (c.max_abs_multiplier() - fp.max_abs_multiplier()).abs() < 1e-4
+    };
+    // A gait Newton cannot find is a disagreeing row, not the end of the section.
+    let lost = |quantity: String, reference: String, e: AnalysisError| Comparison {
+        quantity,
+        moit: format!("no cycle: {e}"),
+        reference,
+        agrees: false,
+    };
+    for ground in [0.0, -0.05, -0.1] {
+        let b = GAIT_SLOPE - ground;
+        let sys = offset_walker(w, GAIT_SLOPE, ground)?;
+        let mut guess = fp.y.clone();
+        for q in &mut guess[..3] {
+            *q += b;
+        }
+        let quantity = format!("offset b = {b:.4} on {ground} rad: period / step / |λ|max");
+        let reference = format!(
+            "walks the passive gait: {:.6} s / {:.6} m / {:.4} (fig. 6.34, 6.36)",
+            fp.period,
+            step(&fp),
+            fp.max_abs_multiplier()
+        );
+        rows.push(match walker_fixed_point(&sys, ground, &guess, sim) {
+            Ok(c) => Comparison {
+                quantity,
+                moit: format!(
+                    "{:.6} s / {:.6} m / {:.4}",
+                    c.period,
+                    step(&c),
+                    c.max_abs_multiplier()
+                ),
+                reference,
+                agrees: same(&c, fp.period, step(&fp)),
+            },
+            Err(e) => lost(quantity, reference, e),
+        });
+    }
+    for eps in [0.8, 1.2] {
+        let sys = speed_walker(w, eps)?;
+        let mut guess = fp.y.clone();
+        for v in &mut guess[3..] {
+            *v *= eps;
+        }
+        let quantity = format!("speed action eps = {eps}: period / step / speed");
+        let reference = format!(
+            "the passive gait eps times faster: {:.6} s / {:.6} m / {:.4} m/s (fig. 6.35)",
+            fp.period / eps,
+            step(&fp),
+            eps * step(&fp) / fp.period
+        );
+        rows.push(match walker_fixed_point(&sys, GAIT_SLOPE, &guess, sim) {
+            Ok(c) => Comparison {
+                quantity,
+                moit: format!(
+                    "{:.6} s / {:.6} m / {:.4} m/s",
+                    c.period,
+                    step(&c),
+                    step(&c) / c.period
+                ),
+                reference,
+                agrees: same(&c, fp.period / eps, step(&fp)),
+            },
+            Err(e) => lost(quantity, reference, e),
+        });
+    }
+    Ok(Experiment {
+        section: "6.3",
+        claim: "the offset action walks the passive gait up slopes and on level ground, where \
+                the passive walker falls; the speed action changes the walking speed and keeps \
+                the gait's shape",
+        rows,
+        trace: None,
+    })
 }
 
 /// Thesis 6.2.1: the passive walker on level ground, the entrained one, pushes and pulls.

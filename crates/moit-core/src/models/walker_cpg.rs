@@ -51,7 +51,7 @@
 //! (tests/thesis_6_2_2_unbalanced.rs).
 
 use crate::Error;
-use crate::analysis::{AnalysisError, PoincareMap, Section};
+use crate::analysis::{AnalysisError, FixedPoint, NewtonOptions, PoincareMap, Section};
 use crate::compose::Coupled;
 use crate::cpg::{CpgCoupling, Drive, MATSUOKA_PARAMS, Matsuoka};
 use crate::hybrid::Mode;
@@ -276,6 +276,84 @@ impl KneedWalkerCpg {
         0.042_639_511_238,
     ];
 
+    /// The entrained cycle by Newton on [`Self::step_map`] from `guess` (on
+    /// [`STEP_MAP_FREE`]), with its step length.
+    pub fn entrained_cycle(
+        &self,
+        guess: &[f64],
+        options: SimOptions,
+        newton: &NewtonOptions,
+    ) -> Result<EntrainedCycle, AnalysisError> {
+        let (_, x0) = self.default_initial();
+        let map = self.step_map(&x0, options)?;
+        let fixed_point = map.fixed_point(guess, newton)?;
+        // The fixed point's return state: x_foot = 0 at the base, the step at the return.
+        let step_length = fixed_point.x[6];
+        Ok(EntrainedCycle {
+            fixed_point,
+            step_length,
+        })
+    }
+
+    /// Retargeting by continuation (thesis 6.2.2): the entrained cycle of the body
+    /// `body(target)`, followed from this system's cycle `guess` at the body
+    /// `body(from)` in `steps` geometric steps of the ratio (`from`, `target` > 0), Newton
+    /// from the previous fixed point each time (one solve when `from == target`). The error
+    /// names the ratio where the cycle was lost.
+    ///
+    /// ```
+    /// use moit_core::analysis::NewtonOptions;
+    /// use moit_core::integrate::Method;
+    /// use moit_core::models::KneedWalkerCpg;
+    /// use moit_core::models::walker_cpg::{mass_ratio, with_mass_ratio};
+    /// use moit_core::sim::SimOptions;
+    ///
+    /// // The entrained walker on the 0.0504 rad slope, its hip made heavier (α_m 10 → 14).
+    /// let s = moit_core::scenario::Scenario::builtin("kneed-walker-cpg-slope").unwrap();
+    /// let m = KneedWalkerCpg::from_params(&s.params);
+    /// let w = *m.walker();
+    /// let opts = SimOptions { t_max: 5.0, ..SimOptions::with_method(Method::dop853(1e-10)) };
+    /// let newton = NewtonOptions { tol: 1e-7, ..NewtonOptions::default() };
+    /// let c = m
+    ///     .continued_cycle(&KneedWalkerCpg::SLOPE_FIXED_POINT, 10.0, 14.0, 4, opts, &newton, |a| {
+    ///         with_mass_ratio(&w, a)
+    ///     })
+    ///     .unwrap();
+    /// assert!(c.fixed_point.is_stable() && c.step_length > 0.4);
+    /// assert!((mass_ratio(&with_mass_ratio(&w, 14.0)) - 14.0).abs() < 1e-12);
+    /// ```
+    #[allow(clippy::too_many_arguments)]
+    pub fn continued_cycle(
+        &self,
+        guess: &[f64],
+        from: f64,
+        target: f64,
+        steps: usize,
+        options: SimOptions,
+        newton: &NewtonOptions,
+        body: impl Fn(f64) -> KneedWalker,
+    ) -> Result<EntrainedCycle, String> {
+        if !(from > 0.0 && target > 0.0) {
+            return Err(format!(
+                "continuation from {from} to {target}: both ratios must be positive"
+            ));
+        }
+        // Nothing to follow: one solve at the body itself.
+        let steps = if from == target { 1 } else { steps.max(1) };
+        let mut guess = guess.to_vec();
+        let mut last = None;
+        for k in 1..=steps {
+            let a = from * (target / from).powf(k as f64 / steps as f64);
+            let c = self
+                .with_walker(body(a))
+                .entrained_cycle(&guess, options, newton)
+                .map_err(|e| format!("at {a:.4}: {e}"))?;
+            guess.clone_from(&c.fixed_point.y);
+            last = Some(c);
+        }
+        last.ok_or_else(|| "no continuation step".to_string())
+    }
+
     /// Check that `(mode, x)` is a valid initial state.
     pub fn check_initial(&self, mode: Mode, x: &[f64]) -> Result<(), Error> {
         if x.len() != 12 {
@@ -291,6 +369,22 @@ impl KneedWalkerCpg {
     /// The walker (the CPG is not drawn).
     pub(crate) fn draw_at(&self, mode: Mode, x: &[f64]) -> Drawing {
         self.walker().draw_at(mode, &x[..8])
+    }
+}
+
+/// An entrained cycle ([`KneedWalkerCpg::entrained_cycle`]) and its step length (m).
+#[derive(Debug, Clone)]
+pub struct EntrainedCycle {
+    /// The fixed point of the step map, its period and multipliers.
+    pub fixed_point: FixedPoint,
+    /// Distance from the stance foot to the next (m).
+    pub step_length: f64,
+}
+
+impl EntrainedCycle {
+    /// Mean speed over a step (m/s).
+    pub fn speed(&self) -> f64 {
+        self.step_length / self.fixed_point.period
     }
 }
 
