@@ -17,7 +17,7 @@ use moit_core::params::ParamSpec;
 use moit_core::pose::{Drawing, Role};
 use moit_core::scenario::BUILTIN;
 
-use crate::cycle::CycleStatus;
+use crate::cycle::{CycleStatus, LimitCycle};
 use crate::state::{AppState, PUSH_RANGE, RunStatus, SPEED_RANGE, Sample, TICK};
 
 /// The window's background: eframe clears to it (see [`panel_frame`]).
@@ -716,6 +716,57 @@ fn cycle_text(state: &AppState) -> (String, Color32) {
     }
 }
 
+/// The limit cycle in full (the hover text of the phase portrait's cycle line): the
+/// section, the fixed point by coordinate name, period, step, speed, cost of transport
+/// and every Floquet multiplier.
+fn cycle_details(ui: &mut egui::Ui, c: &LimitCycle) {
+    let cycle = &c.cycle;
+    ui.label(RichText::new(format!("Limit cycle, {}", cycle.section)).strong());
+    egui::Grid::new("cycle details")
+        .num_columns(2)
+        .show(ui, |ui| {
+            for (&i, y) in c.spec.free.iter().zip(&cycle.fixed_point.y) {
+                let name = cycle.state_names.get(i).map_or("?", String::as_str);
+                ui.label(name);
+                ui.label(format!("{y:.6}"));
+                ui.end_row();
+            }
+            let mut row = |name: &str, value: String| {
+                ui.label(name);
+                ui.label(value);
+                ui.end_row();
+            };
+            row("period", format!("{:.6} s", cycle.period()));
+            if let Some(l) = cycle.step_length {
+                row("step", format!("{l:.6} m"));
+            }
+            if let Some(v) = cycle.speed {
+                row("speed", format!("{v:.6} m/s"));
+            }
+            if let Some(cot) = cycle.cost_of_transport {
+                row("cost of transport", format!("{cot:.4}"));
+            }
+            row(
+                "Newton",
+                format!("{} iterations", cycle.fixed_point.iterations),
+            );
+        });
+    ui.label(RichText::new("Floquet multipliers").strong());
+    for &(re, im) in &cycle.fixed_point.multipliers {
+        let modulus = re.hypot(im);
+        let value = if im == 0.0 {
+            format!("{re:+.5}")
+        } else {
+            format!(
+                "{re:+.5} {} {:.5}i",
+                if im < 0.0 { "-" } else { "+" },
+                im.abs()
+            )
+        };
+        ui.label(format!("{value}   (modulus {modulus:.5})"));
+    }
+}
+
 fn plots(ui: &mut egui::Ui, state: &mut AppState, view: &mut ViewState) {
     let pairs = state.model().phase_pairs();
     let (qi, vi) = state.phase_indices();
@@ -739,7 +790,14 @@ fn plots(ui: &mut egui::Ui, state: &mut AppState, view: &mut ViewState) {
         }
     });
     let (text, color) = cycle_text(state);
-    ui.add(egui::Label::new(RichText::new(text).small().color(color)).truncate());
+    let label = ui.add(
+        egui::Label::new(RichText::new(text).small().color(color))
+            .truncate()
+            .sense(Sense::hover()),
+    );
+    if let Some(c) = state.limit_cycle() {
+        label.on_hover_ui(|ui| cycle_details(ui, c));
+    }
     let height = ((ui.available_height() - 60.0) * 0.55).max(120.0);
     let get = |x: &[f64], i: usize| x.get(i).copied();
     let pair = |x: &[f64]| Some([get(x, qi)?, get(x, vi)?]);

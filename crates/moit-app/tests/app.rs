@@ -761,3 +761,23 @@ fn app_runs_a_thesis_experiment_in_its_window_and_shows_the_comparison() {
         Some(ExperimentStatus::Done(Ok(_)))
     ));
 }
+
+#[test]
+fn app_cycle_line_shows_the_fixed_point_and_every_multiplier_on_hover() {
+    let mut h = harness(MoitApp::from_scenario("kneed-walker"));
+    let CycleStatus::Ready(c) = wait_for_cycle(&mut h, Duration::from_secs(120)) else {
+        panic!("no limit cycle for the passive walker");
+    };
+    assert!(h.query_by_label("Floquet multipliers").is_none());
+    h.get_by_label_contains("limit cycle: T =").hover();
+    // egui shows a tooltip once the pointer has rested for its delay (0.5 s).
+    h.run_steps(60);
+    h.get_by_label("Floquet multipliers");
+    let shown = h.query_all_by_label_contains("(modulus ").count();
+    assert_eq!(shown, c.cycle.fixed_point.multipliers.len());
+    assert!(shown >= 3);
+    // The passive gait on 0.0504 rad: period 0.564328 s, q1* = 0.188185.
+    h.get_by_label("0.564328 s");
+    h.get_by_label("q1");
+    h.get_by_label_contains("0.18818");
+}
