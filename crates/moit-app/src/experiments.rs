@@ -13,6 +13,7 @@ use std::sync::mpsc::{self, Receiver, TryRecvError};
 use eframe::egui::{self, Color32, RichText};
 use egui_plot::{Legend, Line, Plot, PlotPoints};
 use moit_core::experiments::{self, Experiment, SECTIONS};
+use moit_core::scenario::Scenario;
 use moit_core::sim::Trace;
 
 use crate::cycle::samples_of;
@@ -37,6 +38,25 @@ pub enum ExperimentStatus {
     Done(Result<Box<Experiment>, String>),
 }
 
+/// The basin of the running scenario's gait over its stance rate: factors `k` on the
+/// cycle's `q1_dot` just after heel strike, in `[BASIN_K.0, BASIN_K.1]`, `BASIN_K.2`
+/// starts (fig. 6.46's axis; `experiments::velocity_basin`).
+pub const BASIN_K: (f64, f64, usize) = (0.5, 1.5, 21);
+
+/// Where the running scenario's basin stands.
+#[derive(Debug)]
+pub enum BasinStatus {
+    /// Not computed.
+    NotRun,
+    /// On a background thread, for the scenario named.
+    Running(String),
+    /// For the scenario named: `(k_min, k_max, count)` of the starts that return to the
+    /// cycle (`None`: none does, or no stable cycle), or why it could not be computed.
+    Done(String, Result<Option<(f64, f64, usize)>, String>),
+}
+
+type BasinResult = Result<Option<(f64, f64, usize)>, String>;
+
 /// The experiments of every section of [`SECTIONS`], their runs and the window's state.
 pub struct Experiments {
     /// Whether the window is open.
@@ -47,6 +67,8 @@ pub struct Experiments {
     running: Vec<Option<Receiver<Result<Experiment, String>>>>,
     queue: VecDeque<usize>,
     max_threads: usize,
+    basin: BasinStatus,
+    basin_rx: Option<Receiver<BasinResult>>,
 }
 
 impl Default for Experiments {
@@ -59,6 +81,8 @@ impl Default for Experiments {
             running: SECTIONS.iter().map(|_| None).collect(),
             queue: VecDeque::new(),
             max_threads: cores.saturating_sub(1).max(1),
+            basin: BasinStatus::NotRun,
+            basin_rx: None,
         }
     }
 }
@@ -120,6 +144,53 @@ impl Experiments {
         }
     }
 
+    /// Where the running scenario's basin stands.
+    pub fn basin(&self) -> &BasinStatus {
+        &self.basin
+    }
+
+    /// Compute the basin of `scenario`'s gait over its stance rate ([`BASIN_K`]) on a
+    /// background thread (nothing while one is being computed). Only walkers have the
+    /// axis: other models get an error naming what is needed.
+    pub fn run_basin(&mut self, scenario: &Scenario) {
+        if self.basin_rx.is_some() {
+            return;
+        }
+        let name = format!("{} ({})", scenario.title, scenario.model.name());
+        let walker = scenario
+            .build()
+            .ok()
+            .filter(|m| m.dim() > 3 && m.state_name(3) == "q1_dot" && m.cycle_spec().is_some());
+        if walker.is_none() {
+            self.basin = BasinStatus::Done(
+                name,
+                Err(
+                    "the basin over the stance rate needs a walker with a limit cycle \
+                     (q1_dot after heel strike)"
+                        .into(),
+                ),
+            );
+            return;
+        }
+        let (tx, rx) = mpsc::channel();
+        let scenario = scenario.clone();
+        let spawned = std::thread::Builder::new()
+            .name("moit-basin".into())
+            .spawn(move || {
+                let (lo, hi, n) = BASIN_K;
+                let _ = tx.send(Ok(experiments::velocity_basin(&scenario, lo, hi, n)));
+            });
+        match spawned {
+            Ok(_) => {
+                self.basin_rx = Some(rx);
+                self.basin = BasinStatus::Running(name);
+            }
+            Err(e) => {
+                self.basin = BasinStatus::Done(name, Err(format!("could not start a thread: {e}")))
+            }
+        }
+    }
+
     /// Run every section that is not running or queued.
     pub fn run_all(&mut self) {
         for i in 0..SECTIONS.len() {
@@ -141,6 +212,24 @@ impl Experiments {
             *status = ExperimentStatus::Done(result);
             changed = true;
         }
+        if let Some(rx) = &self.basin_rx {
+            let result = match rx.try_recv() {
+                Ok(result) => Some(result),
+                Err(TryRecvError::Empty) => None,
+                Err(TryRecvError::Disconnected) => {
+                    Some(Err("the basin computation panicked".into()))
+                }
+            };
+            if let Some(result) = result {
+                let name = match std::mem::replace(&mut self.basin, BasinStatus::NotRun) {
+                    BasinStatus::Running(name) | BasinStatus::Done(name, _) => name,
+                    BasinStatus::NotRun => String::new(),
+                };
+                self.basin = BasinStatus::Done(name, result);
+                self.basin_rx = None;
+                changed = true;
+            }
+        }
         while self.running.iter().flatten().count() < self.max_threads {
             let Some(i) = self.queue.pop_front() else {
                 break;
@@ -150,9 +239,11 @@ impl Experiments {
         changed
     }
 
-    /// Whether any section is running or queued.
+    /// Whether any section (or the basin) is running or queued.
     pub fn busy(&self) -> bool {
-        self.running.iter().any(Option::is_some) || !self.queue.is_empty()
+        self.running.iter().any(Option::is_some)
+            || !self.queue.is_empty()
+            || self.basin_rx.is_some()
     }
 
     /// What the finished sections say.
@@ -207,7 +298,7 @@ impl std::fmt::Display for Tally {
 }
 
 /// The experiments window (when open).
-pub(crate) fn window(ctx: &egui::Context, ex: &mut Experiments) {
+pub(crate) fn window(ctx: &egui::Context, ex: &mut Experiments, scenario: &Scenario) {
     if !ex.open {
         return;
     }
@@ -216,11 +307,11 @@ pub(crate) fn window(ctx: &egui::Context, ex: &mut Experiments) {
         .open(&mut open)
         .default_size([760.0, 560.0])
         .vscroll(false)
-        .show(ctx, |ui| contents(ui, ex));
+        .show(ctx, |ui| contents(ui, ex, scenario));
     ex.open = open;
 }
 
-fn contents(ui: &mut egui::Ui, ex: &mut Experiments) {
+fn contents(ui: &mut egui::Ui, ex: &mut Experiments, scenario: &Scenario) {
     ui.label(
         "moit's numbers beside the thesis's (and the literature it cites): the runs \
          `moit reproduce` makes, here on background threads.",
@@ -241,6 +332,51 @@ fn contents(ui: &mut egui::Ui, ex: &mut Experiments) {
             line += &format!("; {running} running, {queued} waiting");
         }
         ui.label(line);
+    });
+    ui.horizontal_wrapped(|ui| {
+        let running = matches!(ex.basin(), BasinStatus::Running(_));
+        if ui
+            .add_enabled(!running, egui::Button::new("Basin of the running gait"))
+            .on_hover_text(format!(
+                "fig. 6.46's basin for the current parameters: the cycle's q1_dot after heel \
+                 strike times k, k from {} to {} ({} starts), each walked until back on the \
+                 cycle (120 steps at most)",
+                BASIN_K.0, BASIN_K.1, BASIN_K.2
+            ))
+            .clicked()
+        {
+            ex.run_basin(scenario);
+        }
+        match ex.basin() {
+            BasinStatus::NotRun => {}
+            BasinStatus::Running(name) => {
+                ui.spinner();
+                ui.label(format!("{name}: computing…"));
+            }
+            BasinStatus::Done(name, Ok(Some((lo, hi, n)))) => {
+                // A basin that reaches an end of the sampled range may go on beyond it.
+                let open = *lo <= BASIN_K.0 || *hi >= BASIN_K.1;
+                ui.label(format!(
+                    "{name}: back on the cycle for k from {lo:.2} to {hi:.2} ({n} of {} \
+                     starts){}",
+                    BASIN_K.2,
+                    if open {
+                        "; it reaches the sampled range's end"
+                    } else {
+                        ""
+                    }
+                ));
+            }
+            BasinStatus::Done(name, Ok(None)) => {
+                ui.colored_label(
+                    DISAGREE_COLOR,
+                    format!("{name}: no start returns to a stable cycle"),
+                );
+            }
+            BasinStatus::Done(name, Err(e)) => {
+                ui.colored_label(DISAGREE_COLOR, format!("{name}: {e}"));
+            }
+        }
     });
     ui.separator();
     egui::Panel::left("experiment sections")
@@ -485,6 +621,32 @@ mod tests {
         assert!(t.to_string().ends_with("; 1 could not run)"), "{t}");
         // Past the end: nothing happens.
         ex.run(SECTIONS.len());
+        assert!(!ex.busy());
+    }
+
+    #[test]
+    fn the_running_gaits_basin_comes_from_the_background_and_needs_a_walker() {
+        let mut ex = Experiments::default();
+        let walker = Scenario::builtin("kneed-walker").unwrap();
+        ex.run_basin(&walker);
+        assert!(matches!(ex.basin(), BasinStatus::Running(_)));
+        finish(&mut ex);
+        let BasinStatus::Done(name, Ok(Some((lo, hi, n)))) = ex.basin() else {
+            panic!("{:?}", ex.basin());
+        };
+        assert!(name.contains("kneed-walker"), "{name}");
+        // The passive gait on 0.0504 rad: the cycle itself (k = 1) returns, and the basin
+        // is a proper interval inside the sampled range (fig. 6.46, panel a's neighbour).
+        assert!(
+            *lo <= 1.0 && 1.0 <= *hi && *n >= 2 && *n < BASIN_K.2,
+            "{lo} {hi} {n}"
+        );
+        let wheel = Scenario::builtin("rimless-wheel").unwrap();
+        ex.run_basin(&wheel);
+        let BasinStatus::Done(_, Err(e)) = ex.basin() else {
+            panic!("{:?}", ex.basin());
+        };
+        assert!(e.contains("needs a walker"), "{e}");
         assert!(!ex.busy());
     }
 

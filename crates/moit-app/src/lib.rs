@@ -345,7 +345,7 @@ impl MoitApp {
             experiments_open: &mut self.experiments.open,
         };
         view::show(ui, &mut self.state, paths, &mut self.view);
-        experiments::window(ui.ctx(), &mut self.experiments);
+        experiments::window(ui.ctx(), &mut self.experiments, self.state.scenario());
         if let Some(log) = &mut self.frame_log {
             log.frame(frame_start, frame_start.elapsed().as_secs_f64(), running);
         }

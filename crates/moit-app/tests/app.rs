@@ -752,6 +752,17 @@ fn app_runs_a_thesis_experiment_in_its_window_and_shows_the_comparison() {
         moit_core::experiments::SECTIONS.len()
     ));
     h.get_by_label("Run 1.3.5 again");
+    // The basin of the running gait (the entrained walker on level ground).
+    h.get_by_label("Basin of the running gait").click();
+    h.step();
+    let start = Instant::now();
+    while h.state().experiments.busy() {
+        assert!(start.elapsed() < Duration::from_secs(300), "no basin");
+        h.step();
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    h.run_steps(2);
+    h.get_by_label_contains("back on the cycle for k from");
     // Closing the window keeps the result.
     h.get_by_label("Experiments").click();
     h.run_steps(2);
