@@ -1,4 +1,4 @@
-//! Walker benchmarks (criterion, issue 4): one passive kneed-walker step (from the fixed
+//! Walker benchmarks (criterion, issue 4): the kneed walker's flow; one passive kneed-walker step (from the fixed
 //! point just after heel strike to the next heel strike) with Dopri5, Dop853 and Vern7 at
 //! rtol 1e-8 and 1e-10; the fixed point and its Floquet multipliers by Newton from a nearby
 //! guess; 1,000 kneed walkers advanced by one 60 Hz frame with `game::Character` on RK4.
@@ -142,6 +142,42 @@ fn one_step(c: &mut Criterion) {
             })
         });
     }
+    g.finish();
+}
+
+/// The kneed walker's flow with its step's constants (`flow_prepared`), knee free and
+/// knee locked, on independent inputs; and knee free with each input the last output
+/// (a chain, as the stages of a Runge–Kutta step are): the flow's latency, which is what
+/// bounds a step.
+fn flow(c: &mut Criterion) {
+    let w = KneedWalker::default();
+    let x0 = start(&w);
+    let mut g = c.benchmark_group("kneed-walker flow");
+    for (name, mode) in [
+        ("knee free", KneedWalker::KNEE_FREE),
+        ("knee locked", KneedWalker::KNEE_LOCKED),
+    ] {
+        let k = w.flow_constants(mode);
+        let mut dx = [0.0; 8];
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                w.flow_prepared(mode, &k, 0.0, black_box(&x0), &[0.0; 3], &mut dx);
+                black_box(dx[3])
+            })
+        });
+    }
+    let mode = KneedWalker::KNEE_FREE;
+    let k = w.flow_constants(mode);
+    let (mut x, mut dx) = (x0, [0.0; 8]);
+    g.bench_function("knee free, chained", |b| {
+        b.iter(|| {
+            w.flow_prepared(mode, &k, 0.0, &x, &[0.0; 3], &mut dx);
+            // The next input depends on this output (a stage-sized nudge that stays put).
+            for i in 0..8 {
+                x[i] = x0[i] + 1e-9 * dx[i];
+            }
+        })
+    });
     g.finish();
 }
 
@@ -375,5 +411,5 @@ fn crowd(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, one_step, fixed_point, crowd);
+criterion_group!(benches, flow, one_step, fixed_point, crowd);
 criterion_main!(benches);

@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! cargo build --release --example walker_step
-//! target/release/examples/walker_step [dopri5|dop853|vern7] [RTOL] [REPEATS] [fresh|walk] [H_MAX]
+//! target/release/examples/walker_step [dopri5|dop853|vern7] [RTOL] [REPEATS] [fresh|walk] [H_MAX] [GUARD_SAMPLES]
 //! valgrind --tool=callgrind target/release/examples/walker_step dop853 1e-8 1000
 //! ```
 //!
@@ -44,7 +44,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         (Method::Dopri5 { rtol, atol, .. }, Some(h_max)) => Method::Dopri5 { rtol, atol, h_max },
         (m, _) => m,
     };
-    let opts = SimOptions::with_method(method);
+    let mut opts = SimOptions::with_method(method);
+    // An optional number of interior guard samples per step (default: the library's 2).
+    if let Some(n) = args.next() {
+        opts.guard_samples = n.parse()?;
+    }
     opts.validate()?;
     let w = KneedWalker::default();
     let c = KneedWalker::PASSIVE_FIXED_POINT;

@@ -48,11 +48,22 @@ pub const BASIN_K: (f64, f64, usize) = (0.5, 1.5, 21);
 pub enum BasinStatus {
     /// Not computed.
     NotRun,
-    /// On a background thread, for the scenario named.
-    Running(String),
-    /// For the scenario named: `(k_min, k_max, count)` of the starts that return to the
-    /// cycle (`None`: none does, or no stable cycle), or why it could not be computed.
-    Done(String, Result<Option<(f64, f64, usize)>, String>),
+    /// On a background thread, for this scenario (its parameters when it was asked for).
+    Running(Box<Scenario>),
+    /// For this scenario: `(k_min, k_max, count)` of the starts that return to the cycle
+    /// (`None`: none does), or why there is no basin
+    /// (`moit_core::experiments::stance_rate_basin`).
+    Done(Box<Scenario>, Result<Option<(f64, f64, usize)>, String>),
+}
+
+impl BasinStatus {
+    /// The scenario the basin is (being) computed for.
+    pub fn scenario(&self) -> Option<&Scenario> {
+        match self {
+            BasinStatus::NotRun => None,
+            BasinStatus::Running(s) | BasinStatus::Done(s, _) => Some(s),
+        }
+    }
 }
 
 type BasinResult = Result<Option<(f64, f64, usize)>, String>;
@@ -150,43 +161,29 @@ impl Experiments {
     }
 
     /// Compute the basin of `scenario`'s gait over its stance rate ([`BASIN_K`]) on a
-    /// background thread (nothing while one is being computed). Only walkers have the
-    /// axis: other models get an error naming what is needed.
+    /// background thread (nothing while one is being computed). A model without a stable
+    /// cycle (or without a rate to scale) gets the reason instead.
     pub fn run_basin(&mut self, scenario: &Scenario) {
         if self.basin_rx.is_some() {
             return;
         }
-        let name = format!("{} ({})", scenario.title, scenario.model.name());
-        let walker = scenario
-            .build()
-            .ok()
-            .filter(|m| m.dim() > 3 && m.state_name(3) == "q1_dot" && m.cycle_spec().is_some());
-        if walker.is_none() {
-            self.basin = BasinStatus::Done(
-                name,
-                Err(
-                    "the basin over the stance rate needs a walker with a limit cycle \
-                     (q1_dot after heel strike)"
-                        .into(),
-                ),
-            );
-            return;
-        }
         let (tx, rx) = mpsc::channel();
-        let scenario = scenario.clone();
+        let job = scenario.clone();
         let spawned = std::thread::Builder::new()
             .name("moit-basin".into())
             .spawn(move || {
                 let (lo, hi, n) = BASIN_K;
-                let _ = tx.send(Ok(experiments::velocity_basin(&scenario, lo, hi, n)));
+                let _ = tx.send(experiments::stance_rate_basin(&job, lo, hi, n));
             });
+        let scenario = Box::new(scenario.clone());
         match spawned {
             Ok(_) => {
                 self.basin_rx = Some(rx);
-                self.basin = BasinStatus::Running(name);
+                self.basin = BasinStatus::Running(scenario);
             }
             Err(e) => {
-                self.basin = BasinStatus::Done(name, Err(format!("could not start a thread: {e}")))
+                self.basin =
+                    BasinStatus::Done(scenario, Err(format!("could not start a thread: {e}")))
             }
         }
     }
@@ -221,11 +218,11 @@ impl Experiments {
                 }
             };
             if let Some(result) = result {
-                let name = match std::mem::replace(&mut self.basin, BasinStatus::NotRun) {
-                    BasinStatus::Running(name) | BasinStatus::Done(name, _) => name,
-                    BasinStatus::NotRun => String::new(),
-                };
-                self.basin = BasinStatus::Done(name, result);
+                if let BasinStatus::Running(scenario) =
+                    std::mem::replace(&mut self.basin, BasinStatus::NotRun)
+                {
+                    self.basin = BasinStatus::Done(scenario, result);
+                }
                 self.basin_rx = None;
                 changed = true;
             }
@@ -338,43 +335,63 @@ fn contents(ui: &mut egui::Ui, ex: &mut Experiments, scenario: &Scenario) {
         if ui
             .add_enabled(!running, egui::Button::new("Basin of the running gait"))
             .on_hover_text(format!(
-                "fig. 6.46's basin for the current parameters: the cycle's q1_dot after heel \
-                 strike times k, k from {} to {} ({} starts), each walked until back on the \
-                 cycle (120 steps at most)",
+                "fig. 6.46's basin for the current parameters: the cycle's stance rate at \
+                 its section (q1_dot after heel strike for the walkers) times k, k from {} to \
+                 {} ({} starts), each run until back on the cycle (120 returns at most)",
                 BASIN_K.0, BASIN_K.1, BASIN_K.2
             ))
             .clicked()
         {
             ex.run_basin(scenario);
         }
+        let Some(asked) = ex.basin().scenario() else {
+            return;
+        };
+        let name = format!("{} ({})", asked.title, asked.model.name());
+        // The result belongs to the parameters it was asked for: say so once they moved.
+        let stale = asked != scenario;
+        let suffix = if stale {
+            " (for earlier parameters: compute again)"
+        } else {
+            ""
+        };
         match ex.basin() {
             BasinStatus::NotRun => {}
-            BasinStatus::Running(name) => {
+            BasinStatus::Running(_) => {
                 ui.spinner();
-                ui.label(format!("{name}: computing…"));
+                ui.label(format!("{name}: computing…{suffix}"));
             }
-            BasinStatus::Done(name, Ok(Some((lo, hi, n)))) => {
-                // A basin that reaches an end of the sampled range may go on beyond it.
-                let open = *lo <= BASIN_K.0 || *hi >= BASIN_K.1;
-                ui.label(format!(
+            BasinStatus::Done(_, Ok(Some((lo, hi, n)))) => {
+                // A basin that reaches an end of the sampled range may go on beyond it;
+                // one with fewer starts than grid points between its ends has gaps.
+                let step = (BASIN_K.1 - BASIN_K.0) / (BASIN_K.2 - 1) as f64;
+                let between = ((hi - lo) / step).round() as usize + 1;
+                let mut notes = String::new();
+                if *lo <= BASIN_K.0 || *hi >= BASIN_K.1 {
+                    notes += "; it reaches the sampled range's end";
+                }
+                if *n < between {
+                    notes += "; with gaps";
+                }
+                let text = format!(
                     "{name}: back on the cycle for k from {lo:.2} to {hi:.2} ({n} of {} \
-                     starts){}",
-                    BASIN_K.2,
-                    if open {
-                        "; it reaches the sampled range's end"
-                    } else {
-                        ""
-                    }
-                ));
+                     starts{notes}){suffix}",
+                    BASIN_K.2
+                );
+                if stale {
+                    ui.weak(text);
+                } else {
+                    ui.label(text);
+                }
             }
-            BasinStatus::Done(name, Ok(None)) => {
+            BasinStatus::Done(_, Ok(None)) => {
                 ui.colored_label(
                     DISAGREE_COLOR,
-                    format!("{name}: no start returns to a stable cycle"),
+                    format!("{name}: no start returns to the cycle{suffix}"),
                 );
             }
-            BasinStatus::Done(name, Err(e)) => {
-                ui.colored_label(DISAGREE_COLOR, format!("{name}: {e}"));
+            BasinStatus::Done(_, Err(e)) => {
+                ui.colored_label(DISAGREE_COLOR, format!("{name}: {e}{suffix}"));
             }
         }
     });
@@ -625,29 +642,30 @@ mod tests {
     }
 
     #[test]
-    fn the_running_gaits_basin_comes_from_the_background_and_needs_a_walker() {
+    fn the_running_gaits_basin_comes_from_the_background_with_its_scenario() {
         let mut ex = Experiments::default();
         let walker = Scenario::builtin("kneed-walker").unwrap();
         ex.run_basin(&walker);
         assert!(matches!(ex.basin(), BasinStatus::Running(_)));
         finish(&mut ex);
-        let BasinStatus::Done(name, Ok(Some((lo, hi, n)))) = ex.basin() else {
+        let BasinStatus::Done(asked, Ok(Some((lo, hi, n)))) = ex.basin() else {
             panic!("{:?}", ex.basin());
         };
-        assert!(name.contains("kneed-walker"), "{name}");
-        // The passive gait on 0.0504 rad: the cycle itself (k = 1) returns, and the basin
-        // is a proper interval inside the sampled range (fig. 6.46, panel a's neighbour).
+        assert_eq!(**asked, walker);
+        // The passive gait on 0.0504 rad: k from 0.95 to 1.20, 6 of 21 (the README's
+        // numbers; fig. 6.46's passive basin is as narrow).
         assert!(
-            *lo <= 1.0 && 1.0 <= *hi && *n >= 2 && *n < BASIN_K.2,
+            (lo - 0.95).abs() < 1e-9 && (hi - 1.2).abs() < 1e-9 && *n == 6,
             "{lo} {hi} {n}"
         );
-        let wheel = Scenario::builtin("rimless-wheel").unwrap();
-        ex.run_basin(&wheel);
+        // A model without a cycle: the reason, from the core.
+        let ball = Scenario::builtin("bouncing-ball").unwrap();
+        ex.run_basin(&ball);
+        finish(&mut ex);
         let BasinStatus::Done(_, Err(e)) = ex.basin() else {
             panic!("{:?}", ex.basin());
         };
-        assert!(e.contains("needs a walker"), "{e}");
-        assert!(!ex.busy());
+        assert!(e.contains("no limit cycle"), "{e}");
     }
 
     #[test]

@@ -762,7 +762,16 @@ fn app_runs_a_thesis_experiment_in_its_window_and_shows_the_comparison() {
         std::thread::sleep(Duration::from_millis(5));
     }
     h.run_steps(2);
-    h.get_by_label_contains("back on the cycle for k from");
+    // The entrained walker on level ground: the README's numbers.
+    h.get_by_label_contains("back on the cycle for k from 0.90 to 1.50 (13 of 21 starts");
+    assert!(
+        h.query_by_label_contains("for earlier parameters")
+            .is_none()
+    );
+    // New parameters: the result says whose it is.
+    h.state_mut().state.set_param("slope", 0.01).unwrap();
+    h.run_steps(2);
+    h.get_by_label_contains("for earlier parameters: compute again");
     // Closing the window keeps the result.
     h.get_by_label("Experiments").click();
     h.run_steps(2);
