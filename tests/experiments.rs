@@ -76,3 +76,28 @@ fn every_reproduced_experiment_agrees() {
     }
     assert!(moit::experiments::run("9.9").is_err());
 }
+
+/// The app's "Basin of the running gait" on every built-in scenario: a basin containing
+/// the cycle itself (k = 1), or the reason there is none; never a panic.
+#[test]
+fn every_builtin_scenario_has_a_basin_or_a_reason() {
+    let mut with_basin = Vec::new();
+    for (name, _) in moit::scenario::BUILTIN {
+        let s = moit::scenario::Scenario::builtin(name).unwrap();
+        match moit::experiments::stance_rate_basin(&s, 0.5, 1.5, 21) {
+            Ok(Some((lo, hi, n))) => {
+                eprintln!("{name}: k from {lo} to {hi} ({n} of 21)");
+                assert!(lo <= 1.0 && 1.0 <= hi && n >= 1, "{name}");
+                with_basin.push(*name);
+            }
+            Ok(None) => panic!("{name}: a stable cycle whose own start does not return"),
+            Err(e) => {
+                eprintln!("{name}: {e}");
+                assert!(!e.is_empty());
+            }
+        }
+    }
+    for name in ["kneed-walker", "kneed-walker-cpg", "rimless-wheel"] {
+        assert!(with_basin.contains(&name), "{name}: {with_basin:?}");
+    }
+}
