@@ -885,9 +885,41 @@ fn entrainment(opts: &MetricsOptions) -> Result<Experiment, AnalysisError> {
                 && r.step_after.is_some_and(|n| n <= FEW_STEPS),
         });
     }
+    // Fig. 6.16-6.19: a big or a small first step. The level cycle's post-strike angles
+    // and rates scaled by k (the feet stay on the ground, the CPG starts on its cycle),
+    // then the step map until back within 1e-3 of the cycle (tests/thesis_6_2_1_entrainment.rs
+    // bisects the smallest start recovered: 0.4 x).
+    let walker = crate::models::KneedWalkerCpg::from_params(&s.params);
+    let (_, base) = walker.default_initial();
+    let map = walker.step_map(&base, s.sim)?;
+    let y_star = &c.fixed_point.y;
+    for (what, k) in [("big", 3.0), ("small", 0.7)] {
+        let mut y0 = y_star.clone();
+        for v in &mut y0[..6] {
+            *v *= k;
+        }
+        let first = map.apply(&y0).map(|r| r.x[6]);
+        let back = map.convergence(&y0, y_star, 1e-3, 120);
+        let cycle_step = c.step_length.unwrap_or(f64::NAN);
+        rows.push(Comparison {
+            quantity: format!(
+                "a {what} first step: the level cycle's post-strike angles and rates x {k}"
+            ),
+            moit: match (&first, &back) {
+                (Ok(l), Convergence::Converged { steps }) => format!(
+                    "first step {l:.3} m ({:.2} x the cycle's {cycle_step:.3} m); within 1e-3 of the cycle after {steps} steps",
+                    l / cycle_step
+                ),
+                (Err(e), _) => format!("no first step: {e}"),
+                (_, other) => format!("not recovered: {other:?}"),
+            },
+            reference: "recovered: back to the same cycle (fig. 6.16-6.19)".into(),
+            agrees: first.is_ok() && matches!(back, Convergence::Converged { steps } if steps <= 50),
+        });
+    }
     Ok(Experiment {
         section: "6.2.1",
-        claim: "on level ground the passive walker stops or falls; with the CPG at the hip it settles to a smaller stable cycle; the entrained walker recovers from pushes and pulls within a few steps (level gait and slope gait)",
+        claim: "on level ground the passive walker stops or falls; with the CPG at the hip it settles to a smaller stable cycle; the entrained walker recovers from pushes and pulls within a few steps (level gait and slope gait), and from a big or a small first step",
         rows,
         trace: Some((
             "kneed-walker-cpg".into(),
