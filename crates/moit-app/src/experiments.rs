@@ -80,6 +80,8 @@ pub struct Experiments {
     max_threads: usize,
     basin: BasinStatus,
     basin_rx: Option<Receiver<BasinResult>>,
+    /// What the last "Save report" did: the path written, or why not.
+    saved: Option<Result<String, String>>,
 }
 
 impl Default for Experiments {
@@ -94,6 +96,7 @@ impl Default for Experiments {
             max_threads: cores.saturating_sub(1).max(1),
             basin: BasinStatus::NotRun,
             basin_rx: None,
+            saved: None,
         }
     }
 }
@@ -153,6 +156,37 @@ impl Experiments {
                     ExperimentStatus::Done(Err(format!("could not start a thread: {e}")))
             }
         }
+    }
+
+    /// The finished sections as a Markdown report, in section order (the layout of
+    /// `moit reproduce`'s `report.md`, without its trace files); `None` before any has
+    /// finished.
+    pub fn report(&self) -> Option<String> {
+        let mut md = String::from(experiments::REPORT_HEADER);
+        let mut any = false;
+        for (section, status) in SECTIONS.iter().zip(&self.status) {
+            match status {
+                ExperimentStatus::Done(Ok(e)) => md.push_str(&e.markdown()),
+                ExperimentStatus::Done(Err(e)) => {
+                    md.push_str(&format!("\n## {section} — could not run\n\n{e}\n"))
+                }
+                _ => continue,
+            }
+            any = true;
+        }
+        any.then_some(md)
+    }
+
+    /// Write [`Self::report`] to `path`; the outcome is shown in the window and returned.
+    pub fn save_report(&mut self, path: &str) -> Result<String, String> {
+        let result = match self.report() {
+            None => Err("no experiment has finished yet: nothing to save".to_string()),
+            Some(md) => std::fs::write(path, md)
+                .map(|()| format!("saved the report to {path}"))
+                .map_err(|e| format!("could not save the report to {path}: {e}")),
+        };
+        self.saved = Some(result.clone());
+        result
     }
 
     /// Where the running scenario's basin stands.
@@ -295,7 +329,12 @@ impl std::fmt::Display for Tally {
 }
 
 /// The experiments window (when open).
-pub(crate) fn window(ctx: &egui::Context, ex: &mut Experiments, scenario: &Scenario) {
+pub(crate) fn window(
+    ctx: &egui::Context,
+    ex: &mut Experiments,
+    scenario: &Scenario,
+    report_path: &str,
+) {
     if !ex.open {
         return;
     }
@@ -304,11 +343,11 @@ pub(crate) fn window(ctx: &egui::Context, ex: &mut Experiments, scenario: &Scena
         .open(&mut open)
         .default_size([760.0, 560.0])
         .vscroll(false)
-        .show(ctx, |ui| contents(ui, ex, scenario));
+        .show(ctx, |ui| contents(ui, ex, scenario, report_path));
     ex.open = open;
 }
 
-fn contents(ui: &mut egui::Ui, ex: &mut Experiments, scenario: &Scenario) {
+fn contents(ui: &mut egui::Ui, ex: &mut Experiments, scenario: &Scenario, report_path: &str) {
     ui.label(
         "moit's numbers beside the thesis's (and the literature it cites): the runs \
          `moit reproduce` makes, here on background threads.",
@@ -329,6 +368,24 @@ fn contents(ui: &mut egui::Ui, ex: &mut Experiments, scenario: &Scenario) {
             line += &format!("; {running} running, {queued} waiting");
         }
         ui.label(line);
+        if ui
+            .button("Save report")
+            .on_hover_text(format!(
+                "the finished sections as Markdown to {report_path} (the top bar's Export to)"
+            ))
+            .clicked()
+        {
+            let _ = ex.save_report(report_path);
+        }
+        match &ex.saved {
+            Some(Ok(msg)) => {
+                ui.label(msg);
+            }
+            Some(Err(e)) => {
+                ui.colored_label(DISAGREE_COLOR, e);
+            }
+            None => {}
+        }
     });
     ui.horizontal_wrapped(|ui| {
         let running = matches!(ex.basin(), BasinStatus::Running(_));
@@ -666,6 +723,37 @@ mod tests {
             panic!("{:?}", ex.basin());
         };
         assert!(e.contains("no limit cycle"), "{e}");
+    }
+
+    #[test]
+    fn the_report_holds_the_finished_sections_in_order() {
+        let mut ex = Experiments::default();
+        let dir = std::env::temp_dir().join(format!("moit-report-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("r.md").to_string_lossy().into_owned();
+        assert!(ex.report().is_none());
+        assert!(
+            ex.save_report(&path)
+                .unwrap_err()
+                .contains("nothing to save")
+        );
+        let (a, b) = (
+            Experiments::index("4.3").unwrap(),
+            Experiments::index("1.3.5").unwrap(),
+        );
+        ex.run(a);
+        ex.run(b);
+        finish(&mut ex);
+        ex.save_report(&path).unwrap();
+        let md = std::fs::read_to_string(&path).unwrap();
+        assert!(md.starts_with(experiments::REPORT_HEADER));
+        let (i, j) = (md.find("## 1.3.5 ").unwrap(), md.find("## 4.3 ").unwrap());
+        assert!(i < j, "in section order");
+        assert_eq!(md.matches("\n## ").count(), 2);
+        // A directory that does not exist: the reason, not a panic.
+        let bad = dir.join("no/such/dir/r.md").to_string_lossy().into_owned();
+        assert!(ex.save_report(&bad).unwrap_err().contains("could not save"));
+        std::fs::remove_dir_all(&dir).ok();
     }
 
     #[test]

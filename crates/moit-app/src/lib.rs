@@ -345,7 +345,13 @@ impl MoitApp {
             experiments_open: &mut self.experiments.open,
         };
         view::show(ui, &mut self.state, paths, &mut self.view);
-        experiments::window(ui.ctx(), &mut self.experiments, self.state.scenario());
+        let report = format!("{}-experiments.md", self.export_path.trim());
+        experiments::window(
+            ui.ctx(),
+            &mut self.experiments,
+            self.state.scenario(),
+            &report,
+        );
         if let Some(log) = &mut self.frame_log {
             log.frame(frame_start, frame_start.elapsed().as_secs_f64(), running);
         }

@@ -704,7 +704,10 @@ fn terrain_editor_edits_segments_and_the_controller() {
 #[test]
 fn app_runs_a_thesis_experiment_in_its_window_and_shows_the_comparison() {
     use moit_app::experiments::{ExperimentStatus, Experiments};
-    let mut h = harness(MoitApp::from_scenario(default_scenario()));
+    let dir = tempfile::tempdir().unwrap();
+    let mut app = MoitApp::from_scenario(default_scenario());
+    app.export_path = dir.path().join("run").to_string_lossy().into_owned();
+    let mut h = harness(app);
     h.step();
     assert!(
         h.query_by_label("Run all").is_none(),
@@ -752,6 +755,12 @@ fn app_runs_a_thesis_experiment_in_its_window_and_shows_the_comparison() {
         moit_core::experiments::SECTIONS.len()
     ));
     h.get_by_label("Run 1.3.5 again");
+    // Save the report next to the exports: the section's table, as `moit reproduce` has it.
+    h.get_by_label("Save report").click();
+    h.run_steps(2);
+    h.get_by_label_contains("saved the report to");
+    let md = std::fs::read_to_string(dir.path().join("run-experiments.md")).unwrap();
+    assert!(md.contains("## 1.3.5 — ") && md.contains("| Floquet multiplier vs cos^2(2a) |"));
     // The basin of the running gait (the entrained walker on level ground).
     h.get_by_label("Basin of the running gait").click();
     h.step();

@@ -35,27 +35,12 @@ pub fn execute(args: &ReproduceArgs, out: &mut dyn Write) -> anyhow::Result<()> 
     };
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("--out {}: cannot create the directory", args.out.display()))?;
-    let mut report = String::from(
-        "# moit reproduce\n\nmoit's numbers beside the thesis's (F. Liu, *Adaptive Motion \
-         Synthesis and Motor Invariant Theory*) and the literature it cites.\n",
-    );
+    let mut report = String::from(experiments::REPORT_HEADER);
     let mut failures = 0;
     for section in sections {
         let e = experiments::run(section)?;
-        report.push_str(&format!("\n## {} — {}\n\n", e.section, e.claim));
-        report.push_str("| quantity | moit | thesis / source | agrees |\n|---|---|---|---|\n");
-        for r in &e.rows {
-            if !r.agrees {
-                failures += 1;
-            }
-            report.push_str(&format!(
-                "| {} | {} | {} | {} |\n",
-                cell(&r.quantity),
-                cell(&r.moit),
-                cell(&r.reference),
-                if r.agrees { "yes" } else { "**no**" }
-            ));
-        }
+        report.push_str(&e.markdown());
+        failures += e.rows.iter().filter(|r| !r.agrees).count();
         if let Some((name, trace, x, y)) = &e.trace {
             let csv = args.out.join(format!("{}-{name}.csv", e.section));
             AtomicFile::create(&csv)?.commit(|w| trace.write_csv(w, None))?;
@@ -88,21 +73,31 @@ pub fn execute(args: &ReproduceArgs, out: &mut dyn Write) -> anyhow::Result<()> 
     Ok(())
 }
 
-/// A Markdown table cell: `|` (as in `|λ|max`) escaped so it does not end the cell.
-fn cell(text: &str) -> String {
-    text.replace('|', "\\|")
-}
-
 #[cfg(test)]
 mod tests {
     #[test]
     fn a_pipe_in_a_cell_does_not_split_the_row() {
-        let row = format!("| {} | {} |", super::cell("|λ|max"), super::cell("0.876"));
-        // Two cells: three unescaped separators.
+        use moit_core::experiments::{Comparison, Experiment};
+        let e = Experiment {
+            section: "0",
+            claim: "a claim",
+            rows: vec![Comparison {
+                quantity: "|λ|max".into(),
+                moit: "0.876".into(),
+                reference: "below 1".into(),
+                agrees: false,
+            }],
+            trace: None,
+        };
+        let md = e.markdown();
+        let row = md.lines().last().unwrap();
+        assert!(row.ends_with("| **no** |"), "{row}");
+        assert!(row.contains("\\|λ\\|max"), "{row}");
+        // Four cells: five unescaped separators.
         let separators = row
             .char_indices()
             .filter(|&(i, c)| c == '|' && (i == 0 || !row[..i].ends_with('\\')))
             .count();
-        assert_eq!(separators, 3, "{row}");
+        assert_eq!(separators, 5, "{row}");
     }
 }

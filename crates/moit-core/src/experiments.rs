@@ -47,6 +47,39 @@ pub struct Experiment {
     pub trace: Option<(String, Trace, String, String)>,
 }
 
+/// The first lines of a Markdown report of experiments (`moit reproduce`'s `report.md`,
+/// the app's saved report); each experiment then adds [`Experiment::markdown`].
+pub const REPORT_HEADER: &str = "# moit reproduce\n\nmoit's numbers beside the thesis's (F. Liu, \
+    *Adaptive Motion Synthesis and Motor Invariant Theory*) and the literature it cites.\n";
+
+impl Experiment {
+    /// The experiment as a Markdown section: a heading with the claim and a table of the
+    /// comparisons (`|` in a cell escaped), disagreements in bold.
+    ///
+    /// ```
+    /// let e = moit_core::experiments::run("1.3.5").unwrap();
+    /// let md = e.markdown();
+    /// assert!(md.starts_with("\n## 1.3.5 — "));
+    /// assert_eq!(md.lines().filter(|l| l.ends_with("| yes |")).count(), 3);
+    /// ```
+    pub fn markdown(&self) -> String {
+        // A Markdown table cell: `|` (as in `|λ|max`) escaped so it does not end the cell.
+        let cell = |text: &str| text.replace('|', "\\|");
+        let mut md = format!("\n## {} — {}\n\n", self.section, self.claim);
+        md.push_str("| quantity | moit | thesis / source | agrees |\n|---|---|---|---|\n");
+        for r in &self.rows {
+            md.push_str(&format!(
+                "| {} | {} | {} | {} |\n",
+                cell(&r.quantity),
+                cell(&r.moit),
+                cell(&r.reference),
+                if r.agrees { "yes" } else { "**no**" }
+            ));
+        }
+        md
+    }
+}
+
 /// The sections [`run`] knows, in order.
 pub const SECTIONS: &[&str] = &[
     "1.3.3", "1.3.5", "3.4", "4.3", "5.1.3", "6.1", "6.2.1", "6.2.2", "6.3", "6.4.2", "6.5.1",
