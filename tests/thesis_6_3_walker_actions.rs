@@ -13,7 +13,7 @@ use moit::integrate::Method;
 use moit::models::KneedWalker;
 use moit::models::walker_actions::{
     energy_scaling, joint_torques, kinetic_energy, offset_walker, post_strike_state, speed_walker,
-    walker_fixed_point,
+    walk_until_it_ends, walker_fixed_point,
 };
 use moit::sim::{EventLog, SimOptions, Simulation, Trace};
 
@@ -79,15 +79,7 @@ fn s6_3_passive_walker_fails_uphill_and_on_level_ground() {
     let (w, fp) = passive();
     for (slope, max_steps) in [(0.0, 12), (-0.02, 4), (-0.05, 0)] {
         let w = KneedWalker { slope, ..w };
-        let x0 = post_strike_state(slope, fp.y[0], fp.y[3], fp.y[4]);
-        let mut sim = Simulation::new(&w, KneedWalker::KNEE_FREE, &x0, opts()).unwrap();
-        let mut log = EventLog::default();
-        let outcome = sim.run(&mut log);
-        let steps = log
-            .events
-            .iter()
-            .filter(|e| e.guard_name == "heel-strike")
-            .count();
+        let (outcome, steps) = walk_until_it_ends(&w, fp.y[0], fp.y[3], fp.y[4], opts()).unwrap();
         println!("passive on {slope}: {steps} steps, {outcome}");
         assert_eq!(outcome.code(), "fall", "slope {slope}: {outcome}");
         assert!(steps <= max_steps, "slope {slope}: {steps} steps");

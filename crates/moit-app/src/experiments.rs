@@ -35,7 +35,35 @@ pub enum ExperimentStatus {
     /// Running on a background thread.
     Running,
     /// Finished: the experiment, or why it could not run.
-    Done(Result<Box<Experiment>, String>),
+    Done(Result<Box<Finished>, String>),
+}
+
+/// A finished experiment with its trace's plot lines, split and thinned once on the
+/// worker thread (not every frame the section is shown). Derefs to the [`Experiment`].
+#[derive(Debug)]
+pub struct Finished {
+    /// The experiment as the core returned it.
+    pub experiment: Experiment,
+    /// The trace's `(x, y)` lines, one per piece between jumps ([`trace_lines`]).
+    pub lines: Vec<Vec<[f64; 2]>>,
+}
+
+impl Finished {
+    fn new(experiment: Experiment) -> Self {
+        let lines = experiment
+            .trace
+            .as_ref()
+            .map(|(_, trace, x, y)| trace_lines(trace, x, y))
+            .unwrap_or_default();
+        Self { experiment, lines }
+    }
+}
+
+impl std::ops::Deref for Finished {
+    type Target = Experiment;
+    fn deref(&self) -> &Experiment {
+        &self.experiment
+    }
 }
 
 /// The basin of the running scenario's gait over its stance rate: factors `k` on the
@@ -75,7 +103,7 @@ pub struct Experiments {
     /// The section shown in the window (an index into [`SECTIONS`]).
     pub selected: usize,
     status: Vec<ExperimentStatus>,
-    running: Vec<Option<Receiver<Result<Experiment, String>>>>,
+    running: Vec<Option<Receiver<Result<Finished, String>>>>,
     queue: VecDeque<usize>,
     max_threads: usize,
     basin: BasinStatus,
@@ -142,7 +170,9 @@ impl Experiments {
         let spawned = std::thread::Builder::new()
             .name(format!("moit-experiment-{section}"))
             .spawn(move || {
-                let result = experiments::run(section).map_err(|e| e.to_string());
+                let result = experiments::run(section)
+                    .map(Finished::new)
+                    .map_err(|e| e.to_string());
                 // The receiver may be gone (the app closed): nothing to report to then.
                 let _ = tx.send(result);
             });
@@ -514,7 +544,7 @@ fn details(ui: &mut egui::Ui, ex: &mut Experiments) {
     });
 }
 
-fn experiment(ui: &mut egui::Ui, e: &Experiment) {
+fn experiment(ui: &mut egui::Ui, e: &Finished) {
     ui.label(RichText::new(e.claim).italics());
     ui.add_space(4.0);
     // Wrapped labels in a grid shrink to their narrowest: the columns get fixed shares of
@@ -546,10 +576,9 @@ fn experiment(ui: &mut egui::Ui, e: &Experiment) {
                 ui.end_row();
             }
         });
-    if let Some((name, trace, x, y)) = &e.trace {
+    if let Some((name, _, x, y)) = &e.trace {
         ui.add_space(6.0);
         ui.label(format!("{name}: {y} against {x}"));
-        let lines = trace_lines(trace, x, y);
         Plot::new(("experiment trace", e.section))
             .height(240.0)
             // The wheel scrolls the window's table, not the plot (drag pans, double-click
@@ -559,9 +588,10 @@ fn experiment(ui: &mut egui::Ui, e: &Experiment) {
             .y_axis_label(y.as_str())
             .legend(Legend::default())
             .show(ui, |plot| {
-                for points in lines {
+                for points in &e.lines {
                     plot.line(
-                        Line::new(name.as_str(), PlotPoints::from(points)).color(TRACE_COLOR),
+                        Line::new(name.as_str(), PlotPoints::from(points.clone()))
+                            .color(TRACE_COLOR),
                     );
                 }
             });
@@ -656,6 +686,8 @@ mod tests {
             .count();
         assert!(strikes > 2);
         assert_eq!(lines.len(), strikes + 1);
+        // The window draws the lines formed once on the worker thread.
+        assert_eq!(e.lines, lines);
         assert!(
             lines
                 .iter()

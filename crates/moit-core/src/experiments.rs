@@ -693,7 +693,7 @@ fn walker_actions() -> Result<Experiment, AnalysisError> {
     use crate::integrate::Method;
     use crate::models::KneedWalker;
     use crate::models::walker_actions::{
-        offset_walker, post_strike_state, speed_walker, walker_fixed_point,
+        offset_walker, speed_walker, walk_until_it_ends, walker_fixed_point,
     };
     const GAIT_SLOPE: f64 = 0.0504;
     let sim = SimOptions {
@@ -706,15 +706,7 @@ fn walker_actions() -> Result<Experiment, AnalysisError> {
     let mut rows = Vec::new();
     for slope in [0.0, -0.02] {
         let w = KneedWalker { slope, ..w };
-        let x0 = post_strike_state(slope, fp.y[0], fp.y[3], fp.y[4]);
-        let mut run = Simulation::new(&w, KneedWalker::KNEE_FREE, &x0, sim)?;
-        let mut log = EventLog::default();
-        let outcome = run.run(&mut log);
-        let steps = log
-            .events
-            .iter()
-            .filter(|e| e.guard_name == "heel-strike")
-            .count();
+        let (outcome, steps) = walk_until_it_ends(&w, fp.y[0], fp.y[3], fp.y[4], sim)?;
         rows.push(Comparison {
             quantity: format!(
                 "passive walker on {slope} rad from the 0.0504 rad gait's post-strike rates"
@@ -733,13 +725,30 @@ fn walker_actions() -> Result<Experiment, AnalysisError> {
             && (step(c) - length).abs() < 1e-7
             && (c.max_abs_multiplier() - fp.max_abs_multiplier()).abs() < 1e-4
     };
-    // A gait Newton cannot find is a disagreeing row, not the end of the section.
-    let lost = |quantity: String, reference: String, e: AnalysisError| Comparison {
-        quantity,
-        moit: format!("no cycle: {e}"),
-        reference,
-        agrees: false,
-    };
+    // A transformed gait's row: `moit` from its fixed point, agreeing when it is the
+    // passive gait (period `period`); one Newton cannot find disagrees, and the section
+    // goes on.
+    let transformed =
+        |quantity: String,
+         reference: String,
+         found: Result<crate::analysis::FixedPoint, AnalysisError>,
+         period: f64,
+         moit: &dyn Fn(&crate::analysis::FixedPoint) -> String| {
+            match found {
+                Ok(c) => Comparison {
+                    quantity,
+                    moit: moit(&c),
+                    reference,
+                    agrees: same(&c, period, step(&fp)),
+                },
+                Err(e) => Comparison {
+                    quantity,
+                    moit: format!("no cycle: {e}"),
+                    reference,
+                    agrees: false,
+                },
+            }
+        };
     for ground in [0.0, -0.05, -0.1] {
         let b = GAIT_SLOPE - ground;
         let sys = offset_walker(w, GAIT_SLOPE, ground)?;
@@ -754,20 +763,20 @@ fn walker_actions() -> Result<Experiment, AnalysisError> {
             step(&fp),
             fp.max_abs_multiplier()
         );
-        rows.push(match walker_fixed_point(&sys, ground, &guess, sim) {
-            Ok(c) => Comparison {
-                quantity,
-                moit: format!(
+        rows.push(transformed(
+            quantity,
+            reference,
+            walker_fixed_point(&sys, ground, &guess, sim),
+            fp.period,
+            &|c| {
+                format!(
                     "{:.6} s / {:.6} m / {:.4}",
                     c.period,
-                    step(&c),
+                    step(c),
                     c.max_abs_multiplier()
-                ),
-                reference,
-                agrees: same(&c, fp.period, step(&fp)),
+                )
             },
-            Err(e) => lost(quantity, reference, e),
-        });
+        ));
     }
     for eps in [0.8, 1.2] {
         let sys = speed_walker(w, eps)?;
@@ -782,20 +791,20 @@ fn walker_actions() -> Result<Experiment, AnalysisError> {
             step(&fp),
             eps * step(&fp) / fp.period
         );
-        rows.push(match walker_fixed_point(&sys, GAIT_SLOPE, &guess, sim) {
-            Ok(c) => Comparison {
-                quantity,
-                moit: format!(
+        rows.push(transformed(
+            quantity,
+            reference,
+            walker_fixed_point(&sys, GAIT_SLOPE, &guess, sim),
+            fp.period / eps,
+            &|c| {
+                format!(
                     "{:.6} s / {:.6} m / {:.4} m/s",
                     c.period,
-                    step(&c),
-                    step(&c) / c.period
-                ),
-                reference,
-                agrees: same(&c, fp.period / eps, step(&fp)),
+                    step(c),
+                    step(c) / c.period
+                )
             },
-            Err(e) => lost(quantity, reference, e),
-        });
+        ));
     }
     Ok(Experiment {
         section: "6.3",

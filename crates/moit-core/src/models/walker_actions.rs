@@ -68,7 +68,7 @@ use crate::analysis::{AnalysisError, FixedPoint, NewtonOptions, PoincareMap, Sec
 use crate::hybrid::{HybridSystem, Mode};
 use crate::models::KneedWalker;
 use crate::models::walker_cpg::{KneedWalkerCpg, STEP_MAP_FREE};
-use crate::sim::SimOptions;
+use crate::sim::{EventLog, Outcome, SimOptions, Simulation};
 
 /// The uniform offset `b = γ_gait - γ_ground` of the three angles that carries the gait of
 /// slope `gait_slope` onto the ground slope `ground_slope`.
@@ -111,6 +111,29 @@ pub fn joint_torques(u: &[f64]) -> [f64; 3] {
 pub fn post_strike_state(slope: f64, q1: f64, q1_dot: f64, swing_dot: f64) -> [f64; 8] {
     let q2 = -2.0 * slope - q1;
     [q1, q2, q2, q1_dot, swing_dot, swing_dot, 0.0, 0.0]
+}
+
+/// Walk `walker` (on its own slope) from the post-strike state with stance angle `q1`,
+/// stance rate `q1_dot` and swing rate `swing_dot` until the run ends (a fall, or
+/// `options.t_max`): the outcome and the heel strikes before it. How thesis 6.3 shows the
+/// passive walker cannot walk level ground or uphill from the downhill gait's rates.
+pub fn walk_until_it_ends(
+    walker: &KneedWalker,
+    q1: f64,
+    q1_dot: f64,
+    swing_dot: f64,
+    options: SimOptions,
+) -> Result<(Outcome, usize), Error> {
+    let x0 = post_strike_state(walker.slope, q1, q1_dot, swing_dot);
+    let mut sim = Simulation::new(walker, KneedWalker::KNEE_FREE, &x0, options)?;
+    let mut log = EventLog::default();
+    let outcome = sim.run(&mut log);
+    let strikes = log
+        .events
+        .iter()
+        .filter(|e| KneedWalker::is_heel_strike(e.mode_before, e.guard))
+        .count();
+    Ok((outcome, strikes))
 }
 
 /// The fixed point of the step map (just after heel strike, on the six angles and rates)
