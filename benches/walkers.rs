@@ -98,23 +98,25 @@ fn one_step(c: &mut Criterion) {
     // step is the same step; the walk restarts at t = 0 every ~180 steps (100 s), because
     // the event time's rounding tolerance (4 ulp of `t`) grows with `t` (one fresh start
     // in 180 moves the mean by under 1%).
-    // The same step with fewer or more guard samples per integrator step than the default
-    // 2: what sampling costs (0 checks the guards' signs at each step's end only, so a
-    // guard that crosses and comes back within one step may be missed).
+    // The same step with other guard sampling than the default (at most 2 interior
+    // samples a step, at least 1/60 s apart: 1 in the ~0.03 s knee-free steps, 2 in the
+    // 0.05 s knee-locked ones): 2 in every step (`guard_spacing` 0, the default before
+    // the spacing), and none (the guards' signs at each step's end only, so a guard that
+    // crosses and comes back within one step may be missed).
     let walks = [
         ("dop853 rtol 1e-8", Method::dop853(1e-8), None),
         ("vern7 rtol 1e-8", Method::vern7(1e-8), None),
-        ("vern7 rtol 1e-8", Method::vern7(1e-8), Some(0)),
-        ("vern7 rtol 1e-8", Method::vern7(1e-8), Some(1)),
-        ("vern7 rtol 1e-8", Method::vern7(1e-8), Some(4)),
+        ("vern7 rtol 1e-8", Method::vern7(1e-8), Some((2, 0.0))),
+        ("vern7 rtol 1e-8", Method::vern7(1e-8), Some((0, 0.0))),
     ];
-    for (name, method, samples) in walks {
+    for (name, method, sampling) in walks {
         let mut opts = SimOptions::with_method(method);
-        let name = match samples {
+        let name = match sampling {
             None => name.to_string(),
-            Some(s) => {
-                opts.guard_samples = s;
-                format!("{name}, guard samples {s}")
+            Some((samples, spacing)) => {
+                opts.guard_samples = samples;
+                opts.guard_spacing = spacing;
+                format!("{name}, guard samples {samples} every step")
             }
         };
         let walk = || Simulation::new(&w, KneedWalker::KNEE_FREE, &x0, opts).unwrap();

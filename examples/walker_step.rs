@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! cargo build --release --example walker_step
-//! target/release/examples/walker_step [dopri5|dop853|vern7] [RTOL] [REPEATS] [fresh|walk] [H_MAX] [GUARD_SAMPLES]
+//! target/release/examples/walker_step [dopri5|dop853|vern7] [RTOL] [REPEATS] [fresh|walk] [H_MAX] [GUARD_SAMPLES] [GUARD_SPACING]
 //! valgrind --tool=callgrind target/release/examples/walker_step dop853 1e-8 1000
 //! ```
 //!
@@ -45,9 +45,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         (m, _) => m,
     };
     let mut opts = SimOptions::with_method(method);
-    // An optional number of interior guard samples per step (default: the library's 2).
+    // An optional largest number of interior guard samples per step (default: the
+    // library's 2) and spacing between samples (s; default 1/60, 0: the largest number in
+    // every step).
     if let Some(n) = args.next() {
         opts.guard_samples = n.parse()?;
+    }
+    if let Some(s) = args.next() {
+        opts.guard_spacing = s.parse()?;
     }
     opts.validate()?;
     let w = KneedWalker::default();

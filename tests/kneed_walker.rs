@@ -1176,8 +1176,12 @@ fn alpha_b_one_is_the_balanced_walker_bit_for_bit() {
         w.heel_strike_velocities(0.2, -0.25, -1.0, 0.7),
         from_bits([0xbff05e3ab0137b0d, 0xbfe93e51c23e8599])
     );
+    // `guard_spacing: 0` samples every step's guards at two interior points, as the
+    // simulator did when the four steps were printed (the sampling changes where event
+    // location starts its brackets, so the event times' last bits, not the walker).
     let opts = SimOptions {
         t_max: 20.0,
+        guard_spacing: 0.0,
         ..SimOptions::with_method(Method::dop853(1e-10))
     };
     let walk = |sys: &dyn HybridSystem, mode: usize, x0: &[f64]| {

@@ -115,9 +115,17 @@ fn the_steep_gait_by_continuation_is_the_cycle_the_walker_settles_on() {
     // period and multipliers (the offset is exact), and its action cost is sin 0.08.
     let (sys, cycle) = offset_gait(&m, 0.0, 0.08, &fp, opts()).unwrap();
     assert!((cycle.period - fp.period).abs() < 1e-7);
-    // (The multipliers come from finite differences of a map with the CPG's [s]+ kinks:
-    // the two rotated copies agree to a few 1e-4.)
-    assert!((cycle.max_abs_multiplier() - fp.max_abs_multiplier()).abs() < 2e-3);
+    // (The multipliers come from finite differences of a map with the CPG's [s]+ kinks,
+    // which scatter by a few 1e-3: the largest modulus of this gait's Jacobian is 0.3921,
+    // 0.3925, 0.3907 with steps 1e-4, 3e-5, 1e-5 and 0.3875 to 0.417 with smaller ones,
+    // and moves by 1e-3 when the guard samples change the event brackets' rounding. The
+    // two rotated copies agree within that: 0.3887 and 0.3921.)
+    assert!(
+        (cycle.max_abs_multiplier() - fp.max_abs_multiplier()).abs() < 5e-3,
+        "{} vs {}",
+        cycle.max_abs_multiplier(),
+        fp.max_abs_multiplier()
+    );
     assert!((cycle.y[0] - fp.y[0] - 0.08).abs() < 1e-7);
     let c = cost_of_transport(&sys, &cycle, opts()).unwrap();
     assert!((c.action_work - 0.08f64.sin()).abs() < 1e-5, "{c:?}");

@@ -6,8 +6,10 @@
 //!
 //! ```text
 //!   1. integrate [t0, t0 + h] (RK4 fixed, or Dopri5 / Dop853 / Vern7 adaptive)
-//!   2. for each guard of the mode, evaluate it at `guard_samples` interior points of the
-//!      dense output and at the end; a bracket is a pair of points with the guard on its
+//!   2. for each guard of the mode, evaluate it at up to `guard_samples` evenly spaced
+//!      interior points of the dense output (fewer in a short step: no more than
+//!      `⌊h / guard_spacing⌋`, so samples lie about `guard_spacing` apart in time, not a
+//!      fixed fraction of a step) and at the end; a bracket is a pair of points with the guard on its
 //!      safe side (> 0 for Falling) and then at or past zero (Dop853 and Vern7, whose
 //!      dense outputs cost three and five more evaluations, sample the free cubic Hermite
 //!      interpolant of the step's ends first and build their own interpolant, sampled
@@ -91,8 +93,18 @@ pub struct SimOptions {
     pub zeno_interval: f64,
     /// This many consecutive short intervals end the run with [`Outcome::Zeno`].
     pub zeno_count: usize,
-    /// Interior points of each step at which guards are sampled (besides its end).
+    /// The most interior points of a step at which guards are sampled (besides its end);
+    /// a step shorter than `guard_samples + 1` spacings takes fewer (see
+    /// [`Self::guard_spacing`]).
     pub guard_samples: usize,
+    /// The time between guard samples that is enough (seconds): a step of length `h`
+    /// samples its guards at `min(guard_samples, ⌊h / guard_spacing⌋)` evenly spaced
+    /// interior points, so samples (and the steps' ends) lie at most `guard_spacing` apart
+    /// wherever `guard_samples` allows that, and a step that is already shorter
+    /// than `guard_spacing` is sampled at its end only. The default, 1/60 s, is the
+    /// spacing of two interior samples at the default `h_max` (0.05 s). 0 samples every
+    /// step at `guard_samples` points, however short.
+    pub guard_spacing: f64,
     /// A guard with |g| ≤ `zero_tol` at the start of a step counts as "at zero".
     pub zero_tol: f64,
     /// Event times are located to this absolute tolerance (seconds), or to a few ulps
@@ -110,6 +122,7 @@ impl Default for SimOptions {
             zeno_interval: 1e-4,
             zeno_count: 3,
             guard_samples: 2,
+            guard_spacing: 1.0 / 60.0,
             zero_tol: 1e-13,
             event_tol: 1e-14,
         }
@@ -173,6 +186,12 @@ impl SimOptions {
             self.guard_samples as f64,
             self.guard_samples <= 64,
             "[0, 64]",
+        )?;
+        check(
+            "guard_spacing",
+            self.guard_spacing,
+            self.guard_spacing.is_finite() && (0.0..=1e3).contains(&self.guard_spacing),
+            "[0, 1000] s",
         )?;
         check(
             "zero_tol",
@@ -400,9 +419,12 @@ pub struct Simulation<S: HybridSystem> {
     sample_x: Vec<f64>,
     /// Bit `s - 1` set: row `s - 1` of `sample_x` holds the state at sample `s`.
     sample_filled: u64,
-    /// `sample_theta[s - 1] = s / (guard_samples + 1)`: where in the step sample `s` lies
-    /// (the last entry is the step's end, 1).
+    /// `sample_theta[s - 1] = s / (samples + 1)`: where in the step sample `s` lies (the
+    /// last entry, `samples + 1`, is the step's end, 1), for `samples = step_samples`.
     sample_theta: Vec<f64>,
+    /// Interior guard samples of the step being located (at most `guard_samples`, see
+    /// [`SimOptions::guard_spacing`]); `sample_theta` is laid out for this many.
+    step_samples: usize,
     /// Per guard: its value at the end of the step just taken, when event location
     /// evaluated it there (NaN otherwise), so arming after the step need not evaluate it
     /// again.
@@ -513,6 +535,7 @@ impl<S: HybridSystem> Simulation<S> {
             sample_theta: (1..=options.guard_samples + 1)
                 .map(|s| s as f64 / (options.guard_samples + 1) as f64)
                 .collect(),
+            step_samples: options.guard_samples,
             g_end: vec![f64::NAN; max_guards],
             g_start: vec![f64::NAN; max_guards],
             close_call: CLOSE_CALL,
@@ -975,7 +998,8 @@ impl<S: HybridSystem> Simulation<S> {
             return None;
         }
         self.sample_filled = 0;
-        if self.options.guard_samples > 0
+        self.set_step_samples(h);
+        if self.step_samples > 0
             && self.cheap_pass
             && self.stepper.samples_from_ends()
             && !self.dense_ready
@@ -992,6 +1016,28 @@ impl<S: HybridSystem> Simulation<S> {
             self.sample_filled = 0;
         }
         self.scan_guards(h, false, true)
+    }
+
+    /// Lay out the guard samples of a step of length `h` (see
+    /// [`SimOptions::guard_spacing`]): `⌊h / spacing⌋` interior samples, at most
+    /// `guard_samples`. Truncation rather than `⌈h / spacing⌉ - 1` costs at most one
+    /// sample more and no rounding call.
+    fn set_step_samples(&mut self, h: f64) {
+        let most = self.options.guard_samples;
+        let spacing = self.options.guard_spacing;
+        let m = if spacing > 0.0 {
+            // `as` saturates: a NaN or huge ratio gives 0 or usize::MAX, both clamped.
+            ((h.abs() / spacing) as usize).min(most)
+        } else {
+            most
+        };
+        if m != self.step_samples {
+            self.step_samples = m;
+            let per = (m + 1) as f64;
+            for (s, theta) in self.sample_theta.iter_mut().take(m + 1).enumerate() {
+                *theta = (s + 1) as f64 / per;
+            }
+        }
     }
 
     /// [`Self::close_call_factor`] of the step being located, computed once.
@@ -1056,7 +1102,7 @@ impl<S: HybridSystem> Simulation<S> {
     fn scan_guards(&mut self, h: f64, cheap: bool, refine: bool) -> Option<(f64, usize)> {
         let mode = self.mode;
         let n_guards = self.system.guards(mode).len();
-        let samples = self.options.guard_samples;
+        let samples = self.step_samples;
         let zero_tol = self.options.zero_tol;
         let dtheta = 1.0 / (samples + 1) as f64;
         let mut best: Option<(f64, usize)> = None;
@@ -1723,6 +1769,104 @@ mod tests {
             }
         }
         // The trait's default reset: the state and the mode stay.
+    }
+
+    /// `guard_spacing` gives a step of length `h` `⌊h / spacing⌋` interior samples, at
+    /// most `guard_samples`: samples (and the step's ends) at most `spacing` apart wherever
+    /// `guard_samples` allows it, at most one sample more than that needs, evenly spaced,
+    /// the last at the step's end; spacing 0 always takes `guard_samples`.
+    #[test]
+    fn guard_spacing_gives_each_step_the_samples_it_needs() {
+        for (most, spacing) in [(2, 1.0 / 60.0), (8, 0.1), (64, 0.013), (3, 0.0), (0, 0.01)] {
+            let opts = SimOptions {
+                guard_samples: most,
+                guard_spacing: spacing,
+                ..SimOptions::default()
+            };
+            let mut sim = Simulation::new(Grazing { depth: 0.5 }, 0, &[1.0, 0.0], opts).unwrap();
+            for h in [1e-4, 0.01, 1.0 / 60.0, 0.03, 0.05, 0.2, 3.0, 0.03, 1e-4] {
+                sim.set_step_samples(h);
+                let m = sim.step_samples;
+                let case = format!("h {h}, spacing {spacing}, at most {most}: {m} samples");
+                assert!(m <= most, "{case}");
+                if spacing == 0.0 {
+                    assert_eq!(m, most, "{case}");
+                } else {
+                    let gap = h / (m + 1) as f64;
+                    assert!(m == most || gap <= spacing, "{case}: gap {gap}");
+                    assert!(m as f64 <= (h / spacing).ceil(), "{case}");
+                }
+                let theta = &sim.sample_theta[..=m];
+                for (s, &th) in theta.iter().enumerate() {
+                    assert_eq!(th, (s + 1) as f64 / (m + 1) as f64, "{case}");
+                }
+                assert_eq!(theta[m], 1.0, "{case}");
+            }
+        }
+        // The kneed walker's Vern7 steps at rtol 1e-8 (about 0.03 s knee-free, 0.05 s
+        // knee-locked) take one and two samples at the default spacing.
+        let mut sim = Simulation::new(
+            Grazing { depth: 0.5 },
+            0,
+            &[1.0, 0.0],
+            SimOptions::default(),
+        )
+        .unwrap();
+        sim.set_step_samples(0.03);
+        assert_eq!(sim.step_samples, 1);
+        sim.set_step_samples(0.05);
+        assert_eq!(sim.step_samples, 2);
+    }
+
+    /// The spacing bounds in time how long a guard's excursion past zero can stay
+    /// unseen: q = cos t spends 2 acos(0.999) = 0.089 s below -0.999 at each trough, and
+    /// Dop853 at rtol 1e-5 takes steps of about a second. Two samples a step miss
+    /// troughs; samples at most 0.04 s apart (up to 64 a step) find all 16 in 100 s,
+    /// each near its time.
+    #[test]
+    fn guard_spacing_bounds_how_long_a_crossing_can_hide() {
+        let method = Method::Dop853 {
+            rtol: 1e-5,
+            atol: 1e-5,
+            h_max: 10.0,
+        };
+        let run = |guard_samples: usize, guard_spacing: f64| {
+            let opts = SimOptions {
+                guard_samples,
+                guard_spacing,
+                max_events: 1000,
+                ..SimOptions::with_method(method)
+            };
+            let mut sim = Simulation::new(Grazing { depth: 0.999 }, 0, &[1.0, 0.0], opts).unwrap();
+            let mut log = EventLog::default();
+            assert!(sim.run_until(100.0, &mut log).is_none());
+            let troughs: Vec<f64> = log
+                .events
+                .iter()
+                .filter(|e| e.guard == 0)
+                .map(|e| e.t)
+                .collect();
+            (troughs, sim.steps())
+        };
+        let (sparse, steps) = run(2, 0.0);
+        assert!(
+            steps < 200,
+            "{steps} steps: not the long steps this test needs"
+        );
+        assert!(
+            sparse.len() < 16,
+            "two samples a step found {} troughs",
+            sparse.len()
+        );
+        let (spaced, _) = run(64, 0.04);
+        assert_eq!(spaced.len(), 16);
+        let first = std::f64::consts::PI - 0.999f64.acos();
+        for (k, t) in spaced.iter().enumerate() {
+            let want = first + 2.0 * std::f64::consts::PI * k as f64;
+            // A shallow crossing (q's slope there is 0.045) after up to 100 s of phase
+            // drift at rtol 1e-5: 1e-3 in t and growing (as in tests/integrators.rs).
+            assert!((t - want).abs() < 1e-2, "trough {k} at {t}, want {want}");
+        }
     }
 
     /// Whatever the cheap Hermite pass (Dop853's and Vern7's) lets through unsampled, the

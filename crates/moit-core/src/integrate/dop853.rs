@@ -37,7 +37,7 @@
 // the DOP853 source; the compiler rounds them to the nearest f64.
 #![allow(clippy::excessive_precision)]
 
-use super::stages::{Row, Stages, dot, each_row};
+use super::stages::{Row, Stages, each_row};
 
 /// Stages 2–12 of the step; stage 13 is the FSAL derivative `f(t + h, x1)`.
 const STEP_ROWS: [Row; 11] = [
@@ -366,15 +366,16 @@ impl Dop853 {
         each_row!(STEP_ROWS, row, S, [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10], {
             self.s.eval(f, t, x, h, S + 2, row);
         });
+        self.s.sum_into(n, &B, x1);
+        self.s.sum_into(n, &BHH, &mut self.err3);
+        self.s.sum_into(n, &ER, &mut self.err5);
         let (x, x1) = (&x[..n], &mut x1[..n]);
-        let (err3, err5) = (&mut self.err3[..n], &mut self.err5[..n]);
-        let k = &self.s.k[..n];
+        let err3 = &mut self.err3[..n];
         for i in 0..n {
-            let bk = dot(&k[i], &B);
+            let bk = x1[i];
             x1[i] = x[i] + h * bk;
             // Unscaled by h here; the norm is homogeneous, so |h| is applied once below.
-            err3[i] = bk - dot(&k[i], &BHH);
-            err5[i] = dot(&k[i], &ER);
+            err3[i] = bk - err3[i];
         }
         let (e5, e3) = super::error_norm2(&self.err5, &self.err3, x, x1, rtol, atol);
         let deno = (e5 * e5 + 0.01 * e3 * e3).sqrt();
@@ -415,11 +416,12 @@ impl Dop853 {
             self.r[1][i] = ydiff;
             self.r[2][i] = bspl;
             self.r[3][i] = ydiff - h * k13[i] - bspl;
-            let ki = &self.s.k[i];
-            self.r[4][i] = h * dot(ki, &D[0]);
-            self.r[5][i] = h * dot(ki, &D[1]);
-            self.r[6][i] = h * dot(ki, &D[2]);
-            self.r[7][i] = h * dot(ki, &D[3]);
+        }
+        for (r, d) in self.r[4..].iter_mut().zip(&D) {
+            self.s.sum_into(n, d, r);
+            for ri in &mut r[..n] {
+                *ri *= h;
+            }
         }
     }
 

@@ -167,6 +167,7 @@ pub(crate) fn error_scale(y0: f64, y1: f64, rtol: f64, atol: f64) -> f64 {
 }
 
 /// Weighted RMS norm used by the adaptive methods (Hairer's `sk = atol + rtol·max|y|`).
+#[inline(always)]
 pub(crate) fn error_norm(err: &[f64], y0: &[f64], y1: &[f64], rtol: f64, atol: f64) -> f64 {
     let n = err.len().max(1) as f64;
     let (y0, y1) = (&y0[..err.len()], &y1[..err.len()]);
@@ -221,11 +222,12 @@ pub(crate) fn hermite(
     let h10 = s * (1.0 - s) * (1.0 - s);
     let h01 = s * s * (3.0 - 2.0 * s);
     let h11 = s * s * (s - 1.0);
-    let n = out.len().min(x0.len());
-    let (out, x0, f0, x1, f1) = (&mut out[..n], &x0[..n], &f0[..n], &x1[..n], &f1[..n]);
-    for i in 0..n {
-        out[i] = h00 * x0[i] + h10 * h * f0[i] + h01 * x1[i] + h11 * h * f1[i];
-    }
+    stages::with_len!(out.len().min(x0.len()), |n| {
+        let (out, x0, f0, x1, f1) = (&mut out[..n], &x0[..n], &f0[..n], &x1[..n], &f1[..n]);
+        for i in 0..n {
+            out[i] = h00 * x0[i] + h10 * h * f0[i] + h01 * x1[i] + h11 * h * f1[i];
+        }
+    })
 }
 
 /// Hairer's starting-step heuristic (HNW I, II.4): one explicit Euler probe.

@@ -1,13 +1,17 @@
 //! What the two high-order pairs (Dop853, Vern7) share: tableau rows with constant
-//! coefficients and the stages stored per component.
+//! coefficients and the stages stored stage by stage.
 //!
-//! The stages are stored component-major (`k[i][j - 1]` is component `i` of stage `j`, a
-//! fixed-size array per component) and the tableau rows are unrolled ([`each_row`]), so
-//! after inlining each row's sum for one component is straight-line code with constant
-//! coefficients and no bounds checks: one Dop853 attempt on the 8-dimensional kneed walker
-//! went from ~9,000 instructions (a row-driven loop over `Vec<Vec<f64>>`) to ~2,700, with
-//! the same additions in the same order. (Pairs of components per array, stages stored
-//! stage by stage, and rows summed in partial sums all measured slower or no faster.)
+//! The tableau rows are unrolled ([`each_row`]) and the state's length is a constant for
+//! the lengths of moit's models ([`with_len`]), so each row's sum is straight-line code
+//! with constant coefficients and no bounds checks or loop counters, two components to an
+//! SSE2 register ([`Stages::sum_into`]), with every component's additions in the same
+//! order as one scalar sum. On the 8-component kneed walker a Vern7 attempt went from
+//! ~2,300 instructions (stages stored per component, run-time length) to ~1,400; the
+//! step's time on the 2-core CI machine did not move, because the stage sums run in
+//! the shadow of the flow's dependency chain, but fewer instructions leave more of a
+//! shared core to its other thread. (Earlier: a row-driven loop over `Vec<Vec<f64>>` took
+//! ~9,000 for a Dop853 attempt; stages stored stage by stage with a run-time length were
+//! 1.6× slower than per component.)
 
 /// Number of stages kept: 16 for both methods (Dop853: 12 + the FSAL stage 13 + 3 for the
 /// dense output; Vern7: 10 + stage 11 = f(t + h, x1) + 5 for the interpolant).
@@ -17,17 +21,6 @@ pub(super) const STAGES: usize = 16;
 pub(super) struct Row {
     pub(super) c: f64,
     pub(super) a: &'static [(usize, f64)],
-}
-
-/// `Σ a·k_j` over the terms of one row for one component's stages `ki` (`ki[j - 1]` is
-/// stage `j`), added in the row's order from 0 as in the published methods.
-#[inline(always)]
-pub(super) fn dot(ki: &[f64; STAGES], terms: &[(usize, f64)]) -> f64 {
-    let mut s = 0.0;
-    for &(j, a) in terms {
-        s += a * ki[j - 1];
-    }
-    s
 }
 
 /// Run `$body` once per listed row index with `$row` bound to that constant row of
@@ -44,15 +37,83 @@ macro_rules! each_row {
 }
 pub(super) use each_row;
 
+/// Run `$body` with `$len` bound to the state's length `$n`, as a compile-time constant
+/// for the lengths of moit's models (2, 3, 5, 8, 10, 12, 14) and as the run-time value
+/// otherwise. With a constant length every loop over the components unrolls and loses
+/// its counter and bounds checks: for the kneed walker (8 components) that was 8% of a
+/// step's instructions. The body is the same code for every length, so the results are
+/// the same bits whichever arm runs.
+macro_rules! with_len {
+    ($n:expr, |$len:ident| $body:expr) => {
+        match $n {
+            2 => {
+                let $len = 2;
+                $body
+            }
+            3 => {
+                let $len = 3;
+                $body
+            }
+            5 => {
+                let $len = 5;
+                $body
+            }
+            8 => {
+                let $len = 8;
+                $body
+            }
+            10 => {
+                let $len = 10;
+                $body
+            }
+            12 => {
+                let $len = 12;
+                $body
+            }
+            14 => {
+                let $len = 14;
+                $body
+            }
+            n => {
+                let $len = n;
+                $body
+            }
+        }
+    };
+}
+pub(super) use with_len;
+
 /// The stages of the last attempt and the two buffers a stage's evaluation uses.
+/// The most components [`Stages::sum_into`] keeps in registers.
+const PAIRED: usize = 16;
+
+/// Two lanes of `f64` that the compiler keeps in one SSE2 register; each lane does
+/// exactly the scalar operations, so the bits are those of scalar code.
+#[derive(Clone, Copy)]
+struct Pair([f64; 2]);
+
+impl std::ops::Add for Pair {
+    type Output = Pair;
+    #[inline(always)]
+    fn add(self, o: Pair) -> Pair {
+        Pair([self.0[0] + o.0[0], self.0[1] + o.0[1]])
+    }
+}
+
+impl std::ops::Mul for Pair {
+    type Output = Pair;
+    #[inline(always)]
+    fn mul(self, o: Pair) -> Pair {
+        Pair([self.0[0] * o.0[0], self.0[1] * o.0[1]])
+    }
+}
+
 #[derive(Debug, Clone)]
 pub(super) struct Stages {
-    /// State length.
+    /// The state's length.
     pub(super) n: usize,
-    /// `k[i][j - 1]` is component `i` of stage `j`.
-    pub(super) k: Vec<[f64; STAGES]>,
-    /// The derivative a stage's evaluation writes, before it is spread into `k`.
-    out: Vec<f64>,
+    /// `k[(j - 1) n + i]`: component `i` of stage `j`, stage by stage.
+    k: Vec<f64>,
     /// The state a stage is evaluated at.
     tmp: Vec<f64>,
 }
@@ -61,18 +122,67 @@ impl Stages {
     pub(super) fn new(n: usize) -> Self {
         Self {
             n,
-            k: vec![[0.0; STAGES]; n],
-            out: vec![0.0; n],
+            k: vec![0.0; STAGES * n],
             tmp: vec![0.0; n],
         }
+    }
+
+    /// Stage `stage` (1-based), all `n` components.
+    #[inline(always)]
+    fn stage_n(&mut self, n: usize, stage: usize) -> &mut [f64] {
+        &mut self.k[(stage - 1) * n..stage * n]
     }
 
     /// Write the derivative `v` (length `n`) as stage `stage` (1-based).
     #[inline(always)]
     pub(super) fn store(&mut self, stage: usize, v: &[f64]) {
-        let n = self.n;
-        for (ki, &vi) in self.k[..n].iter_mut().zip(&v[..n]) {
-            ki[stage - 1] = vi;
+        self.store_n(self.n, stage, v);
+    }
+
+    /// [`Self::store`] with the state's length passed in (a constant where
+    /// [`with_len`] made it one).
+    #[inline(always)]
+    pub(super) fn store_n(&mut self, n: usize, stage: usize, v: &[f64]) {
+        debug_assert_eq!(n, self.n);
+        self.stage_n(n, stage).copy_from_slice(&v[..n]);
+    }
+
+    /// `out[i] = Σ a·k_j[i]` over `terms` (`(j, a)`, `j` 1-based), added in the terms'
+    /// order from 0 as in the published methods, so each component's sum is the same
+    /// additions whatever the layout. Up to [`PAIRED`] components the sums are kept two
+    /// components to a register ([`Pair`]): with a constant `n` ([`with_len`]) a term
+    /// costs one packed load, multiply and add per two components.
+    #[inline(always)]
+    pub(super) fn sum_into(&self, n: usize, terms: &[(usize, f64)], out: &mut [f64]) {
+        let (k, out) = (&self.k[..STAGES * n], &mut out[..n]);
+        if n <= PAIRED {
+            let mut acc = [Pair([0.0; 2]); PAIRED / 2];
+            let mut last = 0.0;
+            for &(j, a) in terms {
+                let kj = &k[(j - 1) * n..j * n];
+                let av = Pair([a, a]);
+                for p in 0..n / 2 {
+                    acc[p] = acc[p] + av * Pair([kj[2 * p], kj[2 * p + 1]]);
+                }
+                if n % 2 == 1 {
+                    last += a * kj[n - 1];
+                }
+            }
+            for p in 0..n / 2 {
+                out[2 * p] = acc[p].0[0];
+                out[2 * p + 1] = acc[p].0[1];
+            }
+            if n % 2 == 1 {
+                out[n - 1] = last;
+            }
+        } else {
+            out.fill(0.0);
+            for &(j, a) in terms {
+                let kj = &k[(j - 1) * n..j * n];
+                for i in 0..n {
+                    out[i] += a * kj[i];
+                }
+            }
         }
     }
 
@@ -88,20 +198,32 @@ impl Stages {
         stage: usize,
         row: &Row,
     ) {
-        let n = self.n;
-        let (tmp, out, x, k) = (
-            &mut self.tmp[..n],
-            &mut self.out[..n],
-            &x[..n],
-            &self.k[..n],
-        );
+        self.eval_n(self.n, f, t, x, h, stage, row);
+    }
+
+    /// [`Self::eval`] with the state's length passed in (a constant where [`with_len`]
+    /// made it one).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn eval_n<F: FnMut(f64, &[f64], &mut [f64])>(
+        &mut self,
+        n: usize,
+        f: &mut F,
+        t: f64,
+        x: &[f64],
+        h: f64,
+        stage: usize,
+        row: &Row,
+    ) {
+        debug_assert_eq!(n, self.n);
+        let mut tmp = std::mem::take(&mut self.tmp);
+        self.sum_into(n, row.a, &mut tmp);
+        let (tmp_n, x) = (&mut tmp[..n], &x[..n]);
         for i in 0..n {
-            tmp[i] = x[i] + h * dot(&k[i], row.a);
+            tmp_n[i] = x[i] + h * tmp_n[i];
         }
-        f(t + row.c * h, tmp, out);
-        for (ki, &vi) in self.k[..n].iter_mut().zip(out.iter()) {
-            ki[stage - 1] = vi;
-        }
+        f(t + row.c * h, tmp_n, self.stage_n(n, stage));
+        self.tmp = tmp;
     }
 }
 

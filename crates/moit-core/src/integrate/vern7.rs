@@ -26,7 +26,7 @@
 // The tableau is generated, one literal per line; index loops mirror dop853.rs.
 #![allow(clippy::excessive_precision, clippy::unreadable_literal)]
 
-use super::stages::{Row, Stages, dot, each_row};
+use super::stages::{Row, Stages, each_row, with_len};
 
 /// Stages 2–10 of the step (`STEP_ROWS[s - 2]` is stage `s`).
 const STEP_ROWS: [Row; 9] = [
@@ -352,23 +352,42 @@ impl Vern7 {
         rtol: f64,
         atol: f64,
     ) -> f64 {
-        let n = self.s.n;
-        self.s.store(1, k1);
+        with_len!(self.s.n, |n| self
+            .attempt_n(n, f, t, x, k1, h, x1, k_last, rtol, atol))
+    }
+
+    /// [`Self::attempt_step`] with the state's length passed in (see [`with_len`]).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn attempt_n<F: FnMut(f64, &[f64], &mut [f64])>(
+        &mut self,
+        n: usize,
+        f: &mut F,
+        t: f64,
+        x: &[f64],
+        k1: &[f64],
+        h: f64,
+        x1: &mut [f64],
+        k_last: &mut [f64],
+        rtol: f64,
+        atol: f64,
+    ) -> f64 {
+        self.s.store_n(n, 1, k1);
         each_row!(STEP_ROWS, row, S, [0, 1, 2, 3, 4, 5, 6, 7, 8], {
-            self.s.eval(f, t, x, h, S + 2, row);
+            self.s.eval_n(n, f, t, x, h, S + 2, row);
         });
-        let (xs, x1) = (&x[..n], &mut x1[..n]);
-        let err = &mut self.err[..n];
-        let k = &self.s.k[..n];
+        self.s.sum_into(n, &B, x1);
+        self.s.sum_into(n, &E, &mut self.err);
+        let (xs, x1, err) = (&x[..n], &mut x1[..n], &mut self.err[..n]);
         for i in 0..n {
-            x1[i] = xs[i] + h * dot(&k[i], &B);
-            err[i] = h * dot(&k[i], &E);
+            x1[i] = xs[i] + h * x1[i];
+            err[i] *= h;
         }
-        let norm = super::error_norm(&self.err, x, x1, rtol, atol);
+        let norm = super::error_norm(&self.err[..n], x, x1, rtol, atol);
         // The estimate does not use stage 11: a rejected attempt skips it (NaN rejects).
         if norm <= 1.0 {
             f(t + h, x1, k_last);
-            self.s.store(11, k_last);
+            self.s.store_n(n, 11, k_last);
         }
         norm
     }
@@ -383,16 +402,33 @@ impl Vern7 {
         x1: &[f64],
         h: f64,
     ) {
-        let n = self.s.n;
+        with_len!(self.s.n, |n| self.build_dense_n(n, f, t, x, x1, h))
+    }
+
+    /// [`Self::build_dense`] with the state's length passed in (see [`with_len`]).
+    #[inline(always)]
+    fn build_dense_n<F: FnMut(f64, &[f64], &mut [f64])>(
+        &mut self,
+        n: usize,
+        f: &mut F,
+        t: f64,
+        x: &[f64],
+        x1: &[f64],
+        h: f64,
+    ) {
         each_row!(DENSE_ROWS, row, S, [0, 1, 2, 3, 4], {
-            self.s.eval(f, t, x, h, S + 12, row);
+            self.s.eval_n(n, f, t, x, h, S + 12, row);
         });
+        let (x, x1) = (&x[..n], &x1[..n]);
+        let (x0, d) = (&mut self.x0[..n], &mut self.d[..n]);
         for i in 0..n {
-            self.x0[i] = x[i];
-            self.d[i] = x1[i] - x[i];
-            let ki = &self.s.k[i];
-            for (k, r) in self.r.iter_mut().enumerate() {
-                r[i] = h * dot(ki, QI[k]);
+            x0[i] = x[i];
+            d[i] = x1[i] - x[i];
+        }
+        for (k, r) in self.r.iter_mut().enumerate() {
+            self.s.sum_into(n, QI[k], r);
+            for ri in &mut r[..n] {
+                *ri *= h;
             }
         }
     }
@@ -400,7 +436,12 @@ impl Vern7 {
     /// The interpolant at `t + θ·h` of the last step [`Self::build_dense`] ran for,
     /// `θ ∈ [0, 1]` (order 6; exact at both ends).
     pub(crate) fn dense(&self, theta: f64, out: &mut [f64]) {
-        let n = self.s.n.min(out.len());
+        with_len!(self.s.n.min(out.len()), |n| self.dense_n(n, theta, out))
+    }
+
+    /// [`Self::dense`] on the first `n` components.
+    #[inline(always)]
+    fn dense_n(&self, n: usize, theta: f64, out: &mut [f64]) {
         let (x0, d, out) = (&self.x0[..n], &self.d[..n], &mut out[..n]);
         let r: [&[f64]; 6] = std::array::from_fn(|k| &self.r[k][..n]);
         let t1 = 1.0 - theta;
