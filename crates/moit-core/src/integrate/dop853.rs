@@ -37,7 +37,7 @@
 // the DOP853 source; the compiler rounds them to the nearest f64.
 #![allow(clippy::excessive_precision)]
 
-use super::stages::{Row, Stages, each_row};
+use super::stages::{Row, Stages, each_row, with_len};
 
 /// Stages 2–12 of the step; stage 13 is the FSAL derivative `f(t + h, x1)`.
 const STEP_ROWS: [Row; 11] = [
@@ -361,10 +361,29 @@ impl Dop853 {
         rtol: f64,
         atol: f64,
     ) -> f64 {
-        let n = self.s.n;
-        self.s.store(1, k1);
+        with_len!(self.s.n, |n| self
+            .attempt_n(n, f, t, x, k1, h, x1, k_last, rtol, atol))
+    }
+
+    /// [`Self::attempt_step`] with the state's length passed in (see [`with_len`]).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn attempt_n<F: FnMut(f64, &[f64], &mut [f64])>(
+        &mut self,
+        n: usize,
+        f: &mut F,
+        t: f64,
+        x: &[f64],
+        k1: &[f64],
+        h: f64,
+        x1: &mut [f64],
+        k_last: &mut [f64],
+        rtol: f64,
+        atol: f64,
+    ) -> f64 {
+        self.s.store_n(n, 1, k1);
         each_row!(STEP_ROWS, row, S, [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10], {
-            self.s.eval(f, t, x, h, S + 2, row);
+            self.s.eval_n(n, f, t, x, h, S + 2, row);
         });
         self.s.sum_into(n, &B, x1);
         self.s.sum_into(n, &BHH, &mut self.err3);
@@ -377,7 +396,7 @@ impl Dop853 {
             // Unscaled by h here; the norm is homogeneous, so |h| is applied once below.
             err3[i] = bk - err3[i];
         }
-        let (e5, e3) = super::error_norm2(&self.err5, &self.err3, x, x1, rtol, atol);
+        let (e5, e3) = super::error_norm2(&self.err5[..n], &self.err3[..n], x, x1, rtol, atol);
         let deno = (e5 * e5 + 0.01 * e3 * e3).sqrt();
         let norm = if deno > 0.0 {
             h.abs() * e5 * e5 / deno
@@ -404,11 +423,28 @@ impl Dop853 {
         k13: &[f64],
         h: f64,
     ) {
-        let n = self.s.n;
-        self.s.store(13, k13);
+        with_len!(self.s.n, |n| self.build_dense_n(n, f, t, x, x1, k1, k13, h))
+    }
+
+    /// [`Self::build_dense`] with the state's length passed in (see [`with_len`]).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn build_dense_n<F: FnMut(f64, &[f64], &mut [f64])>(
+        &mut self,
+        n: usize,
+        f: &mut F,
+        t: f64,
+        x: &[f64],
+        x1: &[f64],
+        k1: &[f64],
+        k13: &[f64],
+        h: f64,
+    ) {
+        self.s.store_n(n, 13, k13);
         each_row!(DENSE_ROWS, row, S, [0, 1, 2], {
-            self.s.eval(f, t, x, h, S + 14, row);
+            self.s.eval_n(n, f, t, x, h, S + 14, row);
         });
+        let (x, x1, k1, k13) = (&x[..n], &x1[..n], &k1[..n], &k13[..n]);
         for i in 0..n {
             let ydiff = x1[i] - x[i];
             let bspl = h * k1[i] - ydiff;

@@ -38,8 +38,9 @@ macro_rules! each_row {
 pub(super) use each_row;
 
 /// Run `$body` with `$len` bound to the state's length `$n`, as a compile-time constant
-/// for the lengths of moit's models (2, 3, 5, 8, 10, 12, 14) and as the run-time value
-/// otherwise. With a constant length every loop over the components unrolls and loses
+/// for the state lengths of moit's built-in scenarios (2, 3, 5, 6, 8, 12, 14: each arm
+/// is a copy of the body in every crate that simulates, so not every length) and as the
+/// run-time value otherwise. With a constant length every loop over the components unrolls and loses
 /// its counter and bounds checks: for the kneed walker (8 components) that was 8% of a
 /// step's instructions. The body is the same code for every length, so the results are
 /// the same bits whichever arm runs.
@@ -58,12 +59,12 @@ macro_rules! with_len {
                 let $len = 5;
                 $body
             }
-            8 => {
-                let $len = 8;
+            6 => {
+                let $len = 6;
                 $body
             }
-            10 => {
-                let $len = 10;
+            8 => {
+                let $len = 8;
                 $body
             }
             12 => {
@@ -133,14 +134,8 @@ impl Stages {
         &mut self.k[(stage - 1) * n..stage * n]
     }
 
-    /// Write the derivative `v` (length `n`) as stage `stage` (1-based).
-    #[inline(always)]
-    pub(super) fn store(&mut self, stage: usize, v: &[f64]) {
-        self.store_n(self.n, stage, v);
-    }
-
-    /// [`Self::store`] with the state's length passed in (a constant where
-    /// [`with_len`] made it one).
+    /// Write the derivative `v` as stage `stage` (1-based), with the state's length
+    /// `n` passed in (a constant where [`with_len`] made it one).
     #[inline(always)]
     pub(super) fn store_n(&mut self, n: usize, stage: usize, v: &[f64]) {
         debug_assert_eq!(n, self.n);
@@ -186,23 +181,8 @@ impl Stages {
         }
     }
 
-    /// Evaluate stage `stage` (1-based) of `row` from `(t, x)` with step `h`.
-    #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn eval<F: FnMut(f64, &[f64], &mut [f64])>(
-        &mut self,
-        f: &mut F,
-        t: f64,
-        x: &[f64],
-        h: f64,
-        stage: usize,
-        row: &Row,
-    ) {
-        self.eval_n(self.n, f, t, x, h, stage, row);
-    }
-
-    /// [`Self::eval`] with the state's length passed in (a constant where [`with_len`]
-    /// made it one).
+    /// Evaluate stage `stage` (1-based) of `row` from `(t, x)` with step `h`, with the
+    /// state's length `n` passed in (a constant where [`with_len`] made it one).
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub(super) fn eval_n<F: FnMut(f64, &[f64], &mut [f64])>(
