@@ -94,7 +94,7 @@ pub struct SimOptions {
     /// This many consecutive short intervals end the run with [`Outcome::Zeno`].
     pub zeno_count: usize,
     /// The most interior points of a step at which guards are sampled (besides its end);
-    /// a step shorter than `guard_samples + 1` spacings takes fewer (see
+    /// a step shorter than `guard_samples` spacings takes `⌊h / guard_spacing⌋` (see
     /// [`Self::guard_spacing`]).
     pub guard_samples: usize,
     /// The time between guard samples that is enough (seconds): a step of length `h`
@@ -1794,7 +1794,9 @@ mod tests {
                 } else {
                     let gap = h / (m + 1) as f64;
                     assert!(m == most || gap <= spacing, "{case}: gap {gap}");
-                    assert!(m as f64 <= (h / spacing).ceil(), "{case}");
+                    // Exactly the documented count: no more samples than the spacing needs
+                    // (at most one beyond `⌈h / spacing⌉ - 1`).
+                    assert_eq!(m, ((h / spacing) as usize).min(most), "{case}");
                 }
                 let theta = &sim.sample_theta[..=m];
                 for (s, &th) in theta.iter().enumerate() {
@@ -1821,8 +1823,8 @@ mod tests {
     /// The spacing bounds in time how long a guard's excursion past zero can stay
     /// unseen: q = cos t spends 2 acos(0.999) = 0.089 s below -0.999 at each trough, and
     /// Dop853 at rtol 1e-5 takes steps of about a second. Two samples a step miss
-    /// troughs; samples at most 0.04 s apart (up to 64 a step) find all 16 in 100 s,
-    /// each near its time.
+    /// troughs, and so do up to 64 samples a step held 0.5 s apart; samples at most
+    /// 0.04 s apart (up to 64 a step) find all 16 in 100 s, each near its time.
     #[test]
     fn guard_spacing_bounds_how_long_a_crossing_can_hide() {
         let method = Method::Dop853 {
@@ -1857,6 +1859,13 @@ mod tests {
             sparse.len() < 16,
             "two samples a step found {} troughs",
             sparse.len()
+        );
+        // The spacing, not the cap, decides: samples 0.5 s apart miss troughs too.
+        let (coarse, _) = run(64, 0.5);
+        assert!(
+            coarse.len() < 16,
+            "samples 0.5 s apart found {} troughs",
+            coarse.len()
         );
         let (spaced, _) = run(64, 0.04);
         assert_eq!(spaced.len(), 16);

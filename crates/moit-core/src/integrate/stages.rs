@@ -1,11 +1,11 @@
 //! What the two high-order pairs (Dop853, Vern7) share: tableau rows with constant
 //! coefficients and the stages stored stage by stage.
 //!
-//! The tableau rows are unrolled ([`each_row`]) and the state's length is a constant for
-//! the lengths of moit's models ([`with_len`]), so each row's sum is straight-line code
-//! with constant coefficients and no bounds checks or loop counters, two components to an
-//! SSE2 register ([`Stages::sum_into`]), with every component's additions in the same
-//! order as one scalar sum. On the 8-component kneed walker a Vern7 attempt went from
+//! The tableau rows are unrolled ([`each_row`]) and, for the walkers, the state's length
+//! is a constant ([`with_len`]), so each row's sum is straight-line code with constant
+//! coefficients and no bounds checks or loop counters, two components to an SSE2
+//! register ([`Stages::sum_into`]), with every component's additions in the same order
+//! as one scalar sum (other lengths sum component by component, the same additions). On the 8-component kneed walker a Vern7 attempt went from
 //! ~2,300 instructions (stages stored per component, run-time length) to ~1,400; the
 //! step's time on the 2-core CI machine did not move, because the stage sums run in
 //! the shadow of the flow's dependency chain, but fewer instructions leave more of a
@@ -38,31 +38,17 @@ macro_rules! each_row {
 pub(super) use each_row;
 
 /// Run `$body` with `$len` bound to the state's length `$n`, as a compile-time constant
-/// for the state lengths of moit's built-in scenarios (2, 3, 5, 6, 8, 12, 14: each arm
-/// is a copy of the body in every crate that simulates, so not every length) and as the
-/// run-time value otherwise. With a constant length every loop over the components unrolls and loses
+/// for the walkers' state lengths (8: the kneed walker, 12: with its CPG, 14: on terrain)
+/// and as the run-time value otherwise. Each arm is a copy of the body in every crate
+/// that simulates (a clean CI build took 8 minutes longer with seven arms), so only the
+/// lengths whose speed is measured get one; [`sum_rows`] pairs components for those
+/// lengths only and sums the others component by component, as before. With a constant length every loop over the components unrolls and loses
 /// its counter and bounds checks: for the kneed walker (8 components) that was 8% of a
 /// step's instructions. The body is the same code for every length, so the results are
 /// the same bits whichever arm runs.
 macro_rules! with_len {
     ($n:expr, |$len:ident| $body:expr) => {
         match $n {
-            2 => {
-                let $len = 2;
-                $body
-            }
-            3 => {
-                let $len = 3;
-                $body
-            }
-            5 => {
-                let $len = 5;
-                $body
-            }
-            6 => {
-                let $len = 6;
-                $body
-            }
             8 => {
                 let $len = 8;
                 $body
@@ -109,6 +95,49 @@ impl std::ops::Mul for Pair {
     }
 }
 
+/// `out[i] = Σ a·k_j[i]` over `terms` (`(j, a)`, `j` 1-based), added in the terms'
+/// order from 0 as in the published methods, so each component's sum is the same
+/// additions whatever the layout. For the walkers' lengths the sums are kept two
+/// components to a register ([`Pair`]): with a constant `n` ([`with_len`]) a term
+/// costs one packed load, multiply and add per two components. `k` holds the stages
+/// stage by stage (`k[(j - 1) n + i]`).
+#[inline(always)]
+fn sum_rows(k: &[f64], n: usize, terms: &[(usize, f64)], out: &mut [f64]) {
+    let (k, out) = (&k[..STAGES * n], &mut out[..n]);
+    // Constant-folded in `with_len`'s arms; other lengths pay two compares a row.
+    if n == 8 || n == 12 || n == 14 {
+        let mut acc = [Pair([0.0; 2]); PAIRED / 2];
+        let mut last = 0.0;
+        for &(j, a) in terms {
+            let kj = &k[(j - 1) * n..j * n];
+            let av = Pair([a, a]);
+            for p in 0..n / 2 {
+                acc[p] = acc[p] + av * Pair([kj[2 * p], kj[2 * p + 1]]);
+            }
+            if n % 2 == 1 {
+                last += a * kj[n - 1];
+            }
+        }
+        for p in 0..n / 2 {
+            out[2 * p] = acc[p].0[0];
+            out[2 * p + 1] = acc[p].0[1];
+        }
+        if n % 2 == 1 {
+            out[n - 1] = last;
+        }
+    } else {
+        // Component by component, the terms unrolled: the loop the old per-component
+        // layout ran, reading each stage at its stride.
+        for i in 0..n {
+            let mut sum = 0.0;
+            for &(j, a) in terms {
+                sum += a * k[(j - 1) * n + i];
+            }
+            out[i] = sum;
+        }
+    }
+}
+
 #[derive(Debug, Clone)]
 pub(super) struct Stages {
     /// The state's length.
@@ -142,43 +171,10 @@ impl Stages {
         self.stage_n(n, stage).copy_from_slice(&v[..n]);
     }
 
-    /// `out[i] = Σ a·k_j[i]` over `terms` (`(j, a)`, `j` 1-based), added in the terms'
-    /// order from 0 as in the published methods, so each component's sum is the same
-    /// additions whatever the layout. Up to [`PAIRED`] components the sums are kept two
-    /// components to a register ([`Pair`]): with a constant `n` ([`with_len`]) a term
-    /// costs one packed load, multiply and add per two components.
+    /// `out[i] = Σ a·k_j[i]` over `terms` (`(j, a)`, `j` 1-based): see [`sum_rows`].
     #[inline(always)]
     pub(super) fn sum_into(&self, n: usize, terms: &[(usize, f64)], out: &mut [f64]) {
-        let (k, out) = (&self.k[..STAGES * n], &mut out[..n]);
-        if n <= PAIRED {
-            let mut acc = [Pair([0.0; 2]); PAIRED / 2];
-            let mut last = 0.0;
-            for &(j, a) in terms {
-                let kj = &k[(j - 1) * n..j * n];
-                let av = Pair([a, a]);
-                for p in 0..n / 2 {
-                    acc[p] = acc[p] + av * Pair([kj[2 * p], kj[2 * p + 1]]);
-                }
-                if n % 2 == 1 {
-                    last += a * kj[n - 1];
-                }
-            }
-            for p in 0..n / 2 {
-                out[2 * p] = acc[p].0[0];
-                out[2 * p + 1] = acc[p].0[1];
-            }
-            if n % 2 == 1 {
-                out[n - 1] = last;
-            }
-        } else {
-            out.fill(0.0);
-            for &(j, a) in terms {
-                let kj = &k[(j - 1) * n..j * n];
-                for i in 0..n {
-                    out[i] += a * kj[i];
-                }
-            }
-        }
+        sum_rows(&self.k, n, terms, out);
     }
 
     /// Evaluate stage `stage` (1-based) of `row` from `(t, x)` with step `h`, with the
@@ -196,14 +192,12 @@ impl Stages {
         row: &Row,
     ) {
         debug_assert_eq!(n, self.n);
-        let mut tmp = std::mem::take(&mut self.tmp);
-        self.sum_into(n, row.a, &mut tmp);
-        let (tmp_n, x) = (&mut tmp[..n], &x[..n]);
+        sum_rows(&self.k, n, row.a, &mut self.tmp);
+        let (tmp, x) = (&mut self.tmp[..n], &x[..n]);
         for i in 0..n {
-            tmp_n[i] = x[i] + h * tmp_n[i];
+            tmp[i] = x[i] + h * tmp[i];
         }
-        f(t + row.c * h, tmp_n, self.stage_n(n, stage));
-        self.tmp = tmp;
+        f(t + row.c * h, tmp, &mut self.k[(stage - 1) * n..stage * n]);
     }
 }
 
