@@ -361,53 +361,35 @@ impl Dop853 {
         rtol: f64,
         atol: f64,
     ) -> f64 {
-        with_len!(self.s.n, |n| self
-            .attempt_n(n, f, t, x, k1, h, x1, k_last, rtol, atol))
-    }
-
-    /// [`Self::attempt_step`] with the state's length passed in (see [`with_len`]).
-    #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn attempt_n<F: FnMut(f64, &[f64], &mut [f64])>(
-        &mut self,
-        n: usize,
-        f: &mut F,
-        t: f64,
-        x: &[f64],
-        k1: &[f64],
-        h: f64,
-        x1: &mut [f64],
-        k_last: &mut [f64],
-        rtol: f64,
-        atol: f64,
-    ) -> f64 {
-        self.s.store_n(n, 1, k1);
-        each_row!(STEP_ROWS, row, S, [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10], {
-            self.s.eval_n(n, f, t, x, h, S + 2, row);
-        });
-        self.s.sum_into(n, &B, x1);
-        self.s.sum_into(n, &BHH, &mut self.err3);
-        self.s.sum_into(n, &ER, &mut self.err5);
-        let (x, x1) = (&x[..n], &mut x1[..n]);
-        let err3 = &mut self.err3[..n];
-        for i in 0..n {
-            let bk = x1[i];
-            x1[i] = x[i] + h * bk;
-            // Unscaled by h here; the norm is homogeneous, so |h| is applied once below.
-            err3[i] = bk - err3[i];
-        }
-        let (e5, e3) = super::error_norm2(&self.err5[..n], &self.err3[..n], x, x1, rtol, atol);
-        let deno = (e5 * e5 + 0.01 * e3 * e3).sqrt();
-        let norm = if deno > 0.0 {
-            h.abs() * e5 * e5 / deno
-        } else {
-            0.0
-        };
-        // The estimates do not use f(t + h, x1): a rejected attempt skips it (NaN rejects).
-        if norm <= 1.0 {
-            f(t + h, x1, k_last);
-        }
-        norm
+        with_len!(self.s.n, |n| {
+            self.s.store_n(n, 1, k1);
+            each_row!(STEP_ROWS, row, S, [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10], {
+                self.s.eval_n(n, f, t, x, h, S + 2, row);
+            });
+            self.s.sum_into(n, &B, x1);
+            self.s.sum_into(n, &BHH, &mut self.err3);
+            self.s.sum_into(n, &ER, &mut self.err5);
+            let (x, x1) = (&x[..n], &mut x1[..n]);
+            let err3 = &mut self.err3[..n];
+            for i in 0..n {
+                let bk = x1[i];
+                x1[i] = x[i] + h * bk;
+                // Unscaled by h here; the norm is homogeneous, so |h| is applied once below.
+                err3[i] = bk - err3[i];
+            }
+            let (e5, e3) = super::error_norm2(&self.err5[..n], &self.err3[..n], x, x1, rtol, atol);
+            let deno = (e5 * e5 + 0.01 * e3 * e3).sqrt();
+            let norm = if deno > 0.0 {
+                h.abs() * e5 * e5 / deno
+            } else {
+                0.0
+            };
+            // The estimates do not use f(t + h, x1): a rejected attempt skips it (NaN rejects).
+            if norm <= 1.0 {
+                f(t + h, x1, k_last);
+            }
+            norm
+        })
     }
 
     /// Stages 14–16 and the coefficients of the order-7 interpolant (HNW `DOP853`) of the
@@ -423,42 +405,27 @@ impl Dop853 {
         k13: &[f64],
         h: f64,
     ) {
-        with_len!(self.s.n, |n| self.build_dense_n(n, f, t, x, x1, k1, k13, h))
-    }
-
-    /// [`Self::build_dense`] with the state's length passed in (see [`with_len`]).
-    #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn build_dense_n<F: FnMut(f64, &[f64], &mut [f64])>(
-        &mut self,
-        n: usize,
-        f: &mut F,
-        t: f64,
-        x: &[f64],
-        x1: &[f64],
-        k1: &[f64],
-        k13: &[f64],
-        h: f64,
-    ) {
-        self.s.store_n(n, 13, k13);
-        each_row!(DENSE_ROWS, row, S, [0, 1, 2], {
-            self.s.eval_n(n, f, t, x, h, S + 14, row);
-        });
-        let (x, x1, k1, k13) = (&x[..n], &x1[..n], &k1[..n], &k13[..n]);
-        for i in 0..n {
-            let ydiff = x1[i] - x[i];
-            let bspl = h * k1[i] - ydiff;
-            self.r[0][i] = x[i];
-            self.r[1][i] = ydiff;
-            self.r[2][i] = bspl;
-            self.r[3][i] = ydiff - h * k13[i] - bspl;
-        }
-        for (r, d) in self.r[4..].iter_mut().zip(&D) {
-            self.s.sum_into(n, d, r);
-            for ri in &mut r[..n] {
-                *ri *= h;
+        with_len!(self.s.n, |n| {
+            self.s.store_n(n, 13, k13);
+            each_row!(DENSE_ROWS, row, S, [0, 1, 2], {
+                self.s.eval_n(n, f, t, x, h, S + 14, row);
+            });
+            let (x, x1, k1, k13) = (&x[..n], &x1[..n], &k1[..n], &k13[..n]);
+            for i in 0..n {
+                let ydiff = x1[i] - x[i];
+                let bspl = h * k1[i] - ydiff;
+                self.r[0][i] = x[i];
+                self.r[1][i] = ydiff;
+                self.r[2][i] = bspl;
+                self.r[3][i] = ydiff - h * k13[i] - bspl;
             }
-        }
+            for (r, d) in self.r[4..].iter_mut().zip(&D) {
+                self.s.sum_into(n, d, r);
+                for ri in &mut r[..n] {
+                    *ri *= h;
+                }
+            }
+        })
     }
 
     /// Dense output at `t + θ·h` of the last accepted step, `θ ∈ [0, 1]`, order 7.

@@ -70,35 +70,15 @@ macro_rules! with_len {
 }
 pub(super) use with_len;
 
-/// The stages of the last attempt and the two buffers a stage's evaluation uses.
 /// The most components [`Stages::sum_into`] keeps in registers.
 const PAIRED: usize = 16;
 
-/// Two lanes of `f64` that the compiler keeps in one SSE2 register; each lane does
-/// exactly the scalar operations, so the bits are those of scalar code.
-#[derive(Clone, Copy)]
-struct Pair([f64; 2]);
-
-impl std::ops::Add for Pair {
-    type Output = Pair;
-    #[inline(always)]
-    fn add(self, o: Pair) -> Pair {
-        Pair([self.0[0] + o.0[0], self.0[1] + o.0[1]])
-    }
-}
-
-impl std::ops::Mul for Pair {
-    type Output = Pair;
-    #[inline(always)]
-    fn mul(self, o: Pair) -> Pair {
-        Pair([self.0[0] * o.0[0], self.0[1] * o.0[1]])
-    }
-}
+use crate::lanes::F2;
 
 /// `out[i] = Σ a·k_j[i]` over `terms` (`(j, a)`, `j` 1-based), added in the terms'
 /// order from 0 as in the published methods, so each component's sum is the same
 /// additions whatever the layout. For the walkers' lengths the sums are kept two
-/// components to a register ([`Pair`]): with a constant `n` ([`with_len`]) a term
+/// components to a register ([`F2`](crate::lanes::F2)): with a constant `n` ([`with_len`]) a term
 /// costs one packed load, multiply and add per two components. `k` holds the stages
 /// stage by stage (`k[(j - 1) n + i]`).
 #[inline(always)]
@@ -106,13 +86,13 @@ fn sum_rows(k: &[f64], n: usize, terms: &[(usize, f64)], out: &mut [f64]) {
     let (k, out) = (&k[..STAGES * n], &mut out[..n]);
     // Constant-folded in `with_len`'s arms; other lengths pay two compares a row.
     if n == 8 || n == 12 || n == 14 {
-        let mut acc = [Pair([0.0; 2]); PAIRED / 2];
+        let mut acc = [F2([0.0; 2]); PAIRED / 2];
         let mut last = 0.0;
         for &(j, a) in terms {
             let kj = &k[(j - 1) * n..j * n];
-            let av = Pair([a, a]);
+            let av = F2::splat(a);
             for p in 0..n / 2 {
-                acc[p] = acc[p] + av * Pair([kj[2 * p], kj[2 * p + 1]]);
+                acc[p] = acc[p] + av * F2([kj[2 * p], kj[2 * p + 1]]);
             }
             if n % 2 == 1 {
                 last += a * kj[n - 1];
@@ -138,6 +118,7 @@ fn sum_rows(k: &[f64], n: usize, terms: &[(usize, f64)], out: &mut [f64]) {
     }
 }
 
+/// The stages of the last attempt and the state a stage is evaluated at.
 #[derive(Debug, Clone)]
 pub(super) struct Stages {
     /// The state's length.

@@ -352,44 +352,26 @@ impl Vern7 {
         rtol: f64,
         atol: f64,
     ) -> f64 {
-        with_len!(self.s.n, |n| self
-            .attempt_n(n, f, t, x, k1, h, x1, k_last, rtol, atol))
-    }
-
-    /// [`Self::attempt_step`] with the state's length passed in (see [`with_len`]).
-    #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn attempt_n<F: FnMut(f64, &[f64], &mut [f64])>(
-        &mut self,
-        n: usize,
-        f: &mut F,
-        t: f64,
-        x: &[f64],
-        k1: &[f64],
-        h: f64,
-        x1: &mut [f64],
-        k_last: &mut [f64],
-        rtol: f64,
-        atol: f64,
-    ) -> f64 {
-        self.s.store_n(n, 1, k1);
-        each_row!(STEP_ROWS, row, S, [0, 1, 2, 3, 4, 5, 6, 7, 8], {
-            self.s.eval_n(n, f, t, x, h, S + 2, row);
-        });
-        self.s.sum_into(n, &B, x1);
-        self.s.sum_into(n, &E, &mut self.err);
-        let (xs, x1, err) = (&x[..n], &mut x1[..n], &mut self.err[..n]);
-        for i in 0..n {
-            x1[i] = xs[i] + h * x1[i];
-            err[i] *= h;
-        }
-        let norm = super::error_norm(&self.err[..n], x, x1, rtol, atol);
-        // The estimate does not use stage 11: a rejected attempt skips it (NaN rejects).
-        if norm <= 1.0 {
-            f(t + h, x1, k_last);
-            self.s.store_n(n, 11, k_last);
-        }
-        norm
+        with_len!(self.s.n, |n| {
+            self.s.store_n(n, 1, k1);
+            each_row!(STEP_ROWS, row, S, [0, 1, 2, 3, 4, 5, 6, 7, 8], {
+                self.s.eval_n(n, f, t, x, h, S + 2, row);
+            });
+            self.s.sum_into(n, &B, x1);
+            self.s.sum_into(n, &E, &mut self.err);
+            let (xs, x1, err) = (&x[..n], &mut x1[..n], &mut self.err[..n]);
+            for i in 0..n {
+                x1[i] = xs[i] + h * x1[i];
+                err[i] *= h;
+            }
+            let norm = super::error_norm(&self.err[..n], x, x1, rtol, atol);
+            // The estimate does not use stage 11: a rejected attempt skips it (NaN rejects).
+            if norm <= 1.0 {
+                f(t + h, x1, k_last);
+                self.s.store_n(n, 11, k_last);
+            }
+            norm
+        })
     }
 
     /// Stages 12–16 and the interpolant of the last attempted step from `(t, x)` to `x1`
@@ -402,57 +384,42 @@ impl Vern7 {
         x1: &[f64],
         h: f64,
     ) {
-        with_len!(self.s.n, |n| self.build_dense_n(n, f, t, x, x1, h))
-    }
-
-    /// [`Self::build_dense`] with the state's length passed in (see [`with_len`]).
-    #[inline(always)]
-    fn build_dense_n<F: FnMut(f64, &[f64], &mut [f64])>(
-        &mut self,
-        n: usize,
-        f: &mut F,
-        t: f64,
-        x: &[f64],
-        x1: &[f64],
-        h: f64,
-    ) {
-        each_row!(DENSE_ROWS, row, S, [0, 1, 2, 3, 4], {
-            self.s.eval_n(n, f, t, x, h, S + 12, row);
-        });
-        let (x, x1) = (&x[..n], &x1[..n]);
-        let (x0, d) = (&mut self.x0[..n], &mut self.d[..n]);
-        for i in 0..n {
-            x0[i] = x[i];
-            d[i] = x1[i] - x[i];
-        }
-        for (k, r) in self.r.iter_mut().enumerate() {
-            self.s.sum_into(n, QI[k], r);
-            for ri in &mut r[..n] {
-                *ri *= h;
+        with_len!(self.s.n, |n| {
+            each_row!(DENSE_ROWS, row, S, [0, 1, 2, 3, 4], {
+                self.s.eval_n(n, f, t, x, h, S + 12, row);
+            });
+            let (x, x1) = (&x[..n], &x1[..n]);
+            let (x0, d) = (&mut self.x0[..n], &mut self.d[..n]);
+            for i in 0..n {
+                x0[i] = x[i];
+                d[i] = x1[i] - x[i];
             }
-        }
+            for (k, r) in self.r.iter_mut().enumerate() {
+                self.s.sum_into(n, QI[k], r);
+                for ri in &mut r[..n] {
+                    *ri *= h;
+                }
+            }
+        })
     }
 
     /// The interpolant at `t + θ·h` of the last step [`Self::build_dense`] ran for,
     /// `θ ∈ [0, 1]` (order 6; exact at both ends).
     pub(crate) fn dense(&self, theta: f64, out: &mut [f64]) {
-        with_len!(self.s.n.min(out.len()), |n| self.dense_n(n, theta, out))
-    }
-
-    /// [`Self::dense`] on the first `n` components.
-    #[inline(always)]
-    fn dense_n(&self, n: usize, theta: f64, out: &mut [f64]) {
-        let (x0, d, out) = (&self.x0[..n], &self.d[..n], &mut out[..n]);
-        let r: [&[f64]; 6] = std::array::from_fn(|k| &self.r[k][..n]);
-        let t1 = 1.0 - theta;
-        for i in 0..n {
-            let tail = r[0][i]
-                + theta
-                    * (r[1][i]
-                        + theta
-                            * (r[2][i] + theta * (r[3][i] + theta * (r[4][i] + theta * r[5][i]))));
-            out[i] = x0[i] + theta * (d[i] + t1 * tail);
-        }
+        with_len!(self.s.n.min(out.len()), |n| {
+            let (x0, d, out) = (&self.x0[..n], &self.d[..n], &mut out[..n]);
+            let r: [&[f64]; 6] = std::array::from_fn(|k| &self.r[k][..n]);
+            let t1 = 1.0 - theta;
+            for i in 0..n {
+                let tail = r[0][i]
+                    + theta
+                        * (r[1][i]
+                            + theta
+                                * (r[2][i]
+                                    + theta * (r[3][i] + theta * (r[4][i] + theta * r[5][i]))));
+                out[i] = x0[i] + theta * (d[i] + t1 * tail);
+            }
+        })
     }
 }
 

@@ -993,38 +993,7 @@ fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
-/// Two lanes of `f64` for [`sin_cos2`]: elementwise arithmetic the compiler keeps in one
-/// SSE2 register (each lane does exactly the scalar operations, so the bits are the same).
-#[derive(Clone, Copy)]
-struct F2([f64; 2]);
-
-impl F2 {
-    #[inline(always)]
-    fn splat(v: f64) -> Self {
-        F2([v, v])
-    }
-}
-impl std::ops::Add for F2 {
-    type Output = F2;
-    #[inline(always)]
-    fn add(self, o: F2) -> F2 {
-        F2([self.0[0] + o.0[0], self.0[1] + o.0[1]])
-    }
-}
-impl std::ops::Sub for F2 {
-    type Output = F2;
-    #[inline(always)]
-    fn sub(self, o: F2) -> F2 {
-        F2([self.0[0] - o.0[0], self.0[1] - o.0[1]])
-    }
-}
-impl std::ops::Mul for F2 {
-    type Output = F2;
-    #[inline(always)]
-    fn mul(self, o: F2) -> F2 {
-        F2([self.0[0] * o.0[0], self.0[1] * o.0[1]])
-    }
-}
+use crate::lanes::F2;
 
 /// [`sin_cos`] of two angles at once: the same kernels in two lanes (about half the
 /// instructions of two calls), bit-identical to two calls.
