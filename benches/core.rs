@@ -1,6 +1,7 @@
 //! Core benchmarks (criterion): RHS evaluation, 1 s of mass-spring at rtol 1e-8, one
 //! rimless-wheel step with its event, Dopri5 vs Dop853 at tight tolerances, and a crowd
-//! of 1,000 wheels stepped for one 60 Hz frame with RK4.
+//! of 1,000 wheels stepped for one 60 Hz frame with RK4, and 0.1 s of every model in the
+//! registry.
 //!
 //! `cargo bench --bench core` runs them; the README's performance section quotes them.
 
@@ -218,5 +219,45 @@ fn cpg_and_actions(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, rhs, integrate, events, crowd, cpg_and_actions);
+/// Every model of the registry, from its first built-in scenario (or its defaults): 0.1 s
+/// of simulated time with the scenario's own integrator. A new model is benchmarked here
+/// with no edit.
+fn registry(c: &mut Criterion) {
+    let mut g = c.benchmark_group("registry: 0.1 s of each model");
+    for &kind in moit::ModelKind::ALL {
+        let scenario = kind
+            .info()
+            .scenarios
+            .first()
+            .and_then(|(name, _)| moit::scenario::Scenario::builtin(name).ok())
+            .unwrap_or_else(|| moit::scenario::Scenario::for_model(kind));
+        let Ok(model) = scenario.build() else {
+            continue;
+        };
+        g.bench_function(kind.name(), |b| {
+            b.iter(|| {
+                let mut sim = Simulation::new(
+                    model.as_ref(),
+                    scenario.initial_mode,
+                    black_box(&scenario.initial),
+                    scenario.sim,
+                )
+                .unwrap();
+                sim.run_until(0.1, &mut ());
+                black_box(sim.state()[0])
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    rhs,
+    integrate,
+    events,
+    crowd,
+    cpg_and_actions,
+    registry
+);
 criterion_main!(benches);

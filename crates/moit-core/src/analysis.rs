@@ -31,6 +31,9 @@
 
 use nalgebra::{DMatrix, DVector};
 
+mod cycle_spec;
+pub use cycle_spec::CycleSpec;
+
 use crate::Error;
 use crate::hybrid::{
     Direction, GuardSpec, HybridSystem, Jump, Mode, Termination, TerminationKind,

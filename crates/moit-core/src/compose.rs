@@ -225,3 +225,42 @@ impl<P: HybridSystem, O: HybridSystem, C: Coupling> HybridSystem for Coupled<P, 
         })
     }
 }
+
+/// A sinusoid as a 2-state system: `q̈ = -ω² q + u` (a unit mass on a spring of stiffness
+/// `ω²`, state `[q, q̇]`, input `[force]`). The source that drives an oscillator with a
+/// sine ([`crate::cpg::Matsuoka::driven`]) without reaching up to the models.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sinusoid {
+    /// `ω²` (rad²/s²).
+    pub omega_squared: f64,
+}
+
+impl Sinusoid {
+    /// The sinusoid of angular frequency `omega` (rad/s).
+    pub fn new(omega: f64) -> Self {
+        Self {
+            omega_squared: omega * omega,
+        }
+    }
+}
+
+impl HybridSystem for Sinusoid {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn input_dim(&self) -> usize {
+        1
+    }
+    fn state_name(&self, i: usize) -> Cow<'static, str> {
+        ["q", "q_dot"][i].into()
+    }
+    fn input_name(&self, _i: usize) -> Cow<'static, str> {
+        "force".into()
+    }
+    fn flow(&self, _mode: Mode, _t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
+        let force = u.first().copied().unwrap_or(0.0);
+        dx[0] = x[1];
+        // The unit mass divides exactly: the same numbers as a mass-spring with m = 1.
+        dx[1] = force - self.omega_squared * x[0];
+    }
+}

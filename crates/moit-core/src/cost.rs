@@ -42,13 +42,13 @@
 //! assert!((c.action - 0.03).abs() < 1e-3);
 //! ```
 
-use crate::actions::Symmetric;
 use crate::analysis::{AnalysisError, FixedPoint};
 use crate::hybrid::Mode;
 use crate::models::KneedWalker;
 use crate::models::walker_actions::{entrained_gait, offset_entrained_gait, offset_gait};
 use crate::models::walker_cpg::KneedWalkerCpg;
 use crate::sim::{Observer, SimOptions, Simulation, StepView};
+use crate::symmetry::Symmetric;
 
 /// The cost of transport of one cycle, per controller (dimensionless: energy per unit
 /// weight and distance).

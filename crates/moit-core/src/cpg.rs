@@ -48,29 +48,55 @@ use std::borrow::Cow;
 
 use crate::Error;
 use crate::analysis::{AnalysisError, NewtonOptions, PoincareMap, Section};
-use crate::compose::Coupled;
+use crate::compose::{Coupled, Sinusoid};
 use crate::hybrid::{Direction, HybridSystem, Mode};
-use crate::models::MassSpring;
-use crate::params::{ParamSpec, Params};
+use crate::params::{ParamGroup, ParamSpec, Params};
 use crate::sim::{SimOptions, Simulation, Trace};
 
 /// Parameter table of [`Matsuoka`] (thesis values as defaults).
 pub const MATSUOKA_PARAMS: &[ParamSpec] = &[
-    ParamSpec::new(
-        "c1",
-        "1",
-        1.0,
-        0.0,
-        100.0,
-        "tonic input (sets the amplitude)",
-    ),
-    ParamSpec::new("c2", "1", 2.0, 0.0, 10.0, "adaptation gain"),
-    ParamSpec::new("c3", "1", 2.0, 0.0, 10.0, "mutual inhibition"),
-    ParamSpec::new("tau1", "s", 0.1, 1e-3, 10.0, "membrane time constant"),
-    ParamSpec::new("tau2", "s", 0.2, 1e-3, 20.0, "adaptation time constant"),
-    ParamSpec::new("h_i", "1", 1.0, 0.0, 1e3, "input gain").live(),
-    ParamSpec::new("h_o", "1", 1.0, 0.0, 1e3, "output gain").live(),
+    MATSUOKA_C1,
+    MATSUOKA_C2,
+    MATSUOKA_C3,
+    MATSUOKA_TAU1,
+    MATSUOKA_TAU2,
+    MATSUOKA_H_I,
+    MATSUOKA_H_O,
 ];
+
+/// `c1` of [`MATSUOKA_PARAMS`]: tonic input. The entries are named so that tables of
+/// coupled models take them by name, not by position.
+pub const MATSUOKA_C1: ParamSpec = ParamSpec::new(
+    "c1",
+    "1",
+    1.0,
+    0.0,
+    100.0,
+    "tonic input (sets the amplitude)",
+)
+.in_group(ParamGroup::Cpg);
+/// `c2` of [`MATSUOKA_PARAMS`]: adaptation gain.
+pub const MATSUOKA_C2: ParamSpec =
+    ParamSpec::new("c2", "1", 2.0, 0.0, 10.0, "adaptation gain").in_group(ParamGroup::Cpg);
+/// `c3` of [`MATSUOKA_PARAMS`]: mutual inhibition.
+pub const MATSUOKA_C3: ParamSpec =
+    ParamSpec::new("c3", "1", 2.0, 0.0, 10.0, "mutual inhibition").in_group(ParamGroup::Cpg);
+/// `tau1` of [`MATSUOKA_PARAMS`]: membrane time constant.
+pub const MATSUOKA_TAU1: ParamSpec =
+    ParamSpec::new("tau1", "s", 0.1, 1e-3, 10.0, "membrane time constant")
+        .in_group(ParamGroup::Cpg);
+/// `tau2` of [`MATSUOKA_PARAMS`]: adaptation time constant.
+pub const MATSUOKA_TAU2: ParamSpec =
+    ParamSpec::new("tau2", "s", 0.2, 1e-3, 20.0, "adaptation time constant")
+        .in_group(ParamGroup::Cpg);
+/// `h_i` of [`MATSUOKA_PARAMS`]: input gain (live).
+pub const MATSUOKA_H_I: ParamSpec = ParamSpec::new("h_i", "1", 1.0, 0.0, 1e3, "input gain")
+    .in_group(ParamGroup::Cpg)
+    .live();
+/// `h_o` of [`MATSUOKA_PARAMS`]: output gain (live).
+pub const MATSUOKA_H_O: ParamSpec = ParamSpec::new("h_o", "1", 1.0, 0.0, 1e3, "output gain")
+    .in_group(ParamGroup::Cpg)
+    .live();
 
 /// A Matsuoka oscillator. State `[s1, l1, s2, l2]`, input `[u_i]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -212,10 +238,7 @@ impl Matsuoka {
                 range: "(0, inf) rad/s".into(),
             });
         }
-        let spring = MassSpring {
-            m: 1.0,
-            k: omega * omega,
-        };
+        let spring = Sinusoid::new(omega);
         let coupling = CpgCoupling {
             cpg: *self,
             input_weights: vec![1.0, 0.0],
@@ -260,7 +283,7 @@ impl Matsuoka {
 }
 
 /// The oscillator driven by a sinusoid ([`Matsuoka::driven`]).
-pub type Driven = Coupled<MassSpring, Matsuoka, CpgCoupling>;
+pub type Driven = Coupled<Sinusoid, Matsuoka, CpgCoupling>;
 
 /// The measured limit cycle of a free Matsuoka oscillator ([`Matsuoka::limit_cycle`]).
 #[derive(Debug, Clone, PartialEq)]

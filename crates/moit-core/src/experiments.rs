@@ -9,7 +9,6 @@
 //! ```
 
 use crate::Error;
-use crate::actions::{Action, conjugacy_error};
 use crate::analysis::AnalysisError;
 use crate::analysis::{Convergence, EquilibriumKind, PoincareMap, classify_equilibrium};
 use crate::cost::TABLE_6_1;
@@ -20,6 +19,7 @@ use crate::models::{BallCpg, BouncingBall, RimlessWheel, Ship};
 use crate::scenario::Scenario;
 use crate::sim::SimOptions;
 use crate::sim::{EventLog, Simulation, Trace};
+use crate::symmetry::{Action, conjugacy_error};
 
 /// One compared quantity.
 #[derive(Debug, Clone, PartialEq)]
@@ -1183,14 +1183,14 @@ fn cost_table() -> Result<Experiment, Error> {
 }
 
 /// Walk `walker` over `terrain` under `policy` from its `gait` at path distance 0, 60 steps.
-fn walk_terrain<S: crate::terrain::TerrainPlant>(
+fn walk_terrain<S: crate::models::terrain_walker::TerrainPlant>(
     walker: S,
     terrain: &crate::terrain::Terrain,
-    policy: crate::terrain::OffsetPolicy,
+    policy: crate::models::terrain_walker::OffsetPolicy,
     gait: &[f64],
     opts: SimOptions,
-) -> Result<crate::terrain::Walk, Error> {
-    let tw = crate::terrain::TerrainWalker::new(walker, terrain.clone(), policy);
+) -> Result<crate::models::terrain_walker::Walk, Error> {
+    let tw = crate::models::terrain_walker::TerrainWalker::new(walker, terrain.clone(), policy);
     tw.walk(&tw.start(gait, 0.0), 60, opts)
 }
 
@@ -1199,12 +1199,12 @@ fn walk_terrain<S: crate::terrain::TerrainPlant>(
 /// slope change each survives at a corner; the capture controller (`OffsetPolicy::
 /// Capture`) on the same terrain in both orders, entrained and passive.
 fn terrain_experiment() -> Result<Experiment, Error> {
+    use crate::models::terrain_walker::{
+        DEFAULT_CAPTURE_MAX_CHANGE, DEFAULT_CAPTURE_RATE_GAIN, OffsetPolicy, largest_slope_change,
+    };
     use crate::models::walker_actions::walker_fixed_point;
     use crate::models::{KneedWalker, KneedWalkerCpg, ModelKind};
-    use crate::terrain::{
-        DEFAULT_CAPTURE_MAX_CHANGE, DEFAULT_CAPTURE_RATE_GAIN, OffsetPolicy, Terrain,
-        largest_slope_change,
-    };
+    use crate::terrain::Terrain;
 
     let analysis = |e: AnalysisError| Error::Invalid {
         field: "experiment 6.4.2".into(),
@@ -1234,7 +1234,7 @@ fn terrain_experiment() -> Result<Experiment, Error> {
         .map_err(analysis)?
         .y;
     let terrain = s.terrain.clone().unwrap_or_else(Terrain::hills);
-    let walk_text = |walk: &crate::terrain::Walk| match &walk.outcome {
+    let walk_text = |walk: &crate::models::terrain_walker::Walk| match &walk.outcome {
         None => format!(
             "crossed: {} steps to x = {:.1} m",
             walk.steps.len(),
@@ -1308,7 +1308,7 @@ fn terrain_experiment() -> Result<Experiment, Error> {
     };
     let (st, sh) = (change(1.0), change(-1.0));
     let capture_change = |sign: f64| {
-        crate::terrain::largest_slope_change_with(
+        crate::models::terrain_walker::largest_slope_change_with(
             &cpg,
             &entrained,
             capture(&entrained),

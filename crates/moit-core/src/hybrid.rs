@@ -414,3 +414,17 @@ pub(crate) use delegate_hybrid_system;
 
 delegate_hybrid_system!([S: HybridSystem + ?Sized] &S, |s| (**s));
 delegate_hybrid_system!([S: HybridSystem + ?Sized] Box<S>, |s| (**s));
+
+/// A mechanical system `M q̈ + (…) + ∇V(q) = u` whose state is `[q, q̇, extras…]`.
+/// The group actions of [`crate::symmetry`] act on it.
+pub trait Mechanical: HybridSystem {
+    /// Number of generalised coordinates.
+    fn dof(&self) -> usize;
+    /// Potential energy `V(q)` (in the units the flow's forces use).
+    fn potential(&self, mode: Mode, q: &[f64]) -> f64;
+    /// Gradient `∇V(q)`.
+    fn potential_gradient(&self, mode: Mode, q: &[f64], out: &mut [f64]);
+    /// The input index through which a generalised force on coordinate `k` enters the
+    /// flow (so that `u` adds to `M q̈`), or `None` if `k` is not actuated.
+    fn force_input(&self, k: usize) -> Option<usize>;
+}

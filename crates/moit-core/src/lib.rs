@@ -4,26 +4,30 @@
 //! Motion Synthesis and Motor Invariant Theory*, PhD thesis, Bournemouth University):
 //! motion from the attractors of natural dynamics.
 //!
-//! - [`hybrid`]: the [`HybridSystem`] trait (modes, flows, signed guards, resets) and
-//!   [`Invariants`];
-//! - [`integrate`] and [`sim`]: RK4, Dopri5, Dop853 and Vern7 with dense output; events located
-//!   by root finding on the dense output; Zeno and time limits as named [`Outcome`]s;
-//!   traces that keep the state before and after every jump;
-//! - [`analysis`]: Poincaré maps, fixed points by damped Newton, Floquet multipliers,
-//!   convergence, basins of attraction;
-//! - [`compose`]: systems under control laws, and plants coupled to oscillators, are
-//!   systems again;
-//! - [`cpg`]: the Matsuoka oscillator and its coupling to a plant;
-//! - [`actions`]: the Lie-group actions (offset, time scaling, energy scaling, time
-//!   offset) and their controlled symmetries;
-//! - [`models`]: the model registry ([`ModelKind`]) and the models;
-//! - [`experiments`]: the thesis experiments as data, moit beside the thesis;
-//! - [`metrics`]: per-point measures for sweeps (cycle, period, step length, speed,
-//!   multipliers, cost of transport);
-//! - [`params`] and [`scenario`]: parameter tables and TOML scenario files;
-//! - [`pose`]: drawings in world coordinates (glam types) for renderers and games;
-//! - [`game`]: characters on a fixed substep for a game loop: step, pose, push;
-//! - [`terrain`]: slope segments along the path and a walker that crosses them.
+//! The crate is built in floors, each importing only the floors below it
+//! (docs/architecture.md; `tests/layering.rs` checks it):
+//!
+//! 1. [`params`], [`pose`] and the error type: parameter tables, drawings in world
+//!    coordinates (glam types) for renderers and games;
+//! 2. [`hybrid`] and [`integrate`]: the [`HybridSystem`] trait (modes, flows, signed
+//!    guards, resets), [`Invariants`] and [`hybrid::Mechanical`]; RK4, Dopri5, Dop853 and
+//!    Vern7 with dense output;
+//! 3. [`sim`] and [`compose`]: events located by root finding on the dense output, Zeno
+//!    and time limits as named [`Outcome`]s, traces that keep the state before and after
+//!    every jump; systems under control laws, and plants coupled to oscillators, are
+//!    systems again;
+//! 4. [`analysis`] and [`terrain`]: Poincaré maps, fixed points by damped Newton, Floquet
+//!    multipliers, convergence, basins of attraction, where a cycle lives
+//!    ([`analysis::CycleSpec`]); slope segments along a path;
+//! 5. [`cpg`] and [`symmetry`]: the Matsuoka oscillator and its coupling to a plant; the
+//!    Lie-group actions (offset, time scaling, energy scaling, time offset) and their
+//!    controlled symmetries (also at their old path, `actions`);
+//! 6. [`models`]: one file per model, each declaring its [`models::ModelInfo`], and the
+//!    one `registry!` list that makes [`ModelKind`];
+//! 7. [`scenario`], [`cycle`], [`measures`], [`recovery`], [`cost`], [`game`]: TOML
+//!    scenario files, limit cycles and per-point measures for sweeps ([`metrics`] has them
+//!    together), cost of transport, characters on a fixed substep for a game loop;
+//! 8. [`experiments`]: the thesis experiments as data, moit beside the thesis.
 //!
 //! ```
 //! use moit_core::prelude::*;
@@ -38,24 +42,30 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
-pub mod actions;
 pub mod analysis;
 pub mod compose;
 pub mod cost;
 pub mod cpg;
+pub mod cycle;
 mod error;
 pub mod experiments;
 pub mod game;
 pub mod hybrid;
 pub mod integrate;
 mod lanes;
+pub mod measures;
 pub mod metrics;
 pub mod models;
 pub mod params;
 pub mod pose;
+pub mod recovery;
 pub mod scenario;
 pub mod sim;
+pub mod symmetry;
 pub mod terrain;
+
+/// The Lie-group actions at their old path ([`symmetry`]), kept for one release.
+pub use self::symmetry as actions;
 
 pub use error::Error;
 /// The glam version moit's poses use (so games need not match it by hand).

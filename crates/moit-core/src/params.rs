@@ -35,6 +35,46 @@ pub struct ParamSpec {
     /// Whether changing it live requires restarting the run (true) or can apply to the
     /// running simulation (false).
     pub restarts: bool,
+    /// The panel it belongs to in a front (the app's side panel groups sliders by it).
+    pub group: ParamGroup,
+}
+
+/// What a parameter is about: the fronts group their controls by it, so a new model's
+/// table places its sliders with no front-end edit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ParamGroup {
+    /// The body: masses, lengths, the slope it stands on, gravity (the default).
+    Body,
+    /// A live control law's gains and targets (any live parameter not in another group).
+    Control,
+    /// The central pattern generator's constants and gains.
+    Cpg,
+    /// The terrain and how the walker reads it.
+    Terrain,
+    /// A Lie-group action's parameter (offset, speed, energy, time shift).
+    Action,
+}
+
+impl ParamGroup {
+    /// Every group, in the order fronts show them.
+    pub const ALL: [ParamGroup; 5] = [
+        ParamGroup::Control,
+        ParamGroup::Action,
+        ParamGroup::Cpg,
+        ParamGroup::Body,
+        ParamGroup::Terrain,
+    ];
+
+    /// The group's heading in a front.
+    pub fn title(self) -> &'static str {
+        match self {
+            ParamGroup::Body => "Body and slope",
+            ParamGroup::Control => "Control (live)",
+            ParamGroup::Cpg => "CPG",
+            ParamGroup::Terrain => "Terrain",
+            ParamGroup::Action => "Group actions",
+        }
+    }
 }
 
 impl ParamSpec {
@@ -55,12 +95,23 @@ impl ParamSpec {
             max,
             doc,
             restarts: true,
+            group: ParamGroup::Body,
         }
     }
 
-    /// The same parameter, applied live (no restart).
+    /// The same parameter, applied live (no restart). A live body parameter is a control
+    /// ([`ParamGroup::Control`]); other groups stay.
     pub const fn live(mut self) -> Self {
         self.restarts = false;
+        if matches!(self.group, ParamGroup::Body) {
+            self.group = ParamGroup::Control;
+        }
+        self
+    }
+
+    /// The same parameter in `group`.
+    pub const fn in_group(mut self, group: ParamGroup) -> Self {
+        self.group = group;
         self
     }
 

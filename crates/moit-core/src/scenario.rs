@@ -50,72 +50,10 @@ use crate::params::Params;
 use crate::sim::{SimOptions, Simulation};
 use crate::terrain::{Segment, Terrain};
 
-/// The built-in scenarios: `(name, TOML text)`. These are the files under `scenarios/`.
-pub const BUILTIN: &[(&str, &str)] = &[
-    (
-        "mass-spring",
-        include_str!("../../../scenarios/mass-spring.toml"),
-    ),
-    (
-        "damped-spring",
-        include_str!("../../../scenarios/damped-spring.toml"),
-    ),
-    ("duffing", include_str!("../../../scenarios/duffing.toml")),
-    ("ship", include_str!("../../../scenarios/ship.toml")),
-    (
-        "rimless-wheel",
-        include_str!("../../../scenarios/rimless-wheel.toml"),
-    ),
-    (
-        "rimless-wheel-controlled",
-        include_str!("../../../scenarios/rimless-wheel-controlled.toml"),
-    ),
-    (
-        "bouncing-ball",
-        include_str!("../../../scenarios/bouncing-ball.toml"),
-    ),
-    (
-        "bouncing-ball-drop-10",
-        include_str!("../../../scenarios/bouncing-ball-drop-10.toml"),
-    ),
-    (
-        "kneed-walker",
-        include_str!("../../../scenarios/kneed-walker.toml"),
-    ),
-    (
-        "kneed-walker-cpg",
-        include_str!("../../../scenarios/kneed-walker-cpg.toml"),
-    ),
-    (
-        "kneed-walker-cpg-slope",
-        include_str!("../../../scenarios/kneed-walker-cpg-slope.toml"),
-    ),
-    (
-        "kneed-walker-terrain",
-        include_str!("../../../scenarios/kneed-walker-terrain.toml"),
-    ),
-    (
-        "kneed-walker-terrain-steps",
-        include_str!("../../../scenarios/kneed-walker-terrain-steps.toml"),
-    ),
-    (
-        "kneed-walker-terrain-steps-up",
-        include_str!("../../../scenarios/kneed-walker-terrain-steps-up.toml"),
-    ),
-    (
-        "compass-gait",
-        include_str!("../../../scenarios/compass-gait.toml"),
-    ),
-    (
-        "simplest-walker",
-        include_str!("../../../scenarios/simplest-walker.toml"),
-    ),
-    ("ball-cpg", include_str!("../../../scenarios/ball-cpg.toml")),
-    (
-        "ball-cpg-height-15",
-        include_str!("../../../scenarios/ball-cpg-height-15.toml"),
-    ),
-];
+/// The built-in scenarios: `(name, TOML text)`, every model's
+/// ([`crate::models::ModelInfo`] `scenarios`, in registry order). These are the files under
+/// `crates/moit-core/scenarios/` (also reachable as `scenarios/` at the repository root).
+pub const BUILTIN: &[(&str, &str)] = crate::models::SCENARIOS;
 
 /// The scenario the app opens with no arguments.
 pub const DEFAULT_SCENARIO: &str = "kneed-walker-cpg";

@@ -52,20 +52,28 @@
 //!
 //! **Height control** (thesis 5.1.3): the energy scaling `g_e = [ε² q, ε q̇]`, `t ↦ ε t`, is
 //! a symmetry of the ball; the adjoint transformation of the CPG ([`BallCpg::adjoint`],
-//! [`crate::actions::adjoint`]: `τ ↦ ε τ`, `h_i ↦ h_i / ε`, `h_o ↦ ε² h_o`) makes it a
+//! [`crate::symmetry::adjoint`]: `τ ↦ ε τ`, `h_i ↦ h_i / ε`, `h_o ↦ ε² h_o`) makes it a
 //! symmetry of the coupled system, so the cycle keeps its shape and stability and its apex
 //! becomes `ε² h`. The paddle's range scales too (`L ↦ ε² L`): the position drive has to
 //! move the paddle `ε²` times as far, `[-0.3, 0.3]` for the thesis's `ε² = 3`.
 
 use crate::Error;
-use crate::actions::{Action, Measure, adjoint};
 use crate::compose::{Coupled, Coupling};
-use crate::cpg::{CpgCoupling, Drive, MATSUOKA_PARAMS, Matsuoka};
+use crate::cpg::{
+    CpgCoupling, Drive, MATSUOKA_C1, MATSUOKA_C2, MATSUOKA_C3, MATSUOKA_H_I, MATSUOKA_H_O,
+    MATSUOKA_TAU1, MATSUOKA_TAU2, Matsuoka,
+};
+use crate::symmetry::{Action, Measure, adjoint};
 
 use crate::params::{ParamSpec, Params};
 use crate::pose::Drawing;
 
-use super::{BOUNCING_BALL_PARAMS, BouncingBall};
+use super::BouncingBall;
+use super::bouncing_ball::{BALL_G, BALL_RESTITUTION};
+
+use super::{Ground, Model, ModelInfo, ModelKind, Motion};
+use crate::analysis::CycleSpec;
+use crate::hybrid::{Invariants, Mode};
 
 /// Default restitution: high enough for a ±0.1 m paddle to sustain a bounce of 5.
 const E: f64 = 0.98;
@@ -79,29 +87,29 @@ const H_O: f64 = 0.2;
 /// Parameter table of [`BallCpg`]: the ball's, the CPG's (defaults found for an apex of 5,
 /// see the module docs) and the paddle's range.
 pub const BALL_CPG_PARAMS: &[ParamSpec] = &[
-    BOUNCING_BALL_PARAMS[0],
+    BALL_G,
     ParamSpec {
         default: E,
-        ..BOUNCING_BALL_PARAMS[1]
+        ..BALL_RESTITUTION
     },
-    MATSUOKA_PARAMS[0],
-    MATSUOKA_PARAMS[1],
-    MATSUOKA_PARAMS[2],
+    MATSUOKA_C1,
+    MATSUOKA_C2,
+    MATSUOKA_C3,
     ParamSpec {
         default: TAU1,
-        ..MATSUOKA_PARAMS[3]
+        ..MATSUOKA_TAU1
     },
     ParamSpec {
         default: 2.0 * TAU1,
-        ..MATSUOKA_PARAMS[4]
+        ..MATSUOKA_TAU2
     },
     ParamSpec {
         default: H_I,
-        ..MATSUOKA_PARAMS[5]
+        ..MATSUOKA_H_I
     },
     ParamSpec {
         default: H_O,
-        ..MATSUOKA_PARAMS[6]
+        ..MATSUOKA_H_O
     },
     ParamSpec::new(
         "paddle_limit",
@@ -276,3 +284,59 @@ impl BallCpg {
 }
 
 crate::hybrid::delegate_hybrid_system!([] BallCpg, |s| s.system);
+
+/// The registry's entry for `bouncing-ball-cpg`.
+pub(crate) const INFO: ModelInfo = ModelInfo {
+    name: "bouncing-ball-cpg",
+    title: "ball on a CPG-driven paddle holding its height (thesis 3.4, fig. 3.11; 5.1.3)",
+    params: BALL_CPG_PARAMS,
+    dof: Some(1),
+    motion: Motion::Bounce,
+    ground: Ground::None,
+    scenarios: &[
+        ("ball-cpg", include_str!("../../scenarios/ball-cpg.toml")),
+        (
+            "ball-cpg-height-15",
+            include_str!("../../scenarios/ball-cpg-height-15.toml"),
+        ),
+    ],
+    build: |p, _| Ok(Box::new(BallCpg::from_params(p))),
+    initial: initial,
+    cycle: cycle,
+};
+
+/// Dropped from rest at 8, the CPG at its start state (one neuron active).
+fn initial(params: &Params, _: Option<&crate::terrain::Terrain>) -> (Mode, Vec<f64>) {
+    (0, BallCpg::from_params(params).drop_state(8.0).to_vec())
+}
+
+/// Just after a bounce, free every component (the ball's height after a bounce is the
+/// paddle's, fixed by the CPG state: the map then has one extra multiplier 0 across the
+/// section), no distance.
+fn cycle() -> Option<CycleSpec> {
+    Some(CycleSpec::after_jump(0, 0, 0, (0..6).collect(), None))
+}
+
+impl Model for BallCpg {
+    fn kind(&self) -> ModelKind {
+        ModelKind::BouncingBallCpg
+    }
+    fn cpg_output(&self, x: &[f64]) -> Option<(&'static str, f64)> {
+        Some(("CPG output: paddle (m)", self.paddle(x)[0]))
+    }
+    /// The ball's energy per unit mass, `½ q̇² + g q` (the CPG has none).
+    fn energy(&self, mode: Mode, x: &[f64]) -> Option<f64> {
+        Some(Invariants::energy(self.ball(), mode, &x[..2]))
+    }
+    /// The ball and the paddle at the clamped CPG output (`u` is unused: the system has
+    /// no inputs).
+    fn draw(&self, _mode: Mode, x: &[f64], _u: &[f64]) -> Drawing {
+        self.draw_at(x)
+    }
+    fn check_state(&self, _mode: Mode, x: &[f64]) -> Result<(), Error> {
+        self.check_initial(x)
+    }
+    fn phase_pairs(&self) -> Vec<(usize, usize)> {
+        vec![(0, 1)]
+    }
+}

@@ -20,18 +20,22 @@ use crate::hybrid::{GuardSpec, HybridSystem, Invariants, Jump, Mode, Termination
 use crate::params::{ParamSpec, Params};
 use crate::pose::{Drawing, Role, v2};
 
+use super::{Ground, ModelInfo, ModelKind, Motion};
+
 /// Parameter table of [`BouncingBall`].
-pub const BOUNCING_BALL_PARAMS: &[ParamSpec] = &[
-    ParamSpec::new("g", "m/s^2", 9.81, 0.1, 100.0, "gravity"),
-    ParamSpec::new(
-        "restitution",
-        "1",
-        0.8,
-        0.0,
-        1.0,
-        "coefficient of restitution e = -epsilon of thesis eq. 3.7",
-    ),
-];
+pub const BOUNCING_BALL_PARAMS: &[ParamSpec] = &[BALL_G, BALL_RESTITUTION];
+
+/// `g` of [`BOUNCING_BALL_PARAMS`] (named so coupled models take it by name).
+pub const BALL_G: ParamSpec = ParamSpec::new("g", "m/s^2", 9.81, 0.1, 100.0, "gravity");
+/// `restitution` of [`BOUNCING_BALL_PARAMS`].
+pub const BALL_RESTITUTION: ParamSpec = ParamSpec::new(
+    "restitution",
+    "1",
+    0.8,
+    0.0,
+    1.0,
+    "coefficient of restitution e = -epsilon of thesis eq. 3.7",
+);
 
 /// The ball, with the paddle as input `[p, ṗ]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -144,7 +148,7 @@ impl Invariants for BouncingBall {
     }
 }
 
-impl crate::actions::Mechanical for BouncingBall {
+impl crate::hybrid::Mechanical for BouncingBall {
     fn dof(&self) -> usize {
         1
     }
@@ -159,3 +163,44 @@ impl crate::actions::Mechanical for BouncingBall {
         None
     }
 }
+
+/// The registry's entry for `bouncing-ball`.
+pub(crate) const INFO: ModelInfo = ModelInfo {
+    name: "bouncing-ball",
+    title: "ball bouncing on a paddle (thesis eq. 3.7, 3.4)",
+    params: BOUNCING_BALL_PARAMS,
+    dof: Some(1),
+    motion: Motion::Bounce,
+    ground: Ground::None,
+    scenarios: &[
+        (
+            "bouncing-ball",
+            include_str!("../../scenarios/bouncing-ball.toml"),
+        ),
+        (
+            "bouncing-ball-drop-10",
+            include_str!("../../scenarios/bouncing-ball-drop-10.toml"),
+        ),
+    ],
+    build: |p, _| Ok(Box::new(BouncingBall::from_params(p))),
+    initial: |_, _| (0, vec![5.0, 0.0]),
+    cycle: super::no_cycle,
+};
+
+mechanical_model!(
+    BouncingBall,
+    kind = |_m| ModelKind::BouncingBall,
+    draw = |_m, _, x, u| BouncingBall::draw_at(x, u),
+    {
+        fn check_state(&self, _mode: Mode, x: &[f64]) -> Result<(), crate::Error> {
+            if x[0] < 0.0 {
+                return Err(crate::Error::OutOfRange {
+                    field: "initial.q".into(),
+                    value: x[0],
+                    range: "[0, inf) m (above the paddle at 0)".into(),
+                });
+            }
+            Ok(())
+        }
+    }
+);

@@ -56,6 +56,9 @@
 //! stubbed foot above. A passive step that neither strikes nor falls is bounded by the
 //! simulation's `t_max`.
 
+mod info;
+pub(crate) use info::{ARC_FOOT_WALKER_INFO, COMPASS_GAIT_INFO};
+
 use std::borrow::Cow;
 use std::f64::consts::FRAC_PI_2;
 

@@ -14,6 +14,8 @@ use std::borrow::Cow;
 use crate::hybrid::{HybridSystem, Invariants, Mode};
 use crate::params::{ParamSpec, Params};
 
+use super::{Ground, MassSpring, ModelInfo, ModelKind, Motion};
+
 /// Parameter table of [`Duffing`].
 pub const DUFFING_PARAMS: &[ParamSpec] = &[
     ParamSpec::new("alpha", "1/s^2", 1.0, -10.0, 100.0, "linear stiffness"),
@@ -71,7 +73,7 @@ impl Invariants for Duffing {
     }
 }
 
-impl crate::actions::Mechanical for Duffing {
+impl crate::hybrid::Mechanical for Duffing {
     fn dof(&self) -> usize {
         1
     }
@@ -85,3 +87,23 @@ impl crate::actions::Mechanical for Duffing {
         Some(0)
     }
 }
+
+/// The registry's entry for `duffing`.
+pub(crate) const INFO: ModelInfo = ModelInfo {
+    name: "duffing",
+    title: "Duffing oscillator q'' + q + q^3 = 0 (thesis eq. 3.3)",
+    params: DUFFING_PARAMS,
+    dof: Some(1),
+    motion: Motion::Oscillate,
+    ground: Ground::None,
+    scenarios: &[("duffing", include_str!("../../scenarios/duffing.toml"))],
+    build: |p, _| Ok(Box::new(Duffing::from_params(p))),
+    initial: |_, _| (0, vec![1.0, 0.0]),
+    cycle: super::no_cycle,
+};
+
+mechanical_model!(
+    Duffing,
+    kind = |_m| ModelKind::Duffing,
+    draw = |_m, _, x, _| MassSpring::draw_at(x[0])
+);

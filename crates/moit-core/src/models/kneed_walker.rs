@@ -133,6 +133,9 @@
 //! strike. Inputs are the generalised torques `[u1, u2, u3]` on `q1, q2, q3` (a hip
 //! torque `τ` between the stance leg and the thigh is `[τ, -τ, 0]`, thesis 6.2.1).
 
+mod info;
+pub(crate) use info::{INFO, kneed_cycle_spec, kneed_pushed};
+
 use std::borrow::Cow;
 
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};

@@ -23,16 +23,16 @@
 //! `u = ε (g/l) sin θ` (the thesis prints `ε g/L sin(θ + γ)`, its rolling term, with θ
 //! measured from the slope's normal) is built in as the parameter `eps`; being a control,
 //! it can change during a run (a live parameter). It scales gravity in the flow by
-//! `1 + ε`, which is the time scaling by `s = √(1 + ε)` of [`crate::actions`] (there
+//! `1 + ε`, which is the time scaling by `s = √(1 + ε)` of [`crate::symmetry`] (there
 //! `u = (s² - 1) g/l sin θ`): the strikes are equivariant, so the controlled limit cycle is
 //! the uncontrolled one stretched vertically, `θ̇ ↦ √(1 + ε) θ̇`, run `√(1 + ε)` times
 //! faster, with the same multiplier. To pass the cycle through a state `(θ, θ̇)` in the
 //! stance range, take the speed `θ̇'` of the current cycle at the same `θ` and set
 //! `1 + ε = (θ̇ / θ̇')²` ([`RimlessWheel::eps_through`]; the thesis's
 //! `ε = (θ̇/θ̇')² - 1` from ε = 0). The control is a torque, not part of the potential:
-//! [`crate::actions::Mechanical`] and [`Invariants`] keep plain gravity, so the energy
+//! [`crate::hybrid::Mechanical`] and [`Invariants`] keep plain gravity, so the energy
 //! changes along a controlled roll, and an action realised by
-//! [`crate::actions::Symmetric`] on a wheel with `ε ≠ 0` adds its torque to this one
+//! [`crate::symmetry::Symmetric`] on a wheel with `ε ≠ 0` adds its torque to this one
 //! (time scaling by `s` then gives `θ̈ = (s² + ε)(g/l) sin θ`). A couple does not change the
 //! normal force, so lift-off keeps the plain `g`: a wheel sped up enough leaves the
 //! ground where the uncontrolled one would not.
@@ -50,6 +50,9 @@ use crate::hybrid::{GuardSpec, HybridSystem, Invariants, Jump, Mode, Termination
 use crate::params::{ParamSpec, Params};
 use crate::pose::{Drawing, Role, v2};
 use crate::sim::Outcome;
+
+use super::{Ground, ModelInfo, ModelKind, Motion};
+use crate::analysis::CycleSpec;
 
 /// Parameter table of [`RimlessWheel`].
 pub const RIMLESS_WHEEL_PARAMS: &[ParamSpec] = &[
@@ -419,7 +422,7 @@ impl HybridSystem for RimlessWheel {
 /// Per unit inertia `m l²`: `θ̈ = -∇V + u` with `V = (g/l) cos θ`, plain gravity: the
 /// speed control `ε` is a torque, not part of the potential (with `ε ≠ 0` the flow is
 /// `θ̈ = -(1 + ε)∇V + u`).
-impl crate::actions::Mechanical for RimlessWheel {
+impl crate::hybrid::Mechanical for RimlessWheel {
     fn dof(&self) -> usize {
         1
     }
@@ -443,3 +446,58 @@ impl Invariants for RimlessWheel {
             - self.g * x[2] * self.slope.sin()
     }
 }
+
+/// The registry's entry for `rimless-wheel`.
+pub(crate) const INFO: ModelInfo = ModelInfo {
+    name: "rimless-wheel",
+    title: "rimless wheel on a slope (thesis 1.3.5)",
+    params: RIMLESS_WHEEL_PARAMS,
+    dof: Some(1),
+    motion: Motion::Roll,
+    ground: Ground::Slope,
+    scenarios: &[
+        (
+            "rimless-wheel",
+            include_str!("../../scenarios/rimless-wheel.toml"),
+        ),
+        (
+            "rimless-wheel-controlled",
+            include_str!("../../scenarios/rimless-wheel-controlled.toml"),
+        ),
+    ],
+    build: |p, _| Ok(Box::new(RimlessWheel::from_params(p))),
+    initial: initial,
+    cycle: cycle,
+};
+
+/// Just after a strike, rolling a little faster than the steady speed.
+fn initial(params: &Params, _: Option<&crate::terrain::Terrain>) -> (Mode, Vec<f64>) {
+    let w = RimlessWheel::from_params(params);
+    let speed = w.steady_speed().map_or(1.5, |s| (1.4 * s).max(1.0));
+    (0, w.post_strike_state(speed).to_vec())
+}
+
+/// Just after a forward strike, free `theta_dot` (theta after a strike is
+/// `slope - alpha`), distance `x_contact`.
+fn cycle() -> Option<CycleSpec> {
+    Some(CycleSpec::after_jump(0, 0, 0, vec![1], Some(2)))
+}
+
+mechanical_model!(
+    RimlessWheel,
+    kind = |_m| ModelKind::RimlessWheel,
+    draw = |m, _, x, _| m.draw_at(x),
+    {
+        fn check_state(&self, _mode: Mode, x: &[f64]) -> Result<(), crate::Error> {
+            let (lo, hi) = (self.slope - self.alpha, self.slope + self.alpha);
+            if x[0] < lo || x[0] > hi {
+                return Err(crate::Error::OutOfRange {
+                    field: "initial.theta".into(),
+                    value: x[0],
+                    range: format!("[slope - alpha, slope + alpha] = [{lo:.6}, {hi:.6}] rad"),
+                });
+            }
+            Ok(())
+        }
+    }
+);

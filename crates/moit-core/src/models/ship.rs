@@ -22,6 +22,8 @@ use crate::hybrid::{HybridSystem, Invariants, Mode};
 use crate::params::{ParamSpec, Params};
 use crate::pose::{Drawing, Role, v2};
 
+use super::{Ground, ModelInfo, ModelKind, Motion};
+
 /// Parameter table of [`Ship`].
 pub const SHIP_PARAMS: &[ParamSpec] = &[
     ParamSpec::new("J", "kg m^2", 1.0, 1e-3, 1e6, "roll inertia"),
@@ -111,7 +113,7 @@ impl Invariants for Ship {
     }
 }
 
-impl crate::actions::Mechanical for Ship {
+impl crate::hybrid::Mechanical for Ship {
     fn dof(&self) -> usize {
         1
     }
@@ -125,3 +127,23 @@ impl crate::actions::Mechanical for Ship {
         Some(0)
     }
 }
+
+/// The registry's entry for `ship`.
+pub(crate) const INFO: ModelInfo = ModelInfo {
+    name: "ship",
+    title: "floating ship J q'' + d q' = -W GM sin q (thesis eq. 1.4, 1.3.3)",
+    params: SHIP_PARAMS,
+    dof: Some(1),
+    motion: Motion::Oscillate,
+    ground: Ground::None,
+    scenarios: &[("ship", include_str!("../../scenarios/ship.toml"))],
+    build: |p, _| Ok(Box::new(Ship::from_params(p))),
+    initial: |_, _| (0, vec![2.5, 0.0]),
+    cycle: super::no_cycle,
+};
+
+mechanical_model!(
+    Ship,
+    kind = |_m| ModelKind::Ship,
+    draw = |_m, _, x, _| Ship::draw_at(x[0])
+);

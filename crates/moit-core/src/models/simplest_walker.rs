@@ -27,7 +27,7 @@
 //! ahead of the stance foot right at mid-swing (the stance leg already past the normal)
 //! is a fall (stubbed), as are the stance or the swing leg passing horizontal.
 //!
-//! The model has no inputs and is not a [`crate::actions::Mechanical`] system: the swing
+//! The model has no inputs and is not a [`crate::hybrid::Mechanical`] system: the swing
 //! equation is the feet's equation divided by their vanishing mass, so no common
 //! potential `V(θ, φ)` gives both rows.
 
@@ -38,6 +38,9 @@ use crate::Error;
 use crate::hybrid::{GuardSpec, HybridSystem, Invariants, Jump, Mode, Termination};
 use crate::params::{ParamSpec, Params};
 use crate::pose::{Drawing, Role, v2};
+
+use super::{Ground, ModelInfo, ModelKind, Motion};
+use crate::analysis::CycleSpec;
 
 /// Parameter table of [`SimplestWalker`]: the slope alone (dimensionless model).
 pub const SIMPLEST_WALKER_PARAMS: &[ParamSpec] = &[ParamSpec::new(
@@ -226,3 +229,52 @@ impl Invariants for SimplestWalker {
         0.5 * x[2] * x[2] + (x[0] - self.slope).cos() - x[4] * self.slope.sin()
     }
 }
+
+/// The registry's entry for `simplest-walker`.
+pub(crate) const INFO: ModelInfo = ModelInfo {
+    name: "simplest-walker",
+    title: "simplest walking model (Garcia et al. 1998)",
+    params: SIMPLEST_WALKER_PARAMS,
+    dof: Some(2),
+    motion: Motion::Walk,
+    ground: Ground::Slope,
+    scenarios: &[(
+        "simplest-walker",
+        include_str!("../../scenarios/simplest-walker.toml"),
+    )],
+    build: |p, _| Ok(Box::new(SimplestWalker::from_params(p))),
+    initial: initial,
+    cycle: cycle,
+};
+
+/// On Garcia's long-period gait, just after heel strike.
+fn initial(_: &Params, _: Option<&crate::terrain::Terrain>) -> (Mode, Vec<f64>) {
+    let (t, td) = SimplestWalker::GARCIA_LONG_PERIOD;
+    (0, SimplestWalker::post_strike_state(t, td).to_vec())
+}
+
+/// Just after heel strike, free the angles and rates (the strike's constraints add
+/// trivial multipliers 0), distance = the stance foot's position.
+fn cycle() -> Option<CycleSpec> {
+    Some(CycleSpec::after_jump(
+        0,
+        SimplestWalker::HEEL_STRIKE,
+        0,
+        (0..4).collect(),
+        Some(4),
+    ))
+}
+
+mechanical_model!(
+    SimplestWalker,
+    kind = |_m| ModelKind::SimplestWalker,
+    draw = |m, _, x, _| m.draw_at(x),
+    {
+        fn check_state(&self, _mode: Mode, x: &[f64]) -> Result<(), Error> {
+            self.check_initial(x)
+        }
+        fn phase_pairs(&self) -> Vec<(usize, usize)> {
+            vec![(0, 2), (1, 3)]
+        }
+    }
+);

@@ -17,6 +17,8 @@ use crate::hybrid::{HybridSystem, Invariants, Mode};
 use crate::params::{ParamSpec, Params};
 use crate::pose::{Drawing, Role, v2};
 
+use super::{Ground, ModelInfo, ModelKind, Motion};
+
 /// Parameter table of [`MassSpring`].
 pub const MASS_SPRING_PARAMS: &[ParamSpec] = &[
     ParamSpec::new("m", "kg", 1.0, 1e-3, 1e3, "mass"),
@@ -113,7 +115,7 @@ impl Invariants for MassSpring {
     }
 }
 
-impl crate::actions::Mechanical for MassSpring {
+impl crate::hybrid::Mechanical for MassSpring {
     fn dof(&self) -> usize {
         1
     }
@@ -191,3 +193,48 @@ impl Invariants for DampedSpring {
         self.spring.energy(mode, x)
     }
 }
+
+/// The registry's entry for `mass-spring`.
+pub(crate) const MASS_SPRING_INFO: ModelInfo = ModelInfo {
+    name: "mass-spring",
+    title: "mass-spring m q'' + k q = u (thesis eq. 1.5, 1.3.4)",
+    params: MASS_SPRING_PARAMS,
+    dof: Some(1),
+    motion: Motion::Oscillate,
+    ground: Ground::None,
+    scenarios: &[(
+        "mass-spring",
+        include_str!("../../scenarios/mass-spring.toml"),
+    )],
+    build: |p, _| Ok(Box::new(MassSpring::from_params(p))),
+    initial: |_, _| (0, vec![1.0, 0.0]),
+    cycle: super::no_cycle,
+};
+
+/// The registry's entry for `damped-spring`.
+pub(crate) const DAMPED_SPRING_INFO: ModelInfo = ModelInfo {
+    name: "damped-spring",
+    title: "damped spring m q'' + c q' + k q = u (thesis fig. 3.4)",
+    params: DAMPED_SPRING_PARAMS,
+    dof: Some(1),
+    motion: Motion::Oscillate,
+    ground: Ground::None,
+    scenarios: &[(
+        "damped-spring",
+        include_str!("../../scenarios/damped-spring.toml"),
+    )],
+    build: |p, _| Ok(Box::new(DampedSpring::from_params(p))),
+    initial: |_, _| (0, vec![1.0, 0.0]),
+    cycle: super::no_cycle,
+};
+
+mechanical_model!(
+    MassSpring,
+    kind = |_m| ModelKind::MassSpring,
+    draw = |_m, _, x, _| MassSpring::draw_at(x[0])
+);
+mechanical_model!(
+    DampedSpring,
+    kind = |_m| ModelKind::DampedSpring,
+    draw = |_m, _, x, _| MassSpring::draw_at(x[0])
+);

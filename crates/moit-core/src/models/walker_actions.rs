@@ -63,12 +63,12 @@
 //! `-b`, it is `2b` off the cycle, and for `b = 0.08` the walker falls.)
 
 use crate::Error;
-use crate::actions::{Action, Symmetric};
 use crate::analysis::{AnalysisError, FixedPoint, NewtonOptions, PoincareMap, Section};
 use crate::hybrid::{HybridSystem, Mode};
 use crate::models::KneedWalker;
 use crate::models::walker_cpg::{KneedWalkerCpg, STEP_MAP_FREE};
 use crate::sim::{EventLog, Outcome, SimOptions, Simulation};
+use crate::symmetry::{Action, Symmetric};
 
 /// The uniform offset `b = γ_gait - γ_ground` of the three angles that carries the gait of
 /// slope `gait_slope` onto the ground slope `ground_slope`.

@@ -59,7 +59,10 @@ use crate::params::{ParamSpec, Params};
 use crate::pose::Drawing;
 use crate::sim::SimOptions;
 
-use super::{KNEED_WALKER_PARAMS, KneedWalker};
+use super::kneed_walker::{kneed_cycle_spec, kneed_pushed};
+use super::{Ground, KNEED_WALKER_PARAMS, KneedWalker, Model, ModelInfo, ModelKind, Motion};
+use crate::analysis::CycleSpec;
+use crate::hybrid::Invariants;
 
 /// Default slope: level ground (the experiment the CPG is for, thesis fig. 6.10).
 const SLOPE: f64 = 0.0;
@@ -475,10 +478,10 @@ crate::hybrid::delegate_hybrid_system!([] KneedWalkerCpg, |s| s.system);
 
 /// The walker's mechanics: its three angles, potential and torque inputs (which pass
 /// through the coupling beside the CPG's hip torque), so group actions
-/// ([`crate::actions::Symmetric`]) can act on the entrained walker too.
-impl crate::actions::Mechanical for KneedWalkerCpg {
+/// ([`crate::symmetry::Symmetric`]) can act on the entrained walker too.
+impl crate::hybrid::Mechanical for KneedWalkerCpg {
     fn dof(&self) -> usize {
-        self.walker().dof()
+        crate::hybrid::Mechanical::dof(self.walker())
     }
     fn potential(&self, mode: Mode, q: &[f64]) -> f64 {
         self.walker().potential(mode, q)
@@ -488,5 +491,68 @@ impl crate::actions::Mechanical for KneedWalkerCpg {
     }
     fn force_input(&self, k: usize) -> Option<usize> {
         self.walker().force_input(k)
+    }
+}
+
+/// The registry's entry for `kneed-walker-cpg`.
+pub(crate) const INFO: ModelInfo = ModelInfo {
+    name: "kneed-walker-cpg",
+    title: "kneed walker with a CPG at the hip, on level ground (thesis 6.2)",
+    params: KNEED_WALKER_CPG_PARAMS,
+    dof: Some(3),
+    motion: Motion::Walk,
+    ground: Ground::Slope,
+    scenarios: &[
+        (
+            "kneed-walker-cpg",
+            include_str!("../../scenarios/kneed-walker-cpg.toml"),
+        ),
+        (
+            "kneed-walker-cpg-slope",
+            include_str!("../../scenarios/kneed-walker-cpg-slope.toml"),
+        ),
+    ],
+    build: |p, _| Ok(Box::new(KneedWalkerCpg::from_params(p))),
+    initial: |p, _| KneedWalkerCpg::from_params(p).default_initial(),
+    cycle,
+};
+
+/// As the kneed walker's, the map free on the walker's angles and rates and the CPG's
+/// state ([`STEP_MAP_FREE`]).
+fn cycle() -> Option<CycleSpec> {
+    Some(CycleSpec::after_jump(
+        KneedWalker::KNEE_LOCKED,
+        KneedWalker::HEEL_STRIKE,
+        KneedWalker::KNEE_FREE,
+        STEP_MAP_FREE.to_vec(),
+        Some(6),
+    ))
+}
+
+impl Model for KneedWalkerCpg {
+    fn cycle_spec(&self) -> Option<CycleSpec> {
+        kneed_cycle_spec(self.walker(), cycle())
+    }
+    fn pushed(&self, mode: Mode, x: &[f64], delta_velocity: &[f64]) -> Result<Vec<f64>, Error> {
+        kneed_pushed(self, mode, x, delta_velocity)
+    }
+    fn kind(&self) -> ModelKind {
+        ModelKind::KneedWalkerCpg
+    }
+    fn cpg_output(&self, x: &[f64]) -> Option<(&'static str, f64)> {
+        Some(("CPG output: hip torque (N m)", self.hip_torque(x)))
+    }
+    /// The walker's energy (the CPG has none).
+    fn energy(&self, mode: Mode, x: &[f64]) -> Option<f64> {
+        Some(Invariants::energy(self.walker(), mode, &x[..8]))
+    }
+    fn draw(&self, mode: Mode, x: &[f64], _u: &[f64]) -> Drawing {
+        self.draw_at(mode, x)
+    }
+    fn check_state(&self, mode: Mode, x: &[f64]) -> Result<(), Error> {
+        self.check_initial(mode, x)
+    }
+    fn phase_pairs(&self) -> Vec<(usize, usize)> {
+        self.walker().phase_pairs()
     }
 }

@@ -39,18 +39,8 @@ use crate::compose::{MAX_INPUTS, too_many_inputs};
 use crate::hybrid::{HybridSystem, Mode, delegate_hybrid_methods};
 use crate::sim::{SimOptions, Simulation, Trace};
 
-/// A mechanical system `M q̈ + (…) + ∇V(q) = u` whose state is `[q, q̇, extras…]`.
-pub trait Mechanical: HybridSystem {
-    /// Number of generalised coordinates.
-    fn dof(&self) -> usize;
-    /// Potential energy `V(q)` (in the units the flow's forces use).
-    fn potential(&self, mode: Mode, q: &[f64]) -> f64;
-    /// Gradient `∇V(q)`.
-    fn potential_gradient(&self, mode: Mode, q: &[f64], out: &mut [f64]);
-    /// The input index through which a generalised force on coordinate `k` enters the
-    /// flow (so that `u` adds to `M q̈`), or `None` if `k` is not actuated.
-    fn force_input(&self, k: usize) -> Option<usize>;
-}
+/// Re-exported from [`crate::hybrid`], where it lives beside [`crate::hybrid::Invariants`].
+pub use crate::hybrid::Mechanical;
 
 /// An element of the affine symmetry group: `q ↦ a q + b`, `t ↦ t/s + τ`, `q̇ ↦ a s q̇`.
 #[derive(Debug, Clone, PartialEq)]

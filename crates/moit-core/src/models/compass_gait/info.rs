@@ -1,0 +1,77 @@
+//! The compass gait's and the arc-foot walker's registry entries and `impl Model`.
+
+use super::{ARC_FOOT_WALKER_PARAMS, COMPASS_GAIT_PARAMS, CompassGait};
+use crate::Error;
+use crate::analysis::CycleSpec;
+use crate::hybrid::Mode;
+use crate::models::{Ground, ModelInfo, ModelKind, Motion};
+use crate::params::Params;
+use crate::terrain::Terrain;
+
+/// The registry's entry for `compass-gait`.
+pub(crate) const COMPASS_GAIT_INFO: ModelInfo = ModelInfo {
+    name: "compass-gait",
+    title: "compass gait on a slope (thesis 8.2.1, fig. 8.1; Goswami et al. 1998)",
+    params: COMPASS_GAIT_PARAMS,
+    dof: Some(2),
+    motion: Motion::Walk,
+    ground: Ground::Slope,
+    scenarios: &[(
+        "compass-gait",
+        include_str!("../../../scenarios/compass-gait.toml"),
+    )],
+    build,
+    initial,
+    cycle,
+};
+
+/// The registry's entry for `arc-foot-walker` (no scenario of its own: fronts build it
+/// from its defaults).
+pub(crate) const ARC_FOOT_WALKER_INFO: ModelInfo = ModelInfo {
+    name: "arc-foot-walker",
+    title: "arc-foot walker (thesis fig. 8.2; McGeer 1990)",
+    params: ARC_FOOT_WALKER_PARAMS,
+    scenarios: &[],
+    ..COMPASS_GAIT_INFO
+};
+
+fn build(p: &Params, _: Option<&Terrain>) -> Result<Box<dyn crate::models::Model>, Error> {
+    let w = CompassGait::from_params(p);
+    w.check_params()?;
+    Ok(Box::new(w))
+}
+
+/// A start on the passive cycle (found by continuation from Goswami's).
+fn initial(p: &Params, _: Option<&Terrain>) -> (Mode, Vec<f64>) {
+    (0, CompassGait::from_params(p).walking_start().to_vec())
+}
+
+/// Just after heel strike, free the angles and rates, distance = the stance foot's
+/// position.
+fn cycle() -> Option<CycleSpec> {
+    Some(CycleSpec::after_jump(
+        0,
+        CompassGait::HEEL_STRIKE,
+        0,
+        (0..4).collect(),
+        Some(4),
+    ))
+}
+
+mechanical_model!(
+    CompassGait,
+    kind = |m| if m.arc_foot {
+        ModelKind::ArcFootWalker
+    } else {
+        ModelKind::CompassGait
+    },
+    draw = |m, _, x, _| m.draw_at(x),
+    {
+        fn check_state(&self, _mode: Mode, x: &[f64]) -> Result<(), Error> {
+            self.check_initial(x)
+        }
+        fn phase_pairs(&self) -> Vec<(usize, usize)> {
+            vec![(0, 2), (1, 3)]
+        }
+    }
+);

@@ -1,0 +1,135 @@
+//! The [`Model`] trait: what the fronts ask of every model, and the one push of moit.
+
+use super::ModelKind;
+use crate::Error;
+use crate::analysis::CycleSpec;
+use crate::hybrid::{HybridSystem, Mode};
+use crate::pose::Drawing;
+use crate::sim::Simulation;
+use crate::terrain::Terrain;
+
+/// A model as the fronts use it: a hybrid system that can also report its energy, draw
+/// itself and check an initial state. Object safe: fronts hold `Box<dyn Model>`.
+pub trait Model: HybridSystem + Send + Sync {
+    /// Which model this is.
+    fn kind(&self) -> ModelKind;
+    /// Total energy, for models that have one.
+    fn energy(&self, _mode: Mode, _x: &[f64]) -> Option<f64> {
+        None
+    }
+    /// The configuration in world coordinates (Y up) for drawing; `u` is the input.
+    fn draw(&self, mode: Mode, x: &[f64], u: &[f64]) -> Drawing;
+    /// Check that `(mode, x)` is a valid initial state; the error names the field and
+    /// the allowed range.
+    fn check_state(&self, _mode: Mode, _x: &[f64]) -> Result<(), Error> {
+        Ok(())
+    }
+    /// Number of generalised coordinates when the state is laid out `[q, q̇, extras…]`
+    /// (what a push adds velocity to); `None` for systems without that layout. Comes from
+    /// the model's [`ModelInfo`](super::ModelInfo) (`dof`), the one place that says it.
+    fn dof(&self) -> Option<usize> {
+        self.kind().info().dof
+    }
+    /// For models coupled to a CPG: the CPG's output at state `x`, with its name and unit
+    /// (`"CPG output: hip torque (N m)"`), for plots and traces.
+    fn cpg_output(&self, _x: &[f64]) -> Option<(&'static str, f64)> {
+        None
+    }
+    /// Pairs of state indices `(q, q̇)` that make phase portraits.
+    fn phase_pairs(&self) -> Vec<(usize, usize)> {
+        vec![(0, 1)]
+    }
+    /// The terrain, for models that walk one.
+    fn terrain(&self) -> Option<&Terrain> {
+        None
+    }
+    /// Where this model's limit cycle is sampled ([`CycleSpec`]): the kind's (its
+    /// [`ModelInfo`](super::ModelInfo) `cycle`) unless the parameters change it (a kneed
+    /// walker with unbalanced legs returns after two steps).
+    fn cycle_spec(&self) -> Option<CycleSpec> {
+        (self.kind().info().cycle)()
+    }
+    /// The state after a push (a pull: negative entries) that adds `delta_velocity` to
+    /// the generalised velocities of `(mode, x)` (the components `dof..2 dof`). Modes
+    /// with constraints keep them: in a kneed walker's knee-locked mode the shank moves
+    /// with the thigh, so `q̇3` gets `q̇2`'s change. Errors name the field.
+    fn pushed(&self, mode: Mode, x: &[f64], delta_velocity: &[f64]) -> Result<Vec<f64>, Error> {
+        let _ = mode;
+        add_velocity(self, x, delta_velocity)
+    }
+    /// The velocity change of a unit push *forward*: `+1` or `-1` on the first velocity,
+    /// whichever moves the drawing's focus (a walker's hip) towards `+x` when the first
+    /// coordinate moves that way (a walker's stance angle grows backwards). `None` for
+    /// models without velocity coordinates.
+    fn forward_push(&self, mode: Mode, x: &[f64], u: &[f64]) -> Option<Vec<f64>> {
+        let dof = self.dof()?;
+        let mut y = x.to_vec();
+        let h = 1e-4;
+        y[0] = x[0] + h;
+        let ahead = self.draw(mode, &y, u).focus.x;
+        y[0] = x[0] - h;
+        let behind = self.draw(mode, &y, u).focus.x;
+        let mut dv = vec![0.0; dof];
+        dv[0] = if ahead < behind { -1.0 } else { 1.0 };
+        Some(dv)
+    }
+}
+
+/// `x` with `dv` added to its velocities `dof..2 dof` (the default [`Model::pushed`]).
+pub(crate) fn add_velocity<M: Model + ?Sized>(
+    model: &M,
+    x: &[f64],
+    dv: &[f64],
+) -> Result<Vec<f64>, Error> {
+    let dof = model.dof().ok_or_else(|| Error::Invalid {
+        field: "push".into(),
+        message: format!(
+            "model '{}' has no velocity coordinates to push",
+            model.kind()
+        ),
+    })?;
+    if dv.len() != dof {
+        return Err(Error::Dimension {
+            field: "push".into(),
+            expected: dof,
+            got: dv.len(),
+        });
+    }
+    if let Some(k) = dv.iter().position(|v| !v.is_finite()) {
+        return Err(Error::NotFinite {
+            field: format!("push[{k}]"),
+        });
+    }
+    let mut y = x.to_vec();
+    for (k, v) in dv.iter().enumerate() {
+        y[dof + k] += v;
+    }
+    Ok(y)
+}
+
+/// Push (or pull) a running simulation: [`Model::pushed`] at its current mode and state,
+/// and the run goes on from there. The one push of moit: the app's buttons, the game API
+/// ([`crate::game::Character::push`]) and the tests all come here.
+///
+/// ```
+/// use moit_core::models::{push, Model};
+/// use moit_core::scenario::Scenario;
+///
+/// let mut sim = Scenario::builtin("kneed-walker-cpg").unwrap().simulation().unwrap();
+/// sim.run_until(1.0, &mut ());
+/// let forward = sim.system().forward_push(sim.mode(), sim.state(), sim.input()).unwrap();
+/// assert_eq!(forward, [-1.0, 0.0, 0.0]); // the stance leg rotates faster forward
+/// let before = sim.state()[3];
+/// push(&mut sim, &[-0.1, 0.0, 0.0]).unwrap();
+/// assert!((sim.state()[3] - (before - 0.1)).abs() < 1e-15);
+/// assert!(push(&mut sim, &[0.1]).unwrap_err().to_string().contains("push"));
+/// ```
+pub fn push<M, S>(sim: &mut Simulation<S>, delta_velocity: &[f64]) -> Result<(), Error>
+where
+    M: Model + ?Sized,
+    S: HybridSystem + std::ops::Deref<Target = M>,
+{
+    let mode = sim.mode();
+    let x = sim.system().pushed(mode, sim.state(), delta_velocity)?;
+    sim.set_state(mode, &x)
+}
