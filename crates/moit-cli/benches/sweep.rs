@@ -8,20 +8,27 @@
 //! ```
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use moit_cli::common::{MetricsArgs, OutputFile, ScenarioArgs, ThreadsArgs};
 use moit_cli::sweep::{Shard, SweepArgs, prepare, run_rows};
 
 fn bench(c: &mut Criterion, scenario: &str, vary: String, points: usize) {
     let args = SweepArgs {
-        scenario: scenario.into(),
-        set: Vec::new(),
+        scenario: ScenarioArgs {
+            scenario: scenario.into(),
+            set: Vec::new(),
+        },
         vary: vec![vary],
         list: None,
-        output: "unused.csv".into(),
-        threads: None,
+        output: OutputFile {
+            output: "unused.csv".into(),
+        },
+        threads: ThreadsArgs { threads: None },
         shard: None,
         resume: false,
-        tol: 1e-6,
-        max_returns: 200,
+        metrics: MetricsArgs {
+            tol: 1e-6,
+            max_returns: 200,
+        },
     };
     let sweep = prepare(&args).expect("a valid sweep");
     let mut group = c.benchmark_group(format!("sweep/{scenario}-slope"));

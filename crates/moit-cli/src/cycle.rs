@@ -16,23 +16,20 @@ use clap::Args;
 use serde_json::{Map, Value, json};
 
 use crate::metrics::{self, Cycle, MetricsOptions};
-use crate::run::{apply_sets, g6, load_scenario};
+use crate::common::ScenarioArgs;
+use crate::output::g6;
 use crate::table::Table;
 
 /// Arguments of `moit cycle`.
 #[derive(Debug, Args)]
-#[command(after_help = "Examples:\n  \
+#[command(after_help = "The search for the cycle starts from the scenario's initial state.\n\n\
+                        Examples:\n  \
                         moit cycle rimless-wheel\n  \
                         moit cycle rimless-wheel --set slope=0.1 --json")]
 pub struct CycleArgs {
-    /// A built-in scenario (see `moit scenarios`) or the path of a scenario .toml file;
-    /// its initial state is the start of the search.
-    #[arg(value_name = "SCENARIO")]
-    pub scenario: String,
-
-    /// Override a parameter, e.g. `--set slope=0.1` (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
+    /// The scenario (its initial state is the start of the search) and its `--set`s.
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
 
     /// Print one JSON object instead of a table.
     #[arg(long)]
@@ -69,8 +66,7 @@ pub fn to_json(model: &str, c: &Cycle) -> Value {
 
 /// `moit cycle`.
 pub fn execute(args: &CycleArgs, out: &mut dyn Write) -> anyhow::Result<()> {
-    let mut scenario = load_scenario(&args.scenario)?;
-    apply_sets(&mut scenario, &args.set)?;
+    let scenario = args.scenario.load()?;
     let model = scenario.model.name();
     if metrics::cycle_spec(scenario.model).is_none() {
         return Err(metrics::no_cycle(scenario.model).into());

@@ -19,14 +19,8 @@ use std::path::Path;
 use anyhow::{Context, bail};
 use moit_core::prelude::*;
 
-/// What a key sets.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Target {
-    /// A parameter of the model's table.
-    Param(ParamSpec),
-    /// An initial-state component, by index and name.
-    State(usize, String),
-}
+/// What a key sets, and the scenario at a point: moit-core's, shared with `moit basin`.
+pub use moit_core::basin_plan::{Target, apply};
 
 /// One `key=start:stop:count` range.
 #[derive(Debug, Clone, PartialEq)]
@@ -132,27 +126,6 @@ pub fn check_value(flag: &str, target: &Target, value: f64) -> anyhow::Result<()
         spec.check(value).with_context(|| flag.to_string())?;
     }
     Ok(())
-}
-
-/// The scenario with `targets` set to `values`: parameters first (the initial components
-/// not given explicitly follow them), then initial components.
-pub fn apply(base: &Scenario, targets: &[Target], values: &[f64]) -> Result<Scenario, Error> {
-    let mut s = base.clone();
-    if targets.iter().any(|t| matches!(t, Target::Param(_))) {
-        let mut params = s.params.clone();
-        for (t, v) in targets.iter().zip(values) {
-            if let Target::Param(spec) = t {
-                params.set(spec.key, *v)?;
-            }
-        }
-        s.set_params(params)?;
-    }
-    for (t, v) in targets.iter().zip(values) {
-        if let Target::State(_, name) = t {
-            s.set_initial(name, *v)?;
-        }
-    }
-    Ok(s)
 }
 
 /// Where the points come from.

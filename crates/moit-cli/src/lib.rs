@@ -9,9 +9,9 @@
 //!   moit models                       the models: name and title
 //!   moit params MODEL                 a model's parameter table
 //!   moit scenarios                    the built-in scenarios
-//!   moit run SCENARIO [options]       simulate; summary and optional trace CSV
+//!   moit run SCENARIO [options]       simulate; summary, optional trace CSV, --push
 //!   moit cycle SCENARIO [--json]      limit cycle: fixed point, period, multipliers
-//!   moit sweep SCENARIO --vary ...    metrics over a grid, streamed to CSV
+//!   moit sweep SCENARIO --vary ...    metrics over a grid (or a --list), streamed to CSV
 //!   moit merge SHARDS... -o FILE      join the shard files of a sweep
 //!   moit basin SCENARIO --x .. --y .. basin of attraction grid and heat map
 //!   moit plot TRACE.csv --x C --y C   phase portraits and time series (PNG or SVG)
@@ -20,13 +20,16 @@
 //!
 //! Every error is one line `error: <message>` on stderr and exit code 2 (clap's own usage
 //! errors also exit with 2). Each subcommand is a module with an `Args` struct and an
-//! `execute` function, so new ones (sweep, cycle, basin) are one module and one
-//! [`Command`] arm.
+//! `execute` function, so a new one is one module and one [`Command`] arm; the flags
+//! several commands take (the scenario and its `--set`s, `--tol`/`--max-returns`,
+//! `--threads`, the output CSV) are [`common`]'s structs, flattened into each command's.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod basin;
+pub mod common;
 pub mod cycle;
+pub mod figure;
 pub mod grid;
 pub mod list;
 pub mod merge;
@@ -56,21 +59,27 @@ pub const EXIT_ERROR: u8 = 2;
     name = "moit",
     version,
     about = "Motor Invariant Theory: simulate hybrid dynamical systems",
-    long_about = "Motor Invariant Theory: simulate hybrid dynamical systems (rimless wheel, \
-                  bouncing ball, springs, a ship) with event-located integration, write \
-                  their traces as CSV, find their limit cycles, sweep parameters and map \
-                  basins of attraction.",
+    long_about = "Motor Invariant Theory: simulate hybrid dynamical systems (walkers, \
+                  wheels, balls, springs, oscillators: `moit models` lists them) with \
+                  event-located integration, write their traces as CSV, find their limit \
+                  cycles, sweep parameters, map basins of attraction, plot traces and \
+                  re-run the thesis experiments.",
     after_help = "Examples:\n  \
                   moit models\n  \
                   moit params rimless-wheel\n  \
+                  moit scenarios\n  \
                   moit run bouncing-ball -o trace.csv\n  \
                   moit run rimless-wheel --set slope=0.1 --events 40 -o wheel.csv\n  \
-                  moit run my-scenario.toml --time 5 --sample 0.01 -o - | head\n  \
+                  moit run kneed-walker-cpg --push 2.0:0.1 -o push.csv\n  \
                   moit cycle rimless-wheel --set slope=0.1 --json\n  \
                   moit sweep rimless-wheel --vary slope=0.01:0.2:20 -o slope.csv\n  \
-                  moit basin rimless-wheel --x theta=-0.3:0.08:41 --y theta_dot=0:3:41 \
+                  moit sweep rimless-wheel --vary slope=0.01:0.2:20 --shard 1/2 -o part1.csv\n  \
+                  moit merge part1.csv part2.csv -o slope.csv\n  \
+                  moit basin rimless-wheel --x theta=-0.3:0.08:41 --y theta_dot=0.05:3:41 \
                   -o basin.csv --png basin.png\n  \
-                  moit plot wheel.csv --x theta --y theta_dot -o phase.png"
+                  moit plot wheel.csv --x theta --y theta_dot -o phase.png\n  \
+                  moit reproduce --out reproduce\n\n\
+                  Each command's flags: moit COMMAND --help."
 )]
 pub struct Cli {
     /// What to do.

@@ -13,6 +13,7 @@ use crate::table::Table;
 
 /// Arguments of `moit params`.
 #[derive(Debug, Args)]
+#[command(after_help = "Example:\n  moit params kneed-walker-cpg")]
 pub struct ParamsArgs {
     /// The model, by name (see `moit models`), e.g. rimless-wheel.
     pub model: String,

@@ -17,6 +17,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, bail};
 use clap::Args;
 
+use crate::common::OutputFile;
 use crate::output::AtomicFile;
 
 /// Arguments of `moit merge`.
@@ -28,8 +29,8 @@ pub struct MergeArgs {
     pub files: Vec<PathBuf>,
 
     /// The merged CSV file.
-    #[arg(short, long, value_name = "FILE")]
-    pub output: PathBuf,
+    #[command(flatten)]
+    pub output: OutputFile,
 
     /// Allow gaps in the indices (merging only some of the shards).
     #[arg(long)]
@@ -185,8 +186,8 @@ pub fn merge_into(files: &[PathBuf], partial: bool, sink: &mut dyn Write) -> any
 pub fn execute(args: &MergeArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     // First pass: check everything, write nothing.
     let rows = merge_into(&args.files, args.partial, &mut std::io::sink())?;
-    let file = AtomicFile::create(&args.output)?;
-    let shown = args.output.display().to_string();
+    let file = AtomicFile::create(&args.output.output)?;
+    let shown = args.output.output.display().to_string();
     file.commit(|w| {
         merge_into(&args.files, args.partial, w)
             .map(|_| ())

@@ -1,4 +1,5 @@
-//! Where output goes: nowhere, stdout (`-o -`), or a file written atomically.
+//! Where output goes: nowhere, stdout (`-o -`), or a file written atomically; and how
+//! numbers and rows are written ([`g6`] for summaries, [`num`] and [`csv_line`] for CSV).
 //!
 //! A file is written to a temporary file in the same directory and renamed over the
 //! target only when everything has been written and flushed, so a failed or interrupted
@@ -135,9 +136,73 @@ pub fn is_broken_pipe(e: &anyhow::Error) -> bool {
     })
 }
 
+/// A number in Rust's shortest round-trip form (so a value read back is bit-identical).
+pub fn num(v: f64) -> String {
+    v.to_string()
+}
+
+/// Cells as one CSV line, quoted where needed.
+pub fn csv_line<S: AsRef<str>>(cells: &[S]) -> String {
+    let mut w = csv::WriterBuilder::new()
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(Vec::new());
+    // Writing to memory cannot fail.
+    let _ = w.write_record(cells.iter().map(|c| c.as_ref()));
+    let bytes = w.into_inner().unwrap_or_default();
+    String::from_utf8_lossy(&bytes).into_owned()
+}
+
+/// A number with about 6 significant digits (like C's `%g`), for the summary. The CSV
+/// keeps full precision.
+pub fn g6(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return if x == 0.0 { "0".into() } else { x.to_string() };
+    }
+    let exp = x.abs().log10().floor() as i32;
+    if (-4..6).contains(&exp) {
+        let decimals = (5 - exp).max(0) as usize;
+        let s = format!("{x:.decimals$}");
+        let s = if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        };
+        if s == "-0" { "0".into() } else { s }
+    } else {
+        let s = format!("{x:.5e}");
+        match s.split_once('e') {
+            Some((mant, e)) => {
+                let mant = if mant.contains('.') {
+                    mant.trim_end_matches('0').trim_end_matches('.')
+                } else {
+                    mant
+                };
+                format!("{mant}e{e}")
+            }
+            None => s,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn g6_formats_like_percent_g() {
+        assert_eq!(g6(0.0), "0");
+        assert_eq!(g6(49.05), "49.05");
+        assert_eq!(g6(9.091367218282862), "9.09137");
+        assert_eq!(g6(-1.5e-12), "-1.5e-12");
+        assert_eq!(g6(1234567.0), "1.23457e6");
+        assert_eq!(g6(0.000123456789), "0.000123457");
+        assert_eq!(g6(100000.0), "100000");
+    }
+
+    #[test]
+    fn csv_lines_quote_what_needs_it() {
+        assert_eq!(csv_line(&["a", "b,c"]), "a,\"b,c\"\n");
+    }
 
     #[test]
     fn a_failed_write_leaves_nothing() {

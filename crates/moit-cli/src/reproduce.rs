@@ -10,10 +10,14 @@ use anyhow::Context;
 use clap::Args;
 use moit_core::experiments::{self, SECTIONS};
 
+use crate::figure;
 use crate::output::AtomicFile;
 
 /// Arguments of `moit reproduce`.
 #[derive(Debug, Args)]
+#[command(after_help = "Examples:\n  \
+                        moit reproduce\n  \
+                        moit reproduce --section 6.5.2 --out table-6-1 --no-plots")]
 pub struct ReproduceArgs {
     /// Directory for the CSVs, plots and `report.md` (created if missing).
     #[arg(long, value_name = "DIR", default_value = "reproduce")]
@@ -50,14 +54,8 @@ pub fn execute(args: &ReproduceArgs, out: &mut dyn Write) -> anyhow::Result<()> 
             ));
             if !args.no_plots {
                 let png = args.out.join(format!("{}-{name}.png", e.section));
-                let plot = crate::plot::PlotArgs {
-                    traces: vec![csv.clone()],
-                    x: x.clone(),
-                    y: y.clone(),
-                    output: png.clone(),
-                    size: "900x600".into(),
-                };
-                crate::plot::execute(&plot, &mut std::io::sink())?;
+                let plot = figure::trace_plot(std::slice::from_ref(&csv), x, y)?;
+                figure::save(&png, "-o", (900, 600), &plot)?;
                 report.push_str(&format!(
                     ", phase plot ({y} vs {x}): ![{name}]({})",
                     png.file_name().unwrap_or_default().to_string_lossy()

@@ -15,16 +15,16 @@
 
 use std::collections::BTreeMap;
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{Context, bail};
 use clap::Args;
 use moit_core::integrate::Method;
 use moit_core::prelude::*;
-use moit_core::scenario::BUILTIN;
 use moit_core::sim::{Row, RowKind};
 
-use crate::output::{AtomicFile, Target};
+use crate::common::ScenarioArgs;
+use crate::output::{AtomicFile, Target, g6};
 use crate::table::Table;
 
 /// The energy column's function, as [`Trace::write_csv`] takes it.
@@ -38,17 +38,12 @@ type EnergyFn<'a> = &'a dyn Fn(Mode, &[f64]) -> Option<f64>;
                         moit run bouncing-ball -o ball.csv\n  \
                         moit run rimless-wheel --set slope=0.1 --events 40 -o wheel.csv\n  \
                         moit run kneed-walker-cpg --push 2.0:0.1 --push 6.0:-0.05 -o push.csv\n  \
-                        moit run scenarios/ship.toml --time 10 --sample 0.01 -o -"
+                        moit run ship --time 10 --sample 0.01 -o -"
 )]
 pub struct RunArgs {
-    /// A built-in scenario (see `moit scenarios`) or the path of a scenario .toml file.
-    #[arg(value_name = "SCENARIO")]
-    pub scenario: String,
-
-    /// Override a parameter, e.g. `--set slope=0.1` (repeatable). Keys and allowed ranges
-    /// are in `moit params MODEL`.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
+    /// The scenario and its `--set`s.
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
 
     /// End time in seconds [default: the scenario's sim.t_max].
     #[arg(long, value_name = "T", allow_negative_numbers = true)]
@@ -166,33 +161,8 @@ fn apply_push(
     Ok(format!("t = {} s: {}", g6(t), names.join(", ")))
 }
 
-/// Load a built-in scenario or a file; a name that is neither gets a message listing the
-/// built-in scenarios.
-pub fn load_scenario(name: &str) -> anyhow::Result<Scenario> {
-    let builtin = BUILTIN.iter().any(|(n, _)| *n == name);
-    if !builtin && !Path::new(name).exists() {
-        let known = BUILTIN
-            .iter()
-            .map(|(n, _)| *n)
-            .collect::<Vec<_>>()
-            .join(", ");
-        bail!(
-            "scenario '{name}': no such built-in scenario or file (built-in: {known}; \
-             or give the path of a .toml file)"
-        );
-    }
-    match Scenario::load(name) {
-        Ok(s) => Ok(s),
-        // Parse errors already name the file; validation errors name only the field.
-        Err(e @ moit_core::Error::Scenario { .. }) => Err(e.into()),
-        Err(e) if builtin => Err(e.into()),
-        Err(e) => Err(anyhow::Error::new(e).context(format!("scenario {name}"))),
-    }
-}
-
-/// Apply the flags to a loaded scenario; errors name the flag and the field.
+/// Apply the flags after `--set` to a loaded scenario; errors name the flag and the field.
 pub fn apply_overrides(scenario: &mut Scenario, args: &RunArgs) -> anyhow::Result<()> {
-    apply_sets(scenario, &args.set)?;
     if let Some(t) = args.time {
         scenario.sim.t_max = t;
         scenario
@@ -215,33 +185,11 @@ pub fn apply_overrides(scenario: &mut Scenario, args: &RunArgs) -> anyhow::Resul
     Ok(())
 }
 
-/// Apply `--set key=value` assignments; errors name the flag and the field.
-pub fn apply_sets(scenario: &mut Scenario, sets: &[String]) -> anyhow::Result<()> {
-    for assignment in sets {
-        match scenario.set(assignment) {
-            Ok(()) => {}
-            // Malformed: core's message already repeats the text ("alpha: expected key=value").
-            Err(e) if !assignment.contains('=') => bail!("--set {e}"),
-            Err(e) => return Err(e).with_context(|| format!("--set {assignment}")),
-        }
-    }
-    Ok(())
-}
-
 /// `moit run`.
 pub fn execute(args: &RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Result<()> {
-    let mut scenario = load_scenario(&args.scenario)?;
+    let mut scenario = args.scenario.load()?;
     apply_overrides(&mut scenario, args)?;
-    let mut sim = match scenario.simulation() {
-        Ok(sim) => sim,
-        Err(e @ moit_core::Error::OutOfRange { .. }) if !args.set.is_empty() => {
-            let sets = args.set.join(" --set ");
-            return Err(anyhow::Error::new(e).context(format!(
-                "the scenario's initial state does not fit the parameters of --set {sets}"
-            )));
-        }
-        Err(e) => return Err(e.into()),
-    };
+    let mut sim = simulation(&scenario, &args.scenario.set)?;
 
     let target = Target::from_arg(args.output.as_deref());
     // Created before the run so that an unwritable destination fails at once.
@@ -254,8 +202,52 @@ pub fn execute(args: &RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyh
         (_, Some(dt)) => Trace::sampled(&sim, dt),
         (_, None) => Trace::every_step(&sim),
     };
-    let mut pushes = args
-        .push
+    let pushes = planned_pushes(&sim, &args.push)?;
+    let start = (sim.mode(), sim.state().to_vec());
+    let (outcome, pushed) = run_with_pushes(&mut sim, &mut trace, &pushes)?;
+    trace.close(&sim);
+    let trace_line = write_trace(&sim, &trace, (start.0, &start.1), (&target, file), out)?;
+
+    let summary = Summary {
+        scenario: &scenario,
+        sim: &sim,
+        outcome: &outcome,
+        trace: &trace,
+        start: (start.0, &start.1),
+        trace_line,
+        pushes: pushed,
+    };
+    let text = summary.render();
+    let dest: &mut dyn Write = if target == Target::Stdout { err } else { out };
+    dest.write_all(text.as_bytes())?;
+    dest.flush()?;
+    Ok(())
+}
+
+/// The scenario's simulation; a state that the `--set`s made invalid says so.
+fn simulation(
+    scenario: &Scenario,
+    sets: &[String],
+) -> anyhow::Result<Simulation<Box<dyn Model>>> {
+    match scenario.simulation() {
+        Ok(sim) => Ok(sim),
+        Err(e @ moit_core::Error::OutOfRange { .. }) if !sets.is_empty() => {
+            let sets = sets.join(" --set ");
+            Err(anyhow::Error::new(e).context(format!(
+                "the scenario's initial state does not fit the parameters of --set {sets}"
+            )))
+        }
+        Err(e) => Err(e.into()),
+    }
+}
+
+/// The `--push`es in time order, each with its text, checked against the run's end and
+/// against the model (a dry run at the start) before anything runs.
+fn planned_pushes<'a>(
+    sim: &Simulation<Box<dyn Model>>,
+    texts: &'a [String],
+) -> anyhow::Result<Vec<(PushAt, &'a str)>> {
+    let mut pushes = texts
         .iter()
         .map(|p| parse_push(p).map(|at| (at, p.as_str())))
         .collect::<anyhow::Result<Vec<_>>>()?;
@@ -264,21 +256,28 @@ pub fn execute(args: &RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyh
     if let Some((_, text)) = pushes.iter().find(|(p, _)| p.t > t_max) {
         bail!("--push {text}: after the end of the run (t_max = {t_max} s)");
     }
-    // Check every push against the model before running (a dry run at the start).
     for (p, text) in &pushes {
         sim.system()
-            .pushed(sim.mode(), sim.state(), &velocity_change(&sim, p))
+            .pushed(sim.mode(), sim.state(), &velocity_change(sim, p))
             .with_context(|| format!("--push {text}"))?;
     }
-    let start = (sim.time(), sim.mode(), sim.state().to_vec());
+    Ok(pushes)
+}
+
+/// Run to the end, applying the pushes on the way: the outcome and one line per push.
+fn run_with_pushes(
+    sim: &mut Simulation<Box<dyn Model>>,
+    trace: &mut Trace,
+    pushes: &[(PushAt, &str)],
+) -> anyhow::Result<(Outcome, Vec<String>)> {
     let mut ended = None;
     let mut pushed = Vec::new();
-    for (p, text) in &pushes {
-        if let Some(o) = sim.run_until(p.t, &mut trace) {
+    for (p, text) in pushes {
+        if let Some(o) = sim.run_until(p.t, trace) {
             ended = Some(o);
             break;
         }
-        pushed.push(apply_push(&mut sim, &mut trace, p, text)?);
+        pushed.push(apply_push(sim, trace, p, text)?);
     }
     if pushed.len() < pushes.len() {
         pushed.push(format!(
@@ -288,16 +287,25 @@ pub fn execute(args: &RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyh
     }
     let outcome = match ended {
         Some(o) => o,
-        None => sim.run(&mut trace),
+        None => sim.run(trace),
     };
-    trace.close(&sim);
+    Ok((outcome, pushed))
+}
 
+/// Write the trace to its target (the energy column when the model has an energy); the
+/// summary's line about it.
+fn write_trace(
+    sim: &Simulation<Box<dyn Model>>,
+    trace: &Trace,
+    start: (Mode, &[f64]),
+    (target, file): (&Target, Option<AtomicFile>),
+    out: &mut dyn Write,
+) -> anyhow::Result<Option<String>> {
     let model = sim.system();
-    let has_energy = model.energy(start.1, &start.2).is_some();
+    let has_energy = model.energy(start.0, start.1).is_some();
     let energy_fn = |mode: Mode, x: &[f64]| model.energy(mode, x);
     let energy = has_energy.then_some(&energy_fn as EnergyFn<'_>);
-
-    let trace_line = match (&target, file) {
+    Ok(match (target, file) {
         (Target::File(_), Some(file)) => {
             let shown = file.path().display().to_string();
             file.commit(|w| trace.write_csv(w, energy))?;
@@ -309,22 +317,7 @@ pub fn execute(args: &RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyh
             Some(format!("stdout ({} rows)", trace.rows.len()))
         }
         _ => None,
-    };
-
-    let summary = Summary {
-        scenario: &scenario,
-        sim: &sim,
-        outcome: &outcome,
-        trace: &trace,
-        start: (start.1, &start.2),
-        trace_line,
-        pushes: pushed,
-    };
-    let text = summary.render();
-    let dest: &mut dyn Write = if target == Target::Stdout { err } else { out };
-    dest.write_all(text.as_bytes())?;
-    dest.flush()?;
-    Ok(())
+    })
 }
 
 /// What `moit run` reports after a run.
@@ -339,6 +332,28 @@ struct Summary<'a> {
 }
 
 impl Summary<'_> {
+    /// The number of events; for an event-driven model, by guard and their mean interval.
+    fn events_text(&self) -> String {
+        let model: &dyn Model = self.sim.system().as_ref();
+        let event_driven = (0..model.mode_count()).any(|m| !model.guards(m).is_empty());
+        let mut events = self.sim.events().to_string();
+        if event_driven {
+            let mut by_guard: BTreeMap<&str, usize> = BTreeMap::new();
+            for e in &self.trace.events {
+                *by_guard.entry(e.guard_name).or_default() += 1;
+            }
+            if !by_guard.is_empty() {
+                let parts: Vec<String> = by_guard.iter().map(|(g, n)| format!("{g} {n}")).collect();
+                events.push_str(&format!(" ({})", parts.join(", ")));
+            }
+            match mean_interval(self.trace) {
+                Some(dt) => events.push_str(&format!(", mean interval {} s", g6(dt))),
+                None => events.push_str(", mean interval n/a (fewer than 2 events)"),
+            }
+        }
+        events
+    }
+
     fn render(&self) -> String {
         let s = self.scenario;
         let sim = self.sim;
@@ -380,22 +395,7 @@ impl Summary<'_> {
         t.row(["steps".to_string(), sim.steps().to_string()]);
         t.row(["rhs evals".to_string(), sim.rhs_evals().to_string()]);
 
-        let event_driven = (0..model.mode_count()).any(|m| !model.guards(m).is_empty());
-        let mut events = sim.events().to_string();
-        if event_driven {
-            let mut by_guard: BTreeMap<&str, usize> = BTreeMap::new();
-            for e in &self.trace.events {
-                *by_guard.entry(e.guard_name).or_default() += 1;
-            }
-            if !by_guard.is_empty() {
-                let parts: Vec<String> = by_guard.iter().map(|(g, n)| format!("{g} {n}")).collect();
-                events.push_str(&format!(" ({})", parts.join(", ")));
-            }
-            match mean_interval(self.trace) {
-                Some(dt) => events.push_str(&format!(", mean interval {} s", g6(dt))),
-                None => events.push_str(", mean interval n/a (fewer than 2 events)"),
-            }
-        }
+        let events = self.events_text();
         t.row(["events".to_string(), events]);
         if !self.pushes.is_empty() {
             t.row(["pushes".to_string(), self.pushes.join("; ")]);
@@ -446,52 +446,4 @@ fn state_text(model: &dyn Model, mode: Mode, x: &[f64]) -> String {
 
 fn method_text(m: &Method) -> String {
     m.to_string()
-}
-
-/// A number with about 6 significant digits (like C's `%g`), for the summary. The CSV
-/// keeps full precision.
-pub fn g6(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() {
-        return if x == 0.0 { "0".into() } else { x.to_string() };
-    }
-    let exp = x.abs().log10().floor() as i32;
-    if (-4..6).contains(&exp) {
-        let decimals = (5 - exp).max(0) as usize;
-        let s = format!("{x:.decimals$}");
-        let s = if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            s
-        };
-        if s == "-0" { "0".into() } else { s }
-    } else {
-        let s = format!("{x:.5e}");
-        match s.split_once('e') {
-            Some((mant, e)) => {
-                let mant = if mant.contains('.') {
-                    mant.trim_end_matches('0').trim_end_matches('.')
-                } else {
-                    mant
-                };
-                format!("{mant}e{e}")
-            }
-            None => s,
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn g6_formats_like_percent_g() {
-        assert_eq!(g6(0.0), "0");
-        assert_eq!(g6(49.05), "49.05");
-        assert_eq!(g6(9.091367218282862), "9.09137");
-        assert_eq!(g6(-1.5e-12), "-1.5e-12");
-        assert_eq!(g6(1234567.0), "1.23457e6");
-        assert_eq!(g6(0.000123456789), "0.000123457");
-        assert_eq!(g6(100000.0), "100000");
-    }
 }

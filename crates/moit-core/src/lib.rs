@@ -40,6 +40,7 @@
 
 pub mod actions;
 pub mod analysis;
+pub mod basin_plan;
 pub mod compose;
 pub mod cost;
 pub mod cpg;

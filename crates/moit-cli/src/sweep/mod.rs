@@ -22,11 +22,12 @@
 //! content is bit-identical for any thread count, and the rows of shards merged by
 //! `moit merge` are exactly the unsharded run's.
 
-use std::collections::BTreeMap;
-use std::fs::{File, OpenOptions};
-use std::io::{BufRead, BufReader, Seek, SeekFrom, Write};
+mod resume;
+mod rows;
+
+use std::fs::File;
+use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::sync::{Condvar, Mutex, mpsc};
 use std::time::Instant;
 
 use anyhow::{Context, bail};
@@ -34,9 +35,13 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use moit_core::prelude::*;
 
+pub use resume::part_path;
+pub use rows::run_rows;
+
+use crate::common::{MetricsArgs, OutputFile, ScenarioArgs, ThreadsArgs};
 use crate::grid::{self, Points};
 use crate::metrics::{self, MetricsOptions, PointMetrics};
-use crate::run::load_scenario;
+use crate::output::{csv_line, num};
 
 /// Rows each worker may run ahead of the writer (the reorder window per thread).
 pub const WINDOW_PER_THREAD: usize = 64;
@@ -67,13 +72,9 @@ pub const METRIC_COLUMNS: [&str; 9] = [
                         --shard 3/8 -o part3.csv --resume"
 )]
 pub struct SweepArgs {
-    /// A built-in scenario (see `moit scenarios`) or the path of a scenario .toml file.
-    #[arg(value_name = "SCENARIO")]
-    pub scenario: String,
-
-    /// Override a parameter for every point, e.g. `--set alpha=0.3` (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
+    /// The scenario every point starts from, and its `--set`s (for every point).
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
 
     /// Vary a parameter (`moit params MODEL`) or an initial-state component (a state
     /// name, or initial.NAME) over COUNT evenly spaced values from START to STOP
@@ -86,12 +87,12 @@ pub struct SweepArgs {
     pub list: Option<PathBuf>,
 
     /// The output CSV file.
-    #[arg(short, long, value_name = "FILE")]
-    pub output: PathBuf,
+    #[command(flatten)]
+    pub output: OutputFile,
 
-    /// Worker threads [default: all cores].
-    #[arg(long, value_name = "N")]
-    pub threads: Option<usize>,
+    /// The worker threads.
+    #[command(flatten)]
+    pub threads: ThreadsArgs,
 
     /// Run only the K-th of N slices (the points with index % N == K - 1), for job
     /// arrays; join the shard files with `moit merge`.
@@ -103,13 +104,9 @@ pub struct SweepArgs {
     #[arg(long)]
     pub resume: bool,
 
-    /// Converged when the free coordinates are within TOL of the fixed point.
-    #[arg(long, value_name = "TOL", default_value_t = MetricsOptions::default().tol)]
-    pub tol: f64,
-
-    /// Returns to the section before a point counts as not converged.
-    #[arg(long, value_name = "N", default_value_t = MetricsOptions::default().max_returns)]
-    pub max_returns: usize,
+    /// The convergence settings.
+    #[command(flatten)]
+    pub metrics: MetricsArgs,
 }
 
 /// A `--shard K/N`.
@@ -214,188 +211,9 @@ impl Sweep {
     }
 }
 
-/// A number in Rust's shortest round-trip form.
-pub fn num(v: f64) -> String {
-    v.to_string()
-}
-
-/// Cells as one CSV line, quoted where needed.
-pub fn csv_line<S: AsRef<str>>(cells: &[S]) -> String {
-    let mut w = csv::WriterBuilder::new()
-        .terminator(csv::Terminator::Any(b'\n'))
-        .from_writer(Vec::new());
-    // Writing to memory cannot fail.
-    let _ = w.write_record(cells.iter().map(|c| c.as_ref()));
-    let bytes = w.into_inner().unwrap_or_default();
-    String::from_utf8_lossy(&bytes).into_owned()
-}
-
-/// Compute the points `shard.index(p)` for `p` in `from..count` on `threads` workers and
-/// hand the rows to `sink` in order. Memory: at most `WINDOW_PER_THREAD × threads` rows.
-pub fn run_rows(
-    sweep: &Sweep,
-    shard: Shard,
-    from: usize,
-    threads: usize,
-    sink: &mut dyn FnMut(&str) -> anyhow::Result<()>,
-) -> anyhow::Result<()> {
-    let count = shard.count(sweep.points.len());
-    if from >= count {
-        return Ok(());
-    }
-    let threads = threads.max(1);
-    let window = WINDOW_PER_THREAD * threads;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .context("cannot start the worker threads")?;
-    struct Window {
-        next: usize,
-        written: usize,
-        stop: bool,
-    }
-    let state = Mutex::new(Window {
-        next: from,
-        written: from,
-        stop: false,
-    });
-    let turn = Condvar::new();
-    let (tx, rx) = mpsc::channel::<(usize, String)>();
-    let mut result = Ok(());
-    pool.in_place_scope(|scope| {
-        for _ in 0..threads {
-            let tx = tx.clone();
-            let (state, turn) = (&state, &turn);
-            scope.spawn(move |_| {
-                loop {
-                    let p = {
-                        let Ok(mut w) = state.lock() else { return };
-                        while !w.stop && w.next < count && w.next >= w.written + window {
-                            w = match turn.wait(w) {
-                                Ok(w) => w,
-                                Err(_) => return,
-                            };
-                        }
-                        if w.stop || w.next >= count {
-                            return;
-                        }
-                        w.next += 1;
-                        w.next - 1
-                    };
-                    let row = sweep.row(shard.index(p));
-                    if tx.send((p, row)).is_err() {
-                        return;
-                    }
-                }
-            });
-        }
-        drop(tx);
-        let mut pending: BTreeMap<usize, String> = BTreeMap::new();
-        let mut next = from;
-        'rows: for (p, row) in rx.iter() {
-            pending.insert(p, row);
-            while let Some(row) = pending.remove(&next) {
-                if let Err(e) = sink(&row) {
-                    result = Err(e);
-                    break 'rows;
-                }
-                next += 1;
-                if let Ok(mut w) = state.lock() {
-                    w.written = next;
-                }
-                turn.notify_all();
-            }
-        }
-        if let Ok(mut w) = state.lock() {
-            w.stop = true;
-        }
-        turn.notify_all();
-        // Dropping the receiver here makes any worker still sending stop.
-        drop(rx);
-    });
-    result
-}
-
-/// The file a sweep streams to until it is complete.
-pub fn part_path(output: &Path) -> PathBuf {
-    let mut name = output.file_name().unwrap_or_default().to_os_string();
-    name.push(".part");
-    output.with_file_name(name)
-}
-
-/// What an existing file holds: how many of this sweep's rows, up to which byte.
-struct Existing {
-    rows: usize,
-    valid_len: u64,
-    header_ok: bool,
-}
-
-/// Read a file of this sweep: the header must match, the rows must be the slice's first
-/// points in order with the varied values of this grid; a partial last line is dropped.
-fn scan(path: &Path, sweep: &Sweep, shard: Shard) -> anyhow::Result<Existing> {
-    let shown = path.display();
-    let file = File::open(path).with_context(|| format!("--resume: cannot read {shown}"))?;
-    let mut reader = BufReader::new(file);
-    let header = sweep.header_line();
-    let keys = sweep.points.keys.len();
-    let count = shard.count(sweep.points.len());
-    let mut line = Vec::new();
-    let mut offset = 0u64;
-    let mut rows = 0usize;
-    let mut header_ok = false;
-    let mut line_no = 0usize;
-    loop {
-        line.clear();
-        let n = reader
-            .read_until(b'\n', &mut line)
-            .with_context(|| format!("--resume: cannot read {shown}"))?;
-        if n == 0 || line.last() != Some(&b'\n') {
-            // End of file, or a partial last line (a write cut short): dropped.
-            break;
-        }
-        line_no += 1;
-        let text = String::from_utf8_lossy(&line);
-        if !header_ok {
-            if text != header {
-                bail!(
-                    "--resume: {shown} is not a file of this sweep: its header is {} but \
-                     this command writes {} (use another -o, or delete the file)",
-                    text.trim_end(),
-                    header.trim_end()
-                );
-            }
-            header_ok = true;
-        } else {
-            if rows >= count {
-                bail!("--resume: {shown} line {line_no}: more rows than this sweep has ({count})");
-            }
-            let expected = shard.index(rows);
-            let cells: Vec<&str> = text.trim_end().splitn(keys + 2, ',').collect();
-            let values = sweep.points.values(expected);
-            let same = cells.len() == keys + 2
-                && cells[0] == expected.to_string()
-                && values.iter().zip(&cells[1..]).all(|(v, c)| num(*v) == *c);
-            if !same {
-                bail!(
-                    "--resume: {shown} line {line_no} is not point {expected} of this sweep \
-                     (a different grid or --shard? use another -o, or delete the file)"
-                );
-            }
-            rows += 1;
-        }
-        offset += n as u64;
-    }
-    Ok(Existing {
-        rows,
-        valid_len: offset,
-        header_ok,
-    })
-}
-
 /// Build the sweep from the arguments (every check before any file is touched).
 pub fn prepare(args: &SweepArgs) -> anyhow::Result<Sweep> {
-    let mut base = load_scenario(&args.scenario)?;
-    crate::run::apply_sets(&mut base, &args.set)?;
+    let base = args.scenario.load()?;
     let points = match &args.list {
         Some(path) => Points::list(path, &base)?,
         None => {
@@ -413,28 +231,12 @@ pub fn prepare(args: &SweepArgs) -> anyhow::Result<Sweep> {
             Points::grid("--vary", ranges, &base)?
         }
     };
-    let options = MetricsOptions {
-        tol: args.tol,
-        max_returns: args.max_returns,
-        ..MetricsOptions::default()
-    };
-    options
-        .validate()
-        .with_context(|| format!("--tol {} --max-returns {}", args.tol, args.max_returns))?;
+    let options = args.metrics.options()?;
     Ok(Sweep {
         base,
         points,
         options,
     })
-}
-
-/// Check `--threads`: absent means all cores.
-pub fn threads(arg: Option<usize>) -> anyhow::Result<usize> {
-    match arg {
-        Some(0) => bail!("--threads 0: the number of worker threads must be at least 1"),
-        Some(n) => Ok(n),
-        None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
-    }
 }
 
 /// `moit sweep`.
@@ -444,8 +246,8 @@ pub fn execute(args: &SweepArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         Some(s) => Shard::parse(s)?,
         None => Shard::ALL,
     };
-    let threads = threads(args.threads)?;
-    let output = &args.output;
+    let threads = args.threads.count()?;
+    let output = &args.output.output;
     let shown = output.display().to_string();
     if output.as_os_str() == "-" {
         bail!("-o -: a sweep streams to a file (so it can resume); give a file name");
@@ -456,75 +258,16 @@ pub fn execute(args: &SweepArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let part = part_path(output);
     let count = shard.count(sweep.points.len());
 
-    // The file to continue, if any.
-    let existing = if args.resume {
-        if part.exists() {
-            Some(scan(&part, &sweep, shard)?)
-        } else if output.exists() {
-            let e = scan(output, &sweep, shard)?;
-            std::fs::rename(output, &part)
-                .with_context(|| format!("--resume: cannot move {shown} to {}", part.display()))?;
-            Some(e)
-        } else {
-            None
-        }
-    } else {
-        if part.exists() {
-            bail!(
-                "output {shown}: {} is left from an interrupted sweep: add --resume to \
-                 continue it, or delete it",
-                part.display()
-            );
-        }
-        None
-    };
-
-    let mut file = match &existing {
-        Some(e) => {
-            let mut f = OpenOptions::new()
-                .write(true)
-                .open(&part)
-                .with_context(|| format!("output {}: cannot open", part.display()))?;
-            f.set_len(e.valid_len)
-                .and_then(|()| f.seek(SeekFrom::End(0)).map(|_| ()))
-                .with_context(|| format!("output {}: cannot repair", part.display()))?;
-            f
-        }
-        None => File::create(&part).with_context(|| {
-            format!(
-                "output {shown}: cannot create {} (is the directory writable?)",
-                part.display()
-            )
-        })?,
-    };
-    let mut done = existing.as_ref().map_or(0, |e| e.rows);
+    let existing = resume::existing(args.resume, output, &part, &sweep, shard)?;
+    let mut file = resume::open_part(existing.as_ref(), output, &part)?;
     if !existing.as_ref().is_some_and(|e| e.header_ok) {
         file.write_all(sweep.header_line().as_bytes())
             .with_context(|| format!("output {}: write failed", part.display()))?;
     }
-    let resumed = done;
+    let resumed = existing.as_ref().map_or(0, |e| e.rows);
 
-    let bar = ProgressBar::with_draw_target(Some(count as u64), ProgressDrawTarget::stderr());
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} points  {per_sec}  {elapsed_precise} elapsed, ETA {eta}",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    bar.set_position(done as u64);
-    bar.reset_eta();
     let started = Instant::now();
-    let part_shown = part.display().to_string();
-    let mut sink = |row: &str| -> anyhow::Result<()> {
-        // One write per row, straight to the file (no buffer to lose on kill -9).
-        file.write_all(row.as_bytes())
-            .with_context(|| format!("output {part_shown}: write failed"))?;
-        done += 1;
-        bar.inc(1);
-        Ok(())
-    };
-    run_rows(&sweep, shard, resumed, threads, &mut sink)?;
-    bar.finish_and_clear();
+    stream(&sweep, shard, (resumed, count), threads, &mut file, &part)?;
     file.sync_all()
         .with_context(|| format!("output {}: sync failed", part.display()))?;
     drop(file);
@@ -534,22 +277,64 @@ pub fn execute(args: &SweepArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             part.display()
         )
     })?;
-
     let secs = started.elapsed().as_secs_f64();
+    let total = sweep.points.len();
+    writeln!(
+        out,
+        "{shown}: {}",
+        report(shard, total, (count, resumed), threads, secs)
+    )?;
+    Ok(())
+}
+
+/// Run the rows after the `resumed` ones into `file`, one write per row, with a progress
+/// bar on stderr.
+fn stream(
+    sweep: &Sweep,
+    shard: Shard,
+    (resumed, count): (usize, usize),
+    threads: usize,
+    file: &mut File,
+    part: &Path,
+) -> anyhow::Result<()> {
+    let bar = ProgressBar::with_draw_target(Some(count as u64), ProgressDrawTarget::stderr());
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} points  {per_sec}  {elapsed_precise} elapsed, ETA {eta}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar.set_position(resumed as u64);
+    bar.reset_eta();
+    let part_shown = part.display().to_string();
+    let mut sink = |row: &str| -> anyhow::Result<()> {
+        // One write per row, straight to the file (no buffer to lose on kill -9).
+        file.write_all(row.as_bytes())
+            .with_context(|| format!("output {part_shown}: write failed"))?;
+        bar.inc(1);
+        Ok(())
+    };
+    run_rows(sweep, shard, resumed, threads, &mut sink)?;
+    bar.finish_and_clear();
+    Ok(())
+}
+
+/// The summary line after the file name: rows, computed and kept, time and rate.
+fn report(
+    shard: Shard,
+    total: usize,
+    (count, resumed): (usize, usize),
+    threads: usize,
+    secs: f64,
+) -> String {
     let computed = count - resumed;
     let shard_text = if shard == Shard::ALL {
         String::new()
     } else {
-        format!(
-            ", shard {}/{} of {} points",
-            shard.k,
-            shard.n,
-            sweep.points.len()
-        )
+        format!(", shard {}/{} of {total} points", shard.k, shard.n)
     };
-    writeln!(
-        out,
-        "{shown}: {count} rows ({computed} computed, {resumed} kept{shard_text}) in {secs:.2} s \
+    format!(
+        "{count} rows ({computed} computed, {resumed} kept{shard_text}) in {secs:.2} s \
          on {threads} thread{}{}",
         if threads == 1 { "" } else { "s" },
         if computed > 0 && secs > 0.0 {
@@ -557,8 +342,7 @@ pub fn execute(args: &SweepArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         } else {
             String::new()
         }
-    )?;
-    Ok(())
+    )
 }
 
 #[cfg(test)]
@@ -581,10 +365,5 @@ mod tests {
         assert!(Shard::parse("0/2").is_err());
         assert!(Shard::parse("1/0").is_err());
         assert_eq!(Shard::parse("2/2").unwrap(), Shard { k: 2, n: 2 });
-    }
-
-    #[test]
-    fn csv_lines_quote_what_needs_it() {
-        assert_eq!(csv_line(&["a", "b,c"]), "a,\"b,c\"\n");
     }
 }
