@@ -23,9 +23,9 @@ use moit_core::scenario::Scenario;
 use rayon::prelude::*;
 
 use crate::common::{MetricsArgs, OutputFile, ScenarioArgs, ThreadsArgs};
+use crate::figure::{self, HeatCell, HeatMap};
 use crate::grid::{self, Range, Target};
 use crate::output::{AtomicFile, csv_line, num};
-use crate::figure::{self, HeatCell, HeatMap};
 
 /// Arguments of `moit basin`.
 #[derive(Debug, Args)]
@@ -133,8 +133,12 @@ pub fn execute(args: &BasinArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         .num_threads(threads)
         .build()
         .context("cannot start the worker threads")?;
-    let cells: Vec<BasinPoint> =
-        pool.install(|| (0..cells_total).into_par_iter().map(|i| plan.cell(i)).collect());
+    let cells: Vec<BasinPoint> = pool.install(|| {
+        (0..cells_total)
+            .into_par_iter()
+            .map(|i| plan.cell(i))
+            .collect()
+    });
 
     file.commit(|w| write_cells(w, [&rx.key, &ry.key], &cells))?;
     writeln!(

@@ -15,17 +15,19 @@ use anyhow::Context;
 use clap::Args;
 use serde_json::{Map, Value, json};
 
-use crate::metrics::{self, Cycle, MetricsOptions};
 use crate::common::ScenarioArgs;
+use crate::metrics::{self, Cycle, MetricsOptions};
 use crate::output::g6;
 use crate::table::Table;
 
 /// Arguments of `moit cycle`.
 #[derive(Debug, Args)]
-#[command(after_help = "The search for the cycle starts from the scenario's initial state.\n\n\
+#[command(
+    after_help = "The search for the cycle starts from the scenario's initial state.\n\n\
                         Examples:\n  \
                         moit cycle rimless-wheel\n  \
-                        moit cycle rimless-wheel --set slope=0.1 --json")]
+                        moit cycle rimless-wheel --set slope=0.1 --json"
+)]
 pub struct CycleArgs {
     /// The scenario (its initial state is the start of the search) and its `--set`s.
     #[command(flatten)]

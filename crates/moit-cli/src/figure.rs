@@ -11,7 +11,6 @@
 //!   files    written to a temporary file next to the output and renamed when complete
 //! ```
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Once;
 

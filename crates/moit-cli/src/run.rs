@@ -225,10 +225,7 @@ pub fn execute(args: &RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyh
 }
 
 /// The scenario's simulation; a state that the `--set`s made invalid says so.
-fn simulation(
-    scenario: &Scenario,
-    sets: &[String],
-) -> anyhow::Result<Simulation<Box<dyn Model>>> {
+fn simulation(scenario: &Scenario, sets: &[String]) -> anyhow::Result<Simulation<Box<dyn Model>>> {
     match scenario.simulation() {
         Ok(sim) => Ok(sim),
         Err(e @ moit_core::Error::OutOfRange { .. }) if !sets.is_empty() => {

@@ -59,7 +59,8 @@ fn top_level_help_names_every_subcommand_and_its_examples_parse() {
     let examples = assert_examples_parse("moit --help", &after);
     for name in subcommands() {
         assert!(
-            help.lines().any(|l| l.trim_start().starts_with(&format!("{name} "))),
+            help.lines()
+                .any(|l| l.trim_start().starts_with(&format!("{name} "))),
             "moit --help does not list {name}:\n{help}"
         );
         assert!(
@@ -95,8 +96,7 @@ fn every_subcommand_has_help_and_its_examples_parse() {
             .unwrap_or_default();
         for line in assert_examples_parse(&format!("moit {name} --help"), &after) {
             assert!(
-                line.split_whitespace().nth(1) == Some(name)
-                    || line.starts_with("moit run "),
+                line.split_whitespace().nth(1) == Some(name) || line.starts_with("moit run "),
                 "moit {name} --help: the example `{line}` is of another command"
             );
         }

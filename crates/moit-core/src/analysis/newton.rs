@@ -130,12 +130,12 @@ impl<S: HybridSystem> PoincareMap<S> {
                 });
             }
             iterations += 1;
-            (y, ret, res) = self
-                .newton_step(&y, &ret, res, opts)?
-                .ok_or(AnalysisError::NewtonFailed {
-                    iterations,
-                    residual: res,
-                })?;
+            (y, ret, res) =
+                self.newton_step(&y, &ret, res, opts)?
+                    .ok_or(AnalysisError::NewtonFailed {
+                        iterations,
+                        residual: res,
+                    })?;
         }
         let dp = self.jacobian(&y, opts.fd_step)?;
         if dp.iter().any(|v| !v.is_finite()) {

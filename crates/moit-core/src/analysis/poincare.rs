@@ -367,5 +367,4 @@ impl<S: HybridSystem> PoincareMap<S> {
         }
         Ok(j)
     }
-
 }
