@@ -43,6 +43,7 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod basin_plan;
 pub mod compose;
 pub mod cost;
 pub mod cpg;
