@@ -3,3 +3,42 @@
 #![doc = include_str!("../README.md")]
 
 pub use moit_core::*;
+
+// The docs/ pages' Rust examples run as doc tests too (`cargo test --doc`). Compiled in
+// only under `cfg(doctest)`, they add nothing to the crate's API or its rendered docs.
+
+#[cfg(doctest)]
+#[doc = include_str!("../docs/app.md")]
+pub struct AppDoc;
+
+#[cfg(doctest)]
+#[doc = include_str!("../docs/cli.md")]
+pub struct CliDoc;
+
+#[cfg(doctest)]
+#[doc = include_str!("../docs/engine.md")]
+pub struct EngineDoc;
+
+#[cfg(doctest)]
+#[doc = include_str!("../docs/experiments.md")]
+pub struct ExperimentsDoc;
+
+#[cfg(doctest)]
+#[doc = include_str!("../docs/game.md")]
+pub struct GameDoc;
+
+#[cfg(doctest)]
+#[doc = include_str!("../docs/models.md")]
+pub struct ModelsDoc;
+
+#[cfg(doctest)]
+#[doc = include_str!("../docs/performance.md")]
+pub struct PerformanceDoc;
+
+#[cfg(doctest)]
+#[doc = include_str!("../docs/scenarios.md")]
+pub struct ScenariosDoc;
+
+#[cfg(doctest)]
+#[doc = include_str!("../docs/verification.md")]
+pub struct VerificationDoc;
