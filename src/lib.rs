@@ -10,3 +10,46 @@ pub mod terrain {
     pub use moit_core::models::terrain_walker::*;
     pub use moit_core::terrain::*;
 }
+
+// The docs/ pages' Rust examples run as doc tests too (`cargo test --doc`). Compiled in
+// only under `cfg(doctest)`, they add nothing to the crate's API or its rendered docs.
+
+#[cfg(doctest)]
+#[doc = include_str!("../docs/architecture.md")]
+pub struct ArchitectureDoc;
+
+#[cfg(doctest)]
+#[doc = include_str!("../docs/app.md")]
+pub struct AppDoc;
+
+#[cfg(doctest)]
+#[doc = include_str!("../docs/cli.md")]
+pub struct CliDoc;
+
+#[cfg(doctest)]
+#[doc = include_str!("../docs/engine.md")]
+pub struct EngineDoc;
+
+#[cfg(doctest)]
+#[doc = include_str!("../docs/experiments.md")]
+pub struct ExperimentsDoc;
+
+#[cfg(doctest)]
+#[doc = include_str!("../docs/game.md")]
+pub struct GameDoc;
+
+#[cfg(doctest)]
+#[doc = include_str!("../docs/models.md")]
+pub struct ModelsDoc;
+
+#[cfg(doctest)]
+#[doc = include_str!("../docs/performance.md")]
+pub struct PerformanceDoc;
+
+#[cfg(doctest)]
+#[doc = include_str!("../docs/scenarios.md")]
+pub struct ScenariosDoc;
+
+#[cfg(doctest)]
+#[doc = include_str!("../docs/verification.md")]
+pub struct VerificationDoc;
