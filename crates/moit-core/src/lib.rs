@@ -48,7 +48,7 @@ pub mod experiments;
 pub mod game;
 pub mod hybrid;
 pub mod integrate;
-mod lanes;
+mod numerics;
 pub mod metrics;
 pub mod models;
 pub mod params;

@@ -73,12 +73,12 @@ pub(super) use with_len;
 /// The most components [`Stages::sum_into`] keeps in registers.
 const PAIRED: usize = 16;
 
-use crate::lanes::F2;
+use crate::numerics::lanes::F2;
 
 /// `out[i] = Σ a·k_j[i]` over `terms` (`(j, a)`, `j` 1-based), added in the terms'
 /// order from 0 as in the published methods, so each component's sum is the same
 /// additions whatever the layout. For the walkers' lengths the sums are kept two
-/// components to a register ([`F2`](crate::lanes::F2)): with a constant `n` ([`with_len`]) a term
+/// components to a register ([`F2`](crate::numerics::lanes::F2)): with a constant `n` ([`with_len`]) a term
 /// costs one packed load, multiply and add per two components. `k` holds the stages
 /// stage by stage (`k[(j - 1) n + i]`).
 #[inline(always)]

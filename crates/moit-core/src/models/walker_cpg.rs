@@ -388,14 +388,16 @@ impl EntrainedCycle {
     }
 }
 
-/// The thesis's mass distribution ratio `α_m = m_h / m_s` (6.2.2).
+/// The thesis's mass distribution ratio `α_m = m_h / m_s` (6.2.2; the same as
+/// [`KneedWalker::mass_ratio`]).
 pub fn mass_ratio(w: &KneedWalker) -> f64 {
-    w.m_h / w.m_s
+    w.mass_ratio()
 }
 
-/// The thesis's leg length ratio `α_l = l_t / l_s` (6.2.2).
+/// The thesis's leg length ratio `α_l = l_t / l_s` (6.2.2; the same as
+/// [`KneedWalker::length_ratio`]).
 pub fn length_ratio(w: &KneedWalker) -> f64 {
-    w.thigh_length() / w.shank_length()
+    w.length_ratio()
 }
 
 /// The thesis's unbalanced mass ratio `α_b` = left leg mass / right leg mass (6.2.2).
@@ -406,7 +408,8 @@ pub fn unbalance_ratio(w: &KneedWalker) -> f64 {
 /// `w` with the unbalanced mass ratio `α_b` = left / right leg mass (thesis 6.2.2): the
 /// left leg's thigh and shank become `2 α_b / (1 + α_b) (m_t, m_s)`, the right leg's
 /// `2 / (1 + α_b) (m_t, m_s)`, keeping the total mass, each leg's thigh/shank ratio and
-/// where the masses sit ([`KneedWalker::leg_mass_factors`]).
+/// where the masses sit ([`KneedWalker::leg_mass_factors`]; the same as
+/// [`KneedWalker::with_unbalance_ratio`]).
 ///
 /// ```
 /// use moit_core::models::{KneedWalker, walker_cpg::with_unbalance_ratio};
@@ -420,12 +423,13 @@ pub fn unbalance_ratio(w: &KneedWalker) -> f64 {
 /// assert!((legs.stance_thigh / legs.swing_thigh - 1.3).abs() < 1e-12);
 /// ```
 pub fn with_unbalance_ratio(w: &KneedWalker, alpha_b: f64) -> KneedWalker {
-    KneedWalker { alpha_b, ..*w }
+    w.with_unbalance_ratio(alpha_b)
 }
 
 /// `w` with the mass distribution ratio `α_m = m_h / m_s` (thesis 6.2.2), keeping the
 /// total mass `m_h + 2 (m_t + m_s)` and the thigh/shank mass ratio `m_t / m_s`:
-/// `m_s = M / (α_m + 2 (1 + m_t/m_s))`, `m_t = (m_t/m_s) m_s`, `m_h = α_m m_s`.
+/// `m_s = M / (α_m + 2 (1 + m_t/m_s))`, `m_t = (m_t/m_s) m_s`, `m_h = α_m m_s`
+/// (the same as [`KneedWalker::with_mass_ratio`]).
 ///
 /// ```
 /// use moit_core::models::{KneedWalker, walker_cpg::{mass_ratio, with_mass_ratio}};
@@ -436,19 +440,13 @@ pub fn with_unbalance_ratio(w: &KneedWalker, alpha_b: f64) -> KneedWalker {
 /// assert!((h.m_t / h.m_s - w.m_t / w.m_s).abs() < 1e-12);
 /// ```
 pub fn with_mass_ratio(w: &KneedWalker, alpha_m: f64) -> KneedWalker {
-    let r = w.m_t / w.m_s;
-    let m_s = w.total_mass() / (alpha_m + 2.0 * (1.0 + r));
-    KneedWalker {
-        m_h: alpha_m * m_s,
-        m_t: r * m_s,
-        m_s,
-        ..*w
-    }
+    w.with_mass_ratio(alpha_m)
 }
 
 /// `w` with the leg length ratio `α_l = l_t / l_s` (thesis 6.2.2), keeping the leg
 /// length `L` and where each mass sits along its segment: `l_s = L / (1 + α_l)`,
-/// `l_t = α_l l_s`, `a1, b1` scaled with `l_s`, `a2, b2` with `l_t`.
+/// `l_t = α_l l_s`, `a1, b1` scaled with `l_s`, `a2, b2` with `l_t`
+/// (the same as [`KneedWalker::with_length_ratio`]).
 ///
 /// ```
 /// use moit_core::models::{KneedWalker, walker_cpg::{length_ratio, with_length_ratio}};
@@ -458,17 +456,7 @@ pub fn with_mass_ratio(w: &KneedWalker, alpha_m: f64) -> KneedWalker {
 /// assert!((s.leg_length() - w.leg_length()).abs() < 1e-12);
 /// ```
 pub fn with_length_ratio(w: &KneedWalker, alpha_l: f64) -> KneedWalker {
-    let l = w.leg_length();
-    let ls = l / (1.0 + alpha_l);
-    let lt = alpha_l * ls;
-    let (ks, kt) = (ls / w.shank_length(), lt / w.thigh_length());
-    KneedWalker {
-        a1: w.a1 * ks,
-        b1: w.b1 * ks,
-        a2: w.a2 * kt,
-        b2: w.b2 * kt,
-        ..*w
-    }
+    w.with_length_ratio(alpha_l)
 }
 
 crate::hybrid::delegate_hybrid_system!([] KneedWalkerCpg, |s| s.system);
