@@ -53,14 +53,21 @@
 use crate::Error;
 use crate::analysis::{AnalysisError, FixedPoint, NewtonOptions, PoincareMap, Section};
 use crate::compose::Coupled;
-use crate::cpg::{CpgCoupling, Drive, MATSUOKA_PARAMS, Matsuoka};
+use crate::cpg::{
+    CpgCoupling, Drive, MATSUOKA_C1, MATSUOKA_C2, MATSUOKA_C3, MATSUOKA_H_I, MATSUOKA_H_O,
+    MATSUOKA_TAU1, MATSUOKA_TAU2, Matsuoka,
+};
 use crate::hybrid::Mode;
 use crate::params::{ParamSpec, Params};
 use crate::pose::Drawing;
 use crate::sim::SimOptions;
 
+use super::kneed_walker::{
+    KW_A1, KW_A2, KW_ALPHA_B, KW_ALPHA_L, KW_ALPHA_M, KW_B1, KW_B2, KW_G, KW_M_H, KW_M_S, KW_M_T,
+    KW_SLOPE,
+};
 use super::kneed_walker::{kneed_cycle_spec, kneed_pushed};
-use super::{Ground, KNEED_WALKER_PARAMS, KneedWalker, Model, ModelInfo, ModelKind, Motion};
+use super::{Ground, KneedWalker, Model, ModelInfo, ModelKind, Motion};
 use crate::analysis::CycleSpec;
 use crate::hybrid::Invariants;
 
@@ -76,44 +83,55 @@ const H_O: f64 = 0.5;
 /// Parameter table of [`KneedWalkerCpg`]: the walker's (level ground by default) and the
 /// CPG's (defaults found by a search, see the module docs).
 pub const KNEED_WALKER_CPG_PARAMS: &[ParamSpec] = &[
-    KNEED_WALKER_PARAMS[0],
-    KNEED_WALKER_PARAMS[1],
-    KNEED_WALKER_PARAMS[2],
-    KNEED_WALKER_PARAMS[3],
-    KNEED_WALKER_PARAMS[4],
-    KNEED_WALKER_PARAMS[5],
-    KNEED_WALKER_PARAMS[6],
-    ParamSpec {
-        default: SLOPE,
-        ..KNEED_WALKER_PARAMS[7]
-    },
-    KNEED_WALKER_PARAMS[8],
-    MATSUOKA_PARAMS[0],
-    MATSUOKA_PARAMS[1],
-    MATSUOKA_PARAMS[2],
-    ParamSpec {
-        default: TAU1,
-        ..MATSUOKA_PARAMS[3]
-    },
-    ParamSpec {
-        default: 2.0 * TAU1,
-        ..MATSUOKA_PARAMS[4]
-    },
-    ParamSpec {
-        default: H_I,
-        doc: "input gain: u_i = h_i (q1 - q2), the hip angle (1/rad)",
-        ..MATSUOKA_PARAMS[5]
-    },
-    ParamSpec {
-        default: H_O,
-        doc: "output gain: hip torque u_o = h_o ([s1]+ - [s2]+) (N m)",
-        ..MATSUOKA_PARAMS[6]
-    },
+    KW_M_H,
+    KW_M_T,
+    KW_M_S,
+    KW_A1,
+    KW_B1,
+    KW_A2,
+    KW_B2,
+    WC_SLOPE,
+    KW_G,
+    MATSUOKA_C1,
+    MATSUOKA_C2,
+    MATSUOKA_C3,
+    WC_TAU1,
+    WC_TAU2,
+    WC_H_I,
+    WC_H_O,
     // Appended last so the earlier entries keep their places.
-    KNEED_WALKER_PARAMS[9],
-    KNEED_WALKER_PARAMS[10],
-    KNEED_WALKER_PARAMS[11],
+    KW_ALPHA_B,
+    KW_ALPHA_M,
+    KW_ALPHA_L,
 ];
+
+/// `slope` of [`KNEED_WALKER_CPG_PARAMS`]: the walker's, level by default.
+pub const WC_SLOPE: ParamSpec = ParamSpec {
+    default: SLOPE,
+    ..KW_SLOPE
+};
+/// `tau1` of [`KNEED_WALKER_CPG_PARAMS`] (default found by the search in the module docs).
+pub const WC_TAU1: ParamSpec = ParamSpec {
+    default: TAU1,
+    ..MATSUOKA_TAU1
+};
+/// `tau2` of [`KNEED_WALKER_CPG_PARAMS`]: twice `tau1`.
+pub const WC_TAU2: ParamSpec = ParamSpec {
+    default: 2.0 * TAU1,
+    ..MATSUOKA_TAU2
+};
+/// `h_i` of [`KNEED_WALKER_CPG_PARAMS`]: the hip angle's gain.
+pub const WC_H_I: ParamSpec = ParamSpec {
+    default: H_I,
+    doc: "input gain: u_i = h_i (q1 - q2), the hip angle (1/rad)",
+    ..MATSUOKA_H_I
+};
+/// `h_o` of [`KNEED_WALKER_CPG_PARAMS`]: the hip torque's gain.
+pub const WC_H_O: ParamSpec = ParamSpec {
+    default: H_O,
+    doc: "output gain: hip torque u_o = h_o ([s1]+ - [s2]+) (N m)",
+    ..MATSUOKA_H_O
+};
 
 /// The coupled system this model is.
 pub type KneedWalkerCpgSystem = Coupled<KneedWalker, Matsuoka, CpgCoupling>;

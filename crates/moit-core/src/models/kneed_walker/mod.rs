@@ -148,71 +148,88 @@ use crate::params::{ParamSpec, Params};
 
 /// Parameter table of [`KneedWalker`] (defaults: Chen 2007 table 3.1 and sec. 3.3).
 pub const KNEED_WALKER_PARAMS: &[ParamSpec] = &[
-    ParamSpec::new("m_h", "kg", 0.5, 1e-3, 100.0, "hip mass (body and hip)"),
-    ParamSpec::new("m_t", "kg", 0.5, 1e-6, 100.0, "thigh point mass (each leg)"),
-    ParamSpec::new(
-        "m_s",
-        "kg",
-        0.05,
-        1e-6,
-        100.0,
-        "shank point mass (each leg; > 0: without it the knee-free phase is singular)",
-    ),
-    ParamSpec::new("a1", "m", 0.375, 1e-3, 10.0, "foot to shank mass"),
-    ParamSpec::new(
-        "b1",
-        "m",
-        0.125,
-        1e-3,
-        10.0,
-        "shank mass to knee (l_s = a1 + b1)",
-    ),
-    ParamSpec::new("a2", "m", 0.175, 1e-3, 10.0, "knee to thigh mass"),
-    ParamSpec::new(
-        "b2",
-        "m",
-        0.325,
-        1e-3,
-        10.0,
-        "thigh mass to hip (l_t = a2 + b2)",
-    ),
-    ParamSpec::new(
-        "slope",
-        "rad",
-        0.0504,
-        -0.5,
-        0.5,
-        "slope angle gamma (> 0: downhill)",
-    ),
-    ParamSpec::new("g", "m/s^2", 9.81, 0.1, 100.0, "gravity"),
-    ParamSpec::new(
-        "alpha_b",
-        "1",
-        1.0,
-        0.5,
-        2.0,
-        "unbalanced mass ratio: left / right leg mass (thesis 6.2.2; the legs' sum, their \
-         thigh/shank ratio and the mass positions kept)",
-    ),
-    ParamSpec::new(
-        "alpha_m",
-        "1",
-        0.0,
-        0.0,
-        100.0,
-        "mass distribution ratio m_h / m_s (thesis 6.2.2): redistributes the masses keeping \
-         their total and m_t / m_s; 0 = the masses as given",
-    ),
-    ParamSpec::new(
-        "alpha_l",
-        "1",
-        0.0,
-        0.0,
-        10.0,
-        "leg length ratio l_t / l_s (thesis 6.2.2): moves the knee keeping the leg length \
-         and where each mass sits along its segment; 0 = the lengths as given",
-    ),
+    KW_M_H, KW_M_T, KW_M_S, KW_A1, KW_B1, KW_A2, KW_B2, KW_SLOPE, KW_G, KW_ALPHA_B, KW_ALPHA_M,
+    KW_ALPHA_L,
 ];
+
+/// `m_h` of [`KNEED_WALKER_PARAMS`] (named so that coupled models take it by name).
+pub const KW_M_H: ParamSpec =
+    ParamSpec::new("m_h", "kg", 0.5, 1e-3, 100.0, "hip mass (body and hip)");
+/// `m_t` of [`KNEED_WALKER_PARAMS`] (named so that coupled models take it by name).
+pub const KW_M_T: ParamSpec =
+    ParamSpec::new("m_t", "kg", 0.5, 1e-6, 100.0, "thigh point mass (each leg)");
+/// `m_s` of [`KNEED_WALKER_PARAMS`] (named so that coupled models take it by name).
+pub const KW_M_S: ParamSpec = ParamSpec::new(
+    "m_s",
+    "kg",
+    0.05,
+    1e-6,
+    100.0,
+    "shank point mass (each leg; > 0: without it the knee-free phase is singular)",
+);
+/// `a1` of [`KNEED_WALKER_PARAMS`] (named so that coupled models take it by name).
+pub const KW_A1: ParamSpec = ParamSpec::new("a1", "m", 0.375, 1e-3, 10.0, "foot to shank mass");
+/// `b1` of [`KNEED_WALKER_PARAMS`] (named so that coupled models take it by name).
+pub const KW_B1: ParamSpec = ParamSpec::new(
+    "b1",
+    "m",
+    0.125,
+    1e-3,
+    10.0,
+    "shank mass to knee (l_s = a1 + b1)",
+);
+/// `a2` of [`KNEED_WALKER_PARAMS`] (named so that coupled models take it by name).
+pub const KW_A2: ParamSpec = ParamSpec::new("a2", "m", 0.175, 1e-3, 10.0, "knee to thigh mass");
+/// `b2` of [`KNEED_WALKER_PARAMS`] (named so that coupled models take it by name).
+pub const KW_B2: ParamSpec = ParamSpec::new(
+    "b2",
+    "m",
+    0.325,
+    1e-3,
+    10.0,
+    "thigh mass to hip (l_t = a2 + b2)",
+);
+/// `slope` of [`KNEED_WALKER_PARAMS`] (named so that coupled models take it by name).
+pub const KW_SLOPE: ParamSpec = ParamSpec::new(
+    "slope",
+    "rad",
+    0.0504,
+    -0.5,
+    0.5,
+    "slope angle gamma (> 0: downhill)",
+);
+/// `g` of [`KNEED_WALKER_PARAMS`] (named so that coupled models take it by name).
+pub const KW_G: ParamSpec = ParamSpec::new("g", "m/s^2", 9.81, 0.1, 100.0, "gravity");
+/// `alpha_b` of [`KNEED_WALKER_PARAMS`] (named so that coupled models take it by name).
+pub const KW_ALPHA_B: ParamSpec = ParamSpec::new(
+    "alpha_b",
+    "1",
+    1.0,
+    0.5,
+    2.0,
+    "unbalanced mass ratio: left / right leg mass (thesis 6.2.2; the legs' sum, their \
+         thigh/shank ratio and the mass positions kept)",
+);
+/// `alpha_m` of [`KNEED_WALKER_PARAMS`] (named so that coupled models take it by name).
+pub const KW_ALPHA_M: ParamSpec = ParamSpec::new(
+    "alpha_m",
+    "1",
+    0.0,
+    0.0,
+    100.0,
+    "mass distribution ratio m_h / m_s (thesis 6.2.2): redistributes the masses keeping \
+         their total and m_t / m_s; 0 = the masses as given",
+);
+/// `alpha_l` of [`KNEED_WALKER_PARAMS`] (named so that coupled models take it by name).
+pub const KW_ALPHA_L: ParamSpec = ParamSpec::new(
+    "alpha_l",
+    "1",
+    0.0,
+    0.0,
+    10.0,
+    "leg length ratio l_t / l_s (thesis 6.2.2): moves the knee keeping the leg length \
+         and where each mass sits along its segment; 0 = the lengths as given",
+);
 
 const KNEE_FREE: Mode = KneedWalker::KNEE_FREE;
 const KNEE_LOCKED: Mode = KneedWalker::KNEE_LOCKED;

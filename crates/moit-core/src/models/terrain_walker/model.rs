@@ -4,8 +4,13 @@
 
 use super::{OffsetPolicy, TerrainPlant, TerrainWalker};
 use crate::Error;
+use crate::cpg::{MATSUOKA_C1, MATSUOKA_C2, MATSUOKA_C3};
 use crate::hybrid::{Invariants, Mode};
-use crate::models::kneed_walker::kneed_pushed;
+use crate::models::kneed_walker::{
+    KW_A1, KW_A2, KW_ALPHA_B, KW_ALPHA_L, KW_ALPHA_M, KW_B1, KW_B2, KW_G, KW_M_H, KW_M_S, KW_M_T,
+    kneed_pushed,
+};
+use crate::models::walker_cpg::{WC_H_I, WC_H_O, WC_TAU1, WC_TAU2};
 use crate::models::{
     Ground, KNEED_WALKER_CPG_PARAMS, KneedWalker, KneedWalkerCpg, Model, ModelInfo, ModelKind,
     Motion,
@@ -19,24 +24,24 @@ use crate::terrain::Terrain;
 /// ([`crate::models::KNEED_WALKER_CPG_PARAMS`]; its `slope` is replaced by the terrain's)
 /// and the look-ahead offset controller's (applied from the next heel strike, so live).
 pub const KNEED_WALKER_TERRAIN_PARAMS: &[ParamSpec] = &[
-    KNEED_WALKER_CPG_PARAMS[0],
-    KNEED_WALKER_CPG_PARAMS[1],
-    KNEED_WALKER_CPG_PARAMS[2],
-    KNEED_WALKER_CPG_PARAMS[3],
-    KNEED_WALKER_CPG_PARAMS[4],
-    KNEED_WALKER_CPG_PARAMS[5],
-    KNEED_WALKER_CPG_PARAMS[6],
-    KNEED_WALKER_CPG_PARAMS[8],
-    KNEED_WALKER_CPG_PARAMS[9],
-    KNEED_WALKER_CPG_PARAMS[10],
-    KNEED_WALKER_CPG_PARAMS[11],
-    KNEED_WALKER_CPG_PARAMS[12],
-    KNEED_WALKER_CPG_PARAMS[13],
-    KNEED_WALKER_CPG_PARAMS[14],
-    KNEED_WALKER_CPG_PARAMS[15],
-    KNEED_WALKER_CPG_PARAMS[16],
-    KNEED_WALKER_CPG_PARAMS[17],
-    KNEED_WALKER_CPG_PARAMS[18],
+    KW_M_H,
+    KW_M_T,
+    KW_M_S,
+    KW_A1,
+    KW_B1,
+    KW_A2,
+    KW_B2,
+    KW_G,
+    MATSUOKA_C1,
+    MATSUOKA_C2,
+    MATSUOKA_C3,
+    WC_TAU1,
+    WC_TAU2,
+    WC_H_I,
+    WC_H_O,
+    KW_ALPHA_B,
+    KW_ALPHA_M,
+    KW_ALPHA_L,
     ParamSpec::new(
         "look_ahead",
         "on/off",
