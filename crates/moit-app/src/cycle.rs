@@ -12,9 +12,9 @@ use std::sync::mpsc::{self, Receiver, TryRecvError};
 
 use moit_core::metrics::{self, Cycle, CycleSpec, MetricsOptions, cycle_spec};
 use moit_core::scenario::Scenario;
-use moit_core::sim::{RowKind, Simulation, Trace};
+use moit_core::sim::{Simulation, Trace};
 
-use crate::state::Sample;
+use crate::series::{Sample, samples_of};
 
 /// Points sampled along the plotted orbit (per period).
 const ORBIT_SAMPLES: f64 = 600.0;
@@ -72,24 +72,6 @@ pub fn compute(scenario: &Scenario) -> Result<LimitCycle, String> {
     trace.close(&sim);
     let orbit = samples_of(trace);
     Ok(LimitCycle { cycle, spec, orbit })
-}
-
-/// A trace's rows as plot samples: a jump starts a new piece (the row after it opens it).
-pub(crate) fn samples_of(trace: Trace) -> Vec<Sample> {
-    let mut piece = 0;
-    let mut samples = Vec::with_capacity(trace.rows.len());
-    for row in trace.rows {
-        if matches!(row.kind, RowKind::AfterJump(_)) {
-            piece += 1;
-        }
-        samples.push(Sample {
-            t: row.t,
-            x: row.x,
-            u: Vec::new(),
-            piece,
-        });
-    }
-    samples
 }
 
 /// The background jobs: the wanted generation, the running job and the last result.

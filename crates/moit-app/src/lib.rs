@@ -6,8 +6,11 @@
 //! The app is a library with a thin binary (`src/main.rs`):
 //! - [`state`]: the logic, no UI: the scenario, the running simulation on a fixed
 //!   timestep, the recent history. Tests drive it with injected time;
+//! - [`series`]: the recorded samples and jumps, and samples as plot lines (no UI; the
+//!   state and the cycle job both make samples);
 //! - [`MoitApp`]: the UI around an [`AppState`], as an [`eframe::App`]; [`MoitApp::show`]
-//!   draws into any [`egui::Ui`], so `egui_kittest` tests run it without a GPU;
+//!   draws into any [`egui::Ui`], so `egui_kittest` tests run it without a GPU. The
+//!   panels and widgets are in `ui/`, one file each;
 //! - [`cycle`]: the limit cycle of the current parameters, computed on a background
 //!   thread (`moit_core::metrics::scenario_cycle`, then one period simulated from the
 //!   fixed point);
@@ -16,7 +19,9 @@
 //! - [`export`]: the phase portrait's PNG (a crop of an egui screenshot);
 //! - [`solid`]: untextured shapes drawn with a one-line fragment shader (software
 //!   renderers);
-//! - [`Settings`]: what persists between runs (eframe storage).
+//! - [`Settings`]: what persists between runs (eframe storage);
+//! - `model_facts`: what the app guesses about a model until the core's registry answers
+//!   it (the status verb, a ground to draw, the slider groups).
 //!
 //! The fronts compute no physics: everything drawn comes from `moit-core` (the model's
 //! `draw()`, `phase_pairs()` and `energy()`, and the simulation's events).
@@ -26,180 +31,21 @@
 pub mod cycle;
 pub mod experiments;
 pub mod export;
+mod frame_log;
+mod model_facts;
+pub mod series;
 pub mod solid;
 pub mod state;
-mod terrain_editor;
-mod view;
+mod ui;
 
 use std::time::Instant;
 
 pub use cycle::{CycleStatus, LimitCycle};
 pub use eframe::egui;
+pub use state::settings::Settings;
 pub use state::{AppState, RunStatus, default_scenario};
 
-/// Settings kept between runs.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
-pub struct Settings {
-    /// The last scenario opened: a built-in name or a path.
-    pub scenario: String,
-    /// Playback speed.
-    pub speed: f64,
-    /// End runs at the scenario's `t_max`.
-    pub stop_at_t_max: bool,
-    /// Path in the "Scenario file" field.
-    pub scenario_path: String,
-    /// Size of a push or pull.
-    pub push_size: f64,
-    /// Where "Export" writes: `<this>.csv` (the trace) and `<this>-phase.png`.
-    pub export_path: String,
-}
-
-impl Default for Settings {
-    fn default() -> Self {
-        Self {
-            scenario: default_scenario().to_string(),
-            speed: 1.0,
-            stop_at_t_max: true,
-            scenario_path: "scenario.toml".to_string(),
-            push_size: state::DEFAULT_PUSH,
-            export_path: "moit-export".to_string(),
-        }
-    }
-}
-
-/// Frame-time statistics over windows of about [`FrameLog::WINDOW`] seconds, logged to
-/// stderr when `MOIT_APP_FRAME_LOG=1` (one line per window, see [`FrameLog::line`]).
-///
-/// A frame's time is the wall time from its start to the next frame's start, so it holds
-/// everything: `ui()`, eframe's tessellation and paint, and the wait for the renderer and
-/// presentation (with a software renderer, most of it). Gaps after a frame that asked for
-/// no next frame (paused, ended) are idle time, not frame time, and are left out.
-struct FrameLog {
-    last_frame: Option<Instant>,
-    /// Whether the last frame asked for the next one (the run was going).
-    last_continuous: bool,
-    window_start: Instant,
-    /// Frame times (seconds) and `ui()` times of this window.
-    dts: Vec<f64>,
-    uis: Vec<f64>,
-    /// eframe's CPU time of the previous frame (ui, tessellation, paint; not the wait
-    /// for presentation), summed.
-    cpu_sum: f64,
-    cpu_frames: u32,
-    /// CPU time of the whole process (all threads, the renderer's too) at the window start.
-    process_cpu_start: Option<f64>,
-}
-
-/// Mean, median and 95th percentile (nearest rank) of `xs`, which it sorts; `None` when
-/// empty.
-fn summary(xs: &mut [f64]) -> Option<(f64, f64, f64)> {
-    if xs.is_empty() {
-        return None;
-    }
-    xs.sort_by(f64::total_cmp);
-    let mean = xs.iter().sum::<f64>() / xs.len() as f64;
-    let rank = |q: f64| xs[((q * xs.len() as f64).ceil() as usize).clamp(1, xs.len()) - 1];
-    Some((mean, rank(0.5), rank(0.95)))
-}
-
-/// CPU time (user + system, seconds) used so far by all threads of this process, from
-/// `/proc/self/stat` (Linux; `None` elsewhere). Its fields 14 and 15 count in units of
-/// `USER_HZ`, which Linux fixes at 100 for this interface.
-fn process_cpu_seconds() -> Option<f64> {
-    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
-    // The command name (field 2) is in parentheses and may hold spaces: skip past it.
-    let rest = &stat[stat.rfind(')')? + 1..];
-    let mut fields = rest.split_whitespace().skip(11);
-    let utime: f64 = fields.next()?.parse().ok()?;
-    let stime: f64 = fields.next()?.parse().ok()?;
-    Some((utime + stime) / 100.0)
-}
-
-impl FrameLog {
-    /// Seconds of frames per logged line.
-    const WINDOW: f64 = 2.0;
-
-    fn from_env() -> Option<Self> {
-        (std::env::var("MOIT_APP_FRAME_LOG").as_deref() == Ok("1")).then(|| Self {
-            last_frame: None,
-            last_continuous: false,
-            window_start: Instant::now(),
-            dts: Vec::new(),
-            uis: Vec::new(),
-            cpu_sum: 0.0,
-            cpu_frames: 0,
-            process_cpu_start: process_cpu_seconds(),
-        })
-    }
-
-    fn cpu(&mut self, seconds: Option<f32>) {
-        if let Some(s) = seconds {
-            self.cpu_sum += f64::from(s);
-            self.cpu_frames += 1;
-        }
-    }
-
-    /// Record the frame that started at `frame_start`, whose `ui()` took `ui_seconds`;
-    /// `continuous`: it asked for the next frame right away.
-    fn frame(&mut self, frame_start: Instant, ui_seconds: f64, continuous: bool) {
-        if let Some(last) = self.last_frame
-            && self.last_continuous
-        {
-            self.dts
-                .push(frame_start.duration_since(last).as_secs_f64());
-            self.uis.push(ui_seconds);
-        }
-        self.last_frame = Some(frame_start);
-        self.last_continuous = continuous;
-        let elapsed = self.window_start.elapsed().as_secs_f64();
-        if elapsed < Self::WINDOW {
-            return;
-        }
-        if let Some(line) = self.line() {
-            eprintln!("{line}");
-        }
-        self.dts.clear();
-        self.uis.clear();
-        self.cpu_sum = 0.0;
-        self.cpu_frames = 0;
-        self.window_start = Instant::now();
-        self.process_cpu_start = process_cpu_seconds();
-    }
-
-    /// The window's summary, e.g. `moit-app: 120 frames: frame time mean 16.9 ms, p50
-    /// 16.7 ms, p95 18.4 ms (59.2 fps); ui() mean 1.10 ms, p95 1.52 ms; eframe cpu 4.05
-    /// ms; process cpu 24.1 ms/frame (1.43 cores)`.
-    fn line(&mut self) -> Option<String> {
-        let n = self.dts.len();
-        let total: f64 = self.dts.iter().sum();
-        let (mean, p50, p95) = summary(&mut self.dts)?;
-        let (ui_mean, _, ui_p95) = summary(&mut self.uis)?;
-        let mut line = format!(
-            "moit-app: {n} frames: frame time mean {:.1} ms, p50 {:.1} ms, p95 {:.1} ms ({:.1} fps); ui() mean {:.2} ms, p95 {:.2} ms",
-            1e3 * mean,
-            1e3 * p50,
-            1e3 * p95,
-            n as f64 / total.max(1e-9),
-            1e3 * ui_mean,
-            1e3 * ui_p95,
-        );
-        if self.cpu_frames > 0 {
-            let cpu = 1e3 * self.cpu_sum / f64::from(self.cpu_frames);
-            line.push_str(&format!("; eframe cpu {cpu:.2} ms"));
-        }
-        if let (Some(start), Some(now)) = (self.process_cpu_start, process_cpu_seconds()) {
-            let used = now - start;
-            let wall = self.window_start.elapsed().as_secs_f64();
-            line.push_str(&format!(
-                "; process cpu {:.1} ms/frame ({:.2} cores)",
-                1e3 * used / n as f64,
-                used / wall.max(1e-9)
-            ));
-        }
-        Some(line)
-    }
-}
+use frame_log::FrameLog;
 
 /// The moit window.
 pub struct MoitApp {
@@ -211,7 +57,7 @@ pub struct MoitApp {
     pub export_path: String,
     /// The thesis's experiments and their window.
     pub experiments: experiments::Experiments,
-    view: view::ViewState,
+    view: ui::ViewState,
     frame_log: Option<FrameLog>,
 }
 
@@ -274,39 +120,20 @@ impl MoitApp {
     pub fn with_settings(scenario: Option<&str>, settings: Settings) -> Self {
         let source = scenario.unwrap_or(&settings.scenario);
         let mut state = AppState::open(source);
-        state.speed = if settings.speed.is_finite() {
-            settings
-                .speed
-                .clamp(*state::SPEED_RANGE.start(), *state::SPEED_RANGE.end())
-        } else {
-            1.0
-        };
-        state.stop_at_t_max = settings.stop_at_t_max;
-        if settings.push_size.is_finite() {
-            state.push_size = settings
-                .push_size
-                .clamp(*state::PUSH_RANGE.start(), *state::PUSH_RANGE.end());
-        }
+        settings.apply(&mut state);
         Self {
             state,
             scenario_path: settings.scenario_path,
             export_path: settings.export_path,
             experiments: experiments::Experiments::default(),
-            view: view::ViewState::default(),
+            view: ui::ViewState::default(),
             frame_log: FrameLog::from_env(),
         }
     }
 
     /// The settings to persist now.
     pub fn settings(&self) -> Settings {
-        Settings {
-            scenario: self.state.source().to_string(),
-            speed: self.state.speed,
-            stop_at_t_max: self.state.stop_at_t_max,
-            scenario_path: self.scenario_path.clone(),
-            push_size: self.state.push_size,
-            export_path: self.export_path.clone(),
-        }
+        Settings::of(&self.state, &self.scenario_path, &self.export_path)
     }
 
     /// Where the trace CSV goes.
@@ -339,14 +166,14 @@ impl MoitApp {
             ui.ctx()
                 .request_repaint_after(std::time::Duration::from_millis(100));
         }
-        let paths = view::Paths {
+        let paths = ui::Paths {
             scenario: &mut self.scenario_path,
             export: &mut self.export_path,
             experiments_open: &mut self.experiments.open,
         };
-        view::show(ui, &mut self.state, paths, &mut self.view);
+        ui::show(ui, &mut self.state, paths, &mut self.view);
         let report = format!("{}-experiments.md", self.export_path.trim());
-        experiments::window(
+        experiments::window::show(
             ui.ctx(),
             &mut self.experiments,
             self.state.scenario(),
@@ -398,9 +225,9 @@ impl eframe::App for MoitApp {
     }
 
     fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
-        // The panels leave their fill to the clear in dark mode (see `view::panel_frame`).
+        // The panels leave their fill to the clear in dark mode (see `ui::panel_frame`).
         if visuals.dark_mode {
-            view::BACKGROUND.to_normalized_gamma_f32()
+            ui::BACKGROUND.to_normalized_gamma_f32()
         } else {
             visuals.panel_fill.to_normalized_gamma_f32()
         }
@@ -410,3 +237,4 @@ impl eframe::App for MoitApp {
         eframe::set_value(storage, eframe::APP_KEY, &self.settings());
     }
 }
+

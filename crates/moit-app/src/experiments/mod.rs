@@ -6,24 +6,22 @@
 //! most [`Experiments::max_threads`] at a time (one core is left to the UI and the running
 //! model); the others wait in a queue. The UI polls for finished runs every frame and
 //! never waits. A run's result is kept until it is run again.
+//!
+//! The window is [`window`]; the running gait's basin is computed in [`basin`].
+
+mod basin;
+pub(crate) mod window;
 
 use std::collections::VecDeque;
 use std::sync::mpsc::{self, Receiver, TryRecvError};
 
-use eframe::egui::{self, Color32, RichText};
-use egui_plot::{Legend, Line, Plot, PlotPoints};
 use moit_core::experiments::{self, Experiment, SECTIONS};
 use moit_core::scenario::Scenario;
 use moit_core::sim::Trace;
 
-use crate::cycle::samples_of;
-use crate::state::Sample;
-use crate::view::pieces;
-
-const AGREE_COLOR: Color32 = Color32::from_rgb(120, 230, 140);
-const DISAGREE_COLOR: Color32 = Color32::from_rgb(255, 110, 100);
-/// One colour for every piece of a trace, so the legend has one entry.
-const TRACE_COLOR: Color32 = Color32::from_rgb(110, 180, 255);
+use self::basin::BasinJob;
+pub use self::basin::{BASIN_K, BasinStatus};
+use crate::series::{Sample, pieces, samples_of};
 
 /// Where one section's experiment stands.
 #[derive(Debug)]
@@ -66,36 +64,6 @@ impl std::ops::Deref for Finished {
     }
 }
 
-/// The basin of the running scenario's gait over its stance rate: factors `k` on the
-/// cycle's `q1_dot` just after heel strike, in `[BASIN_K.0, BASIN_K.1]`, `BASIN_K.2`
-/// starts (fig. 6.46's axis; `experiments::velocity_basin`).
-pub const BASIN_K: (f64, f64, usize) = (0.5, 1.5, 21);
-
-/// Where the running scenario's basin stands.
-#[derive(Debug)]
-pub enum BasinStatus {
-    /// Not computed.
-    NotRun,
-    /// On a background thread, for this scenario (its parameters when it was asked for).
-    Running(Box<Scenario>),
-    /// For this scenario: `(k_min, k_max, count)` of the starts that return to the cycle
-    /// (`None`: none does), or why there is no basin
-    /// (`moit_core::experiments::stance_rate_basin`).
-    Done(Box<Scenario>, Result<Option<(f64, f64, usize)>, String>),
-}
-
-impl BasinStatus {
-    /// The scenario the basin is (being) computed for.
-    pub fn scenario(&self) -> Option<&Scenario> {
-        match self {
-            BasinStatus::NotRun => None,
-            BasinStatus::Running(s) | BasinStatus::Done(s, _) => Some(s),
-        }
-    }
-}
-
-type BasinResult = Result<Option<(f64, f64, usize)>, String>;
-
 /// The experiments of every section of [`SECTIONS`], their runs and the window's state.
 pub struct Experiments {
     /// Whether the window is open.
@@ -106,8 +74,7 @@ pub struct Experiments {
     running: Vec<Option<Receiver<Result<Finished, String>>>>,
     queue: VecDeque<usize>,
     max_threads: usize,
-    basin: BasinStatus,
-    basin_rx: Option<Receiver<BasinResult>>,
+    basin: BasinJob,
     /// What the last "Save report" did: the path written, or why not.
     saved: Option<Result<String, String>>,
 }
@@ -122,8 +89,7 @@ impl Default for Experiments {
             running: SECTIONS.iter().map(|_| None).collect(),
             queue: VecDeque::new(),
             max_threads: cores.saturating_sub(1).max(1),
-            basin: BasinStatus::NotRun,
-            basin_rx: None,
+            basin: BasinJob::new(),
             saved: None,
         }
     }
@@ -221,35 +187,14 @@ impl Experiments {
 
     /// Where the running scenario's basin stands.
     pub fn basin(&self) -> &BasinStatus {
-        &self.basin
+        self.basin.status()
     }
 
     /// Compute the basin of `scenario`'s gait over its stance rate ([`BASIN_K`]) on a
     /// background thread (nothing while one is being computed). A model without a stable
     /// cycle (or without a rate to scale) gets the reason instead.
     pub fn run_basin(&mut self, scenario: &Scenario) {
-        if self.basin_rx.is_some() {
-            return;
-        }
-        let (tx, rx) = mpsc::channel();
-        let job = scenario.clone();
-        let spawned = std::thread::Builder::new()
-            .name("moit-basin".into())
-            .spawn(move || {
-                let (lo, hi, n) = BASIN_K;
-                let _ = tx.send(experiments::stance_rate_basin(&job, lo, hi, n));
-            });
-        let scenario = Box::new(scenario.clone());
-        match spawned {
-            Ok(_) => {
-                self.basin_rx = Some(rx);
-                self.basin = BasinStatus::Running(scenario);
-            }
-            Err(e) => {
-                self.basin =
-                    BasinStatus::Done(scenario, Err(format!("could not start a thread: {e}")))
-            }
-        }
+        self.basin.run(scenario);
     }
 
     /// Run every section that is not running or queued.
@@ -273,24 +218,7 @@ impl Experiments {
             *status = ExperimentStatus::Done(result);
             changed = true;
         }
-        if let Some(rx) = &self.basin_rx {
-            let result = match rx.try_recv() {
-                Ok(result) => Some(result),
-                Err(TryRecvError::Empty) => None,
-                Err(TryRecvError::Disconnected) => {
-                    Some(Err("the basin computation panicked".into()))
-                }
-            };
-            if let Some(result) = result {
-                if let BasinStatus::Running(scenario) =
-                    std::mem::replace(&mut self.basin, BasinStatus::NotRun)
-                {
-                    self.basin = BasinStatus::Done(scenario, result);
-                }
-                self.basin_rx = None;
-                changed = true;
-            }
-        }
+        changed |= self.basin.poll();
         while self.running.iter().flatten().count() < self.max_threads {
             let Some(i) = self.queue.pop_front() else {
                 break;
@@ -304,7 +232,7 @@ impl Experiments {
     pub fn busy(&self) -> bool {
         self.running.iter().any(Option::is_some)
             || !self.queue.is_empty()
-            || self.basin_rx.is_some()
+            || self.basin.busy()
     }
 
     /// What the finished sections say.
@@ -358,254 +286,6 @@ impl std::fmt::Display for Tally {
     }
 }
 
-/// The experiments window (when open).
-pub(crate) fn window(
-    ctx: &egui::Context,
-    ex: &mut Experiments,
-    scenario: &Scenario,
-    report_path: &str,
-) {
-    if !ex.open {
-        return;
-    }
-    let mut open = ex.open;
-    egui::Window::new("Thesis experiments")
-        .open(&mut open)
-        .default_size([760.0, 560.0])
-        .vscroll(false)
-        .show(ctx, |ui| contents(ui, ex, scenario, report_path));
-    ex.open = open;
-}
-
-fn contents(ui: &mut egui::Ui, ex: &mut Experiments, scenario: &Scenario, report_path: &str) {
-    ui.label(
-        "moit's numbers beside the thesis's (and the literature it cites): the runs \
-         `moit reproduce` makes, here on background threads.",
-    );
-    ui.horizontal(|ui| {
-        if ui.button("Run all").clicked() {
-            ex.run_all();
-        }
-        let count = |want: fn(&ExperimentStatus) -> bool| {
-            (0..SECTIONS.len())
-                .filter(|&i| ex.status(i).is_some_and(want))
-                .count()
-        };
-        let running = count(|s| matches!(s, ExperimentStatus::Running));
-        let queued = count(|s| matches!(s, ExperimentStatus::Queued));
-        let mut line = ex.tally().to_string();
-        if running + queued > 0 {
-            line += &format!("; {running} running, {queued} waiting");
-        }
-        ui.label(line);
-        if ui
-            .button("Save report")
-            .on_hover_text(format!(
-                "the finished sections as Markdown to {report_path} (the top bar's Export to)"
-            ))
-            .clicked()
-        {
-            let _ = ex.save_report(report_path);
-        }
-        match &ex.saved {
-            Some(Ok(msg)) => {
-                ui.label(msg);
-            }
-            Some(Err(e)) => {
-                ui.colored_label(DISAGREE_COLOR, e);
-            }
-            None => {}
-        }
-    });
-    ui.horizontal_wrapped(|ui| {
-        let running = matches!(ex.basin(), BasinStatus::Running(_));
-        if ui
-            .add_enabled(!running, egui::Button::new("Basin of the running gait"))
-            .on_hover_text(format!(
-                "fig. 6.46's basin for the current parameters: the cycle's stance rate at \
-                 its section (q1_dot after heel strike for the walkers) times k, k from {} to \
-                 {} ({} starts), each run until back on the cycle (120 returns at most)",
-                BASIN_K.0, BASIN_K.1, BASIN_K.2
-            ))
-            .clicked()
-        {
-            ex.run_basin(scenario);
-        }
-        let Some(asked) = ex.basin().scenario() else {
-            return;
-        };
-        let name = format!("{} ({})", asked.title, asked.model.name());
-        // The result belongs to the parameters it was asked for: say so once they moved.
-        let stale = asked != scenario;
-        let suffix = if stale {
-            " (for earlier parameters: compute again)"
-        } else {
-            ""
-        };
-        match ex.basin() {
-            BasinStatus::NotRun => {}
-            BasinStatus::Running(_) => {
-                ui.spinner();
-                ui.label(format!("{name}: computing…{suffix}"));
-            }
-            BasinStatus::Done(_, Ok(Some((lo, hi, n)))) => {
-                // A basin that reaches an end of the sampled range may go on beyond it;
-                // one with fewer starts than grid points between its ends has gaps.
-                let step = (BASIN_K.1 - BASIN_K.0) / (BASIN_K.2 - 1) as f64;
-                let between = ((hi - lo) / step).round() as usize + 1;
-                let mut notes = String::new();
-                if *lo <= BASIN_K.0 || *hi >= BASIN_K.1 {
-                    notes += "; it reaches the sampled range's end";
-                }
-                if *n < between {
-                    notes += "; with gaps";
-                }
-                let text = format!(
-                    "{name}: back on the cycle for k from {lo:.2} to {hi:.2} ({n} of {} \
-                     starts{notes}){suffix}",
-                    BASIN_K.2
-                );
-                if stale {
-                    ui.weak(text);
-                } else {
-                    ui.label(text);
-                }
-            }
-            BasinStatus::Done(_, Ok(None)) => {
-                ui.colored_label(
-                    DISAGREE_COLOR,
-                    format!("{name}: no start returns to the cycle{suffix}"),
-                );
-            }
-            BasinStatus::Done(_, Err(e)) => {
-                ui.colored_label(DISAGREE_COLOR, format!("{name}: {e}{suffix}"));
-            }
-        }
-    });
-    ui.separator();
-    egui::Panel::left("experiment sections")
-        .resizable(false)
-        .default_size(110.0)
-        .show(ui, |ui| {
-            for (i, section) in SECTIONS.iter().enumerate() {
-                let mark = match ex.status(i) {
-                    Some(ExperimentStatus::Running | ExperimentStatus::Queued) => " …",
-                    Some(ExperimentStatus::Done(Ok(e))) if e.rows.iter().all(|r| r.agrees) => " ok",
-                    Some(ExperimentStatus::Done(_)) => " no",
-                    _ => "",
-                };
-                if ui
-                    .selectable_label(ex.selected == i, format!("{section}{mark}"))
-                    .clicked()
-                {
-                    ex.selected = i;
-                }
-            }
-        });
-    egui::CentralPanel::default().show(ui, |ui| details(ui, ex));
-}
-
-/// The selected section: its run button, its comparisons and its trace.
-fn details(ui: &mut egui::Ui, ex: &mut Experiments) {
-    let i = ex.selected.min(SECTIONS.len() - 1);
-    let section = SECTIONS[i];
-    ui.horizontal(|ui| {
-        ui.heading(section);
-        let running = matches!(
-            ex.status(i),
-            Some(ExperimentStatus::Running | ExperimentStatus::Queued)
-        );
-        let label = if matches!(ex.status(i), Some(ExperimentStatus::NotRun)) {
-            format!("Run {section}")
-        } else {
-            format!("Run {section} again")
-        };
-        if ui.add_enabled(!running, egui::Button::new(label)).clicked() {
-            ex.run(i);
-        }
-        if running {
-            ui.spinner();
-        }
-    });
-    egui::ScrollArea::vertical().show(ui, |ui| match ex.status(i) {
-        Some(ExperimentStatus::NotRun) | None => {
-            ui.label("Not run yet.");
-        }
-        Some(ExperimentStatus::Running) => {
-            ui.label("Running…");
-        }
-        Some(ExperimentStatus::Queued) => {
-            ui.label("Waiting for a free thread…");
-        }
-        Some(ExperimentStatus::Done(Err(e))) => {
-            ui.colored_label(DISAGREE_COLOR, format!("could not run: {e}"));
-        }
-        Some(ExperimentStatus::Done(Ok(e))) => experiment(ui, e),
-    });
-}
-
-fn experiment(ui: &mut egui::Ui, e: &Finished) {
-    ui.label(RichText::new(e.claim).italics());
-    ui.add_space(4.0);
-    // Wrapped labels in a grid shrink to their narrowest: the columns get fixed shares of
-    // the width instead (the quantity and moit's value are the long ones).
-    let spacing = ui.spacing().item_spacing.x;
-    let width = (ui.available_width() - 4.0 * spacing).max(200.0);
-    let widths = [0.36, 0.32, 0.24, 0.08].map(|share| share * width);
-    egui::Grid::new(("experiment rows", e.section))
-        .striped(true)
-        .num_columns(4)
-        .show(ui, |ui| {
-            for (w, title) in widths
-                .iter()
-                .zip(["quantity", "moit", "thesis / source", "agrees"])
-            {
-                cell(ui, *w, RichText::new(title).strong());
-            }
-            ui.end_row();
-            for r in &e.rows {
-                cell(ui, widths[0], r.quantity.as_str());
-                cell(ui, widths[1], r.moit.as_str());
-                cell(ui, widths[2], r.reference.as_str());
-                let (color, text) = if r.agrees {
-                    (AGREE_COLOR, "yes")
-                } else {
-                    (DISAGREE_COLOR, "no")
-                };
-                cell(ui, widths[3], RichText::new(text).color(color));
-                ui.end_row();
-            }
-        });
-    if let Some((name, _, x, y)) = &e.trace {
-        ui.add_space(6.0);
-        ui.label(format!("{name}: {y} against {x}"));
-        Plot::new(("experiment trace", e.section))
-            .height(240.0)
-            // The wheel scrolls the window's table, not the plot (drag pans, double-click
-            // resets).
-            .allow_scroll(false)
-            .x_axis_label(x.as_str())
-            .y_axis_label(y.as_str())
-            .legend(Legend::default())
-            .show(ui, |plot| {
-                for points in &e.lines {
-                    plot.line(
-                        Line::new(name.as_str(), PlotPoints::from(points.clone()))
-                            .color(TRACE_COLOR),
-                    );
-                }
-            });
-    }
-}
-
-/// A grid cell `width` points wide whose text wraps inside it.
-fn cell(ui: &mut egui::Ui, width: f32, text: impl Into<egui::WidgetText>) {
-    ui.allocate_ui(egui::vec2(width, 0.0), |ui| {
-        ui.set_width(width);
-        ui.add(egui::Label::new(text).wrap());
-    });
-}
-
 /// The trace's `(x, y)` columns (`"t"` is time), one line per piece between jumps,
 /// thinned as the app's other plots are ([`pieces`]); empty when a column is unknown.
 fn trace_lines(trace: &Trace, x: &str, y: &str) -> Vec<Vec<[f64; 2]>> {
@@ -634,7 +314,7 @@ fn trace_lines(trace: &Trace, x: &str, y: &str) -> Vec<Vec<[f64; 2]>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::view::MAX_PLOT_POINTS;
+    use crate::series::MAX_PLOT_POINTS;
     use moit_core::sim::RowKind;
 
     /// Poll `ex` until nothing runs or waits (two minutes at most).

@@ -12,7 +12,7 @@ use crate::state::AppState;
 const SLOPE_LIMIT: f64 = 0.78;
 
 /// The editor; nothing when the model walks no terrain.
-pub(crate) fn terrain_editor(ui: &mut egui::Ui, state: &mut AppState) {
+pub(super) fn terrain_editor(ui: &mut egui::Ui, state: &mut AppState) {
     let Some(terrain) = state.terrain().cloned() else {
         return;
     };
@@ -20,6 +20,18 @@ pub(crate) fn terrain_editor(ui: &mut egui::Ui, state: &mut AppState) {
     ui.label(RichText::new("Terrain").strong())
         .on_hover_text("slope segments in walking order; > 0 is downhill");
     let mut segments = terrain.segments.clone();
+    let mut changed = segment_grid(ui, &mut segments);
+    changed |= add_and_presets(ui, &mut segments);
+    if changed {
+        // The error (if any) is kept in the state and shown at the top.
+        let _ = state.set_terrain(segments);
+    }
+    switches(ui, state);
+}
+
+/// The segments' lengths and slopes, each with a button to remove it (all but the last
+/// one); whether any changed.
+fn segment_grid(ui: &mut egui::Ui, segments: &mut Vec<Segment>) -> bool {
     let mut changed = false;
     egui::Grid::new("terrain-segments")
         .num_columns(4)
@@ -64,6 +76,13 @@ pub(crate) fn terrain_editor(ui: &mut egui::Ui, state: &mut AppState) {
                 changed = true;
             }
         });
+    changed
+}
+
+/// "Add segment" (a copy of the last) and the preset picker; whether either changed
+/// the segments.
+fn add_and_presets(ui: &mut egui::Ui, segments: &mut Vec<Segment>) -> bool {
+    let mut changed = false;
     ui.horizontal(|ui| {
         if ui
             .button("Add segment")
@@ -88,14 +107,15 @@ pub(crate) fn terrain_editor(ui: &mut egui::Ui, state: &mut AppState) {
                 }
             });
         if let Some(t) = preset {
-            segments = t.segments;
+            *segments = t.segments;
             changed = true;
         }
     });
-    if changed {
-        // The error (if any) is kept in the state and shown at the top.
-        let _ = state.set_terrain(segments);
-    }
+    changed
+}
+
+/// The look-ahead and capture controllers on or off, for models that have them.
+fn switches(ui: &mut egui::Ui, state: &mut AppState) {
     if let Ok(on) = state.scenario().params.try_get("look_ahead") {
         let mut look = on >= 0.5;
         if ui

@@ -1,0 +1,81 @@
+//! The side panel's parameter sliders, generic from the model's parameter table, in the
+//! groups of [`SliderGroup`]: the other live parameters (group actions and controls such
+//! as the wheel's speed control `eps`), the CPG's, and the body and terrain parameters.
+
+use eframe::egui::{self, RichText, Slider};
+use moit_core::params::ParamSpec;
+
+use crate::model_facts::{SliderGroup, slider_group};
+use crate::state::AppState;
+
+fn param_label(key: &str, unit: &str) -> String {
+    if unit.is_empty() || unit == "1" {
+        key.to_string()
+    } else {
+        format!("{key} ({unit})")
+    }
+}
+
+/// Every group that has parameters, with its heading; a moved slider sets its parameter.
+pub(super) fn param_sliders(ui: &mut egui::Ui, state: &mut AppState) {
+    let specs = state.scenario().params.specs();
+    let mut change: Option<(&str, f64)> = None;
+    for group in SliderGroup::ALL {
+        let members: Vec<&ParamSpec> = specs
+            .iter()
+            .filter(|s| slider_group(s) == group)
+            .collect();
+        if members.is_empty() {
+            continue;
+        }
+        ui.separator();
+        ui.label(RichText::new(group.title()).strong());
+        for spec in members {
+            if spec.unit == "on/off" {
+                // A switch, shown by its own panel (the terrain editor's look-ahead).
+                continue;
+            }
+            let Ok(value) = state.scenario().params.try_get(spec.key) else {
+                continue;
+            };
+            if let Some(value) = slider(ui, spec, value) {
+                change = Some((spec.key, value));
+            }
+        }
+    }
+    if let Some((key, value)) = change {
+        // The error (if any) is kept in the state and shown above.
+        let _ = state.set_param(key, value);
+    }
+}
+
+/// One parameter's slider (logarithmic over a range of 100 or more), with its doc, range
+/// and default on hover and a "live" mark when it applies without a restart; the new
+/// value when it was moved.
+fn slider(ui: &mut egui::Ui, spec: &ParamSpec, mut value: f64) -> Option<f64> {
+    let log = spec.min > 0.0 && spec.max / spec.min >= 100.0;
+    ui.horizontal(|ui| {
+        let response = ui
+            .add(
+                Slider::new(&mut value, spec.min..=spec.max)
+                    .text(param_label(spec.key, spec.unit))
+                    .logarithmic(log),
+            )
+            .on_hover_text(format!(
+                "{}\nrange {}, default {}; {}",
+                spec.doc,
+                spec.range_text(),
+                spec.default,
+                if spec.restarts {
+                    "changing it restarts the run"
+                } else {
+                    "applies live, the run goes on"
+                }
+            ));
+        if !spec.restarts {
+            ui.weak("live");
+        }
+        response.changed().then_some(value)
+    })
+    .inner
+}

@@ -1,0 +1,107 @@
+//! The phase portrait: the chosen `(q, q̇)` pair of the recent history, fading with age,
+//! with the limit cycle dashed, the event markers and the current state.
+
+use eframe::egui::{self, ComboBox, Rect, RichText, Sense, vec2};
+use egui_plot::{ColorConflictHandling, Legend, Line, Plot, PlotPoints, Points};
+
+use super::cycle_info::{cycle_details, cycle_text};
+use super::palette::{CYCLE_COLOR, NOW_COLOR};
+use super::plot_lines::{event_points, faded_lines, plot_frame, x_axis};
+use crate::series::pieces;
+use crate::state::AppState;
+
+/// The heading with the pair picker, the limit cycle's summary and the plot; returns
+/// where the plot was drawn (for the PNG export).
+pub(super) fn phase_portrait(ui: &mut egui::Ui, state: &mut AppState) -> Rect {
+    // The pair of this frame, before the picker may change it (the next frame shows it).
+    let indices = state.phase_indices();
+    heading(ui, state);
+    cycle_label(ui, state);
+    plot(ui, state, indices)
+}
+
+/// "Phase portrait", and a picker when the model has more than one phase pair.
+fn heading(ui: &mut egui::Ui, state: &mut AppState) {
+    let pairs = state.model().phase_pairs();
+    ui.horizontal(|ui| {
+        ui.label(RichText::new("Phase portrait").strong());
+        if pairs.len() > 1 {
+            let names: Vec<String> = pairs
+                .iter()
+                .map(|&(a, b)| format!("{} vs {}", state.state_name(b), state.state_name(a)))
+                .collect();
+            let mut index = state.phase_pair.min(pairs.len() - 1);
+            ComboBox::from_label("Phase pair")
+                .selected_text(names[index].clone())
+                .show_ui(ui, |ui| {
+                    for (i, name) in names.iter().enumerate() {
+                        ui.selectable_value(&mut index, i, name);
+                    }
+                });
+            state.phase_pair = index;
+        }
+    });
+}
+
+/// The limit cycle's one-line summary, its details on hover once it is known.
+fn cycle_label(ui: &mut egui::Ui, state: &AppState) {
+    let (text, color) = cycle_text(state);
+    let label = ui.add(
+        egui::Label::new(RichText::new(text).small().color(color))
+            .truncate()
+            .sense(Sense::hover()),
+    );
+    if let Some(c) = state.limit_cycle() {
+        label.on_hover_ui(|ui| cycle_details(ui, c));
+    }
+}
+
+/// The plot of state components `(qi, vi)`; returns its rect.
+fn plot(ui: &mut egui::Ui, state: &AppState, (qi, vi): (usize, usize)) -> Rect {
+    let (q_name, v_name) = (state.state_name(qi), state.state_name(vi));
+    let height = ((ui.available_height() - 60.0) * 0.55).max(120.0);
+    let get = |x: &[f64], i: usize| x.get(i).copied();
+    let pair = |x: &[f64]| Some([get(x, qi)?, get(x, vi)?]);
+    let n = state.samples().len();
+    let phase = pieces(state.samples().iter(), |s| pair(&s.x));
+    let orbit = state
+        .limit_cycle()
+        .map(|c| pieces(c.orbit.iter(), |s| pair(&s.x)));
+    let now_phase = pair(state.sim().state());
+    let phase_size = vec2(ui.available_width(), height);
+    let response = Plot::new("phase")
+        .show_background(false)
+        .height(height)
+        .custom_x_axes(vec![x_axis(q_name.clone())])
+        .y_axis_label(v_name)
+        .legend(
+            Legend::default()
+                .position(egui_plot::Corner::RightBottom)
+                .color_conflict_handling(ColorConflictHandling::PickLast),
+        )
+        .show(ui, |plot| {
+            faded_lines(plot, phase, n, "phase", phase_size);
+            if let Some(orbit) = orbit {
+                for (i, line) in orbit.into_iter().enumerate() {
+                    let points: Vec<[f64; 2]> = line.into_iter().map(|(_, p)| p).collect();
+                    plot.line(
+                        Line::new("limit cycle", PlotPoints::new(points))
+                            .color(CYCLE_COLOR)
+                            .width(2.0)
+                            .style(egui_plot::LineStyle::dashed_loose())
+                            .id(("cycle", i)),
+                    );
+                }
+            }
+            event_points(plot, state, pair, pair);
+            if let Some(p) = now_phase {
+                plot.points(
+                    Points::new("now", PlotPoints::new(vec![p]))
+                        .color(NOW_COLOR)
+                        .radius(5.0),
+                );
+            }
+        });
+    plot_frame(ui, &response.transform);
+    response.response.rect
+}

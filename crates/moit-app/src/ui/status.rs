@@ -1,0 +1,42 @@
+//! The side panel's status: the status line, the readout (time, energy, events, mode)
+//! and the keys.
+
+use eframe::egui::{self, RichText};
+
+use super::palette::{EVENT_COLORS, NOW_COLOR};
+use crate::state::{AppState, RunStatus};
+
+/// The status line (coloured once the run ended or converged), the readout and the keys.
+pub(super) fn status(ui: &mut egui::Ui, state: &AppState) {
+    let status = format!("Status: {}", state.status_text());
+    let status = match state.status() {
+        RunStatus::Ended => RichText::new(status).color(NOW_COLOR),
+        _ if state.converged() => RichText::new(status).color(EVENT_COLORS[1]),
+        _ => RichText::new(status),
+    };
+    ui.add(egui::Label::new(status).wrap());
+    readout(ui, state);
+    ui.weak("keys: R reset, Space pause, S step, P push, L pull");
+}
+
+/// Time, energy, the event count and the mode.
+fn readout(ui: &mut egui::Ui, state: &AppState) {
+    egui::Grid::new("readout").num_columns(2).show(ui, |ui| {
+        ui.label("Time");
+        ui.monospace(format!("{:.3} s", state.time()));
+        ui.end_row();
+        ui.label("Energy");
+        match state.energy() {
+            Some(e) => ui.monospace(format!("{e:.6} J")),
+            None => ui.weak("n/a"),
+        };
+        ui.end_row();
+        ui.label("Events");
+        ui.monospace(state.event_count().to_string());
+        ui.end_row();
+        ui.label("Mode");
+        let mode = state.model().mode_name(state.sim().mode()).into_owned();
+        ui.monospace(mode);
+        ui.end_row();
+    });
+}
