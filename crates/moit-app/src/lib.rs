@@ -237,4 +237,3 @@ impl eframe::App for MoitApp {
         eframe::set_value(storage, eframe::APP_KEY, &self.settings());
     }
 }
-

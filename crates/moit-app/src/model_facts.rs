@@ -49,7 +49,8 @@ pub(crate) enum SliderGroup {
 
 impl SliderGroup {
     /// Every group, in the order the side panel shows them.
-    pub(crate) const ALL: [SliderGroup; 3] = [SliderGroup::Control, SliderGroup::Cpg, SliderGroup::Body];
+    pub(crate) const ALL: [SliderGroup; 3] =
+        [SliderGroup::Control, SliderGroup::Cpg, SliderGroup::Body];
 
     /// The group's heading in the side panel.
     pub(crate) fn title(self) -> &'static str {

@@ -7,7 +7,7 @@
 //! model); the others wait in a queue. The UI polls for finished runs every frame and
 //! never waits. A run's result is kept until it is run again.
 //!
-//! The window is [`window`]; the running gait's basin is computed in [`basin`].
+//! The window is in `window.rs`; the running gait's basin is computed in `basin.rs`.
 
 mod basin;
 pub(crate) mod window;
@@ -230,9 +230,7 @@ impl Experiments {
 
     /// Whether any section (or the basin) is running or queued.
     pub fn busy(&self) -> bool {
-        self.running.iter().any(Option::is_some)
-            || !self.queue.is_empty()
-            || self.basin.busy()
+        self.running.iter().any(Option::is_some) || !self.queue.is_empty() || self.basin.busy()
     }
 
     /// What the finished sections say.

@@ -2,6 +2,7 @@
 //! pull.
 
 use moit_core::models::Model;
+use moit_core::scenario::Scenario;
 use moit_core::sim::Simulation;
 use moit_core::terrain::{Segment, Terrain};
 

@@ -28,7 +28,9 @@ fn fallback_scenario() -> (Scenario, Simulation<Box<dyn Model>>) {
 /// Build the simulation of `scenario`; if its initial state does not suit its parameters
 /// (a slider moved the slope past the wheel's stance angle), restart from the model's
 /// default initial state for these parameters instead.
-pub(super) fn simulation_for(scenario: &mut Scenario) -> Result<Simulation<Box<dyn Model>>, String> {
+pub(super) fn simulation_for(
+    scenario: &mut Scenario,
+) -> Result<Simulation<Box<dyn Model>>, String> {
     match scenario.simulation() {
         Ok(sim) => Ok(sim),
         Err(first) => {

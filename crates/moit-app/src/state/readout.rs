@@ -1,8 +1,6 @@
 //! What the UI displays about the run: the status line, the limit cycle, the time
 //! series' channels and the names of the state's components.
 
-use moit_core::models::Model;
-
 use super::{AppState, CONVERGED_TOL, Sample};
 use crate::cycle::{CycleStatus, LimitCycle};
 use crate::model_facts;

@@ -40,16 +40,13 @@ impl Settings {
     /// alone), and whether to stop at `t_max`.
     pub fn apply(&self, state: &mut AppState) {
         state.speed = if self.speed.is_finite() {
-            self.speed
-                .clamp(*SPEED_RANGE.start(), *SPEED_RANGE.end())
+            self.speed.clamp(*SPEED_RANGE.start(), *SPEED_RANGE.end())
         } else {
             1.0
         };
         state.stop_at_t_max = self.stop_at_t_max;
         if self.push_size.is_finite() {
-            state.push_size = self
-                .push_size
-                .clamp(*PUSH_RANGE.start(), *PUSH_RANGE.end());
+            state.push_size = self.push_size.clamp(*PUSH_RANGE.start(), *PUSH_RANGE.end());
         }
     }
 

@@ -124,7 +124,12 @@ pub(super) fn canvas(ui: &mut egui::Ui, state: &AppState, camera: &mut Camera) {
         painter.rect_filled(rect, 0.0, BACKGROUND);
     }
     grid(&painter, &view);
-    ground(&painter, &view, &drawing, model_facts::has_ground(state.model_kind()));
+    ground(
+        &painter,
+        &view,
+        &drawing,
+        model_facts::has_ground(state.model_kind()),
+    );
     footprints(&painter, &view, state);
     trail(&painter, &view, state);
     body(&painter, &view, &drawing);

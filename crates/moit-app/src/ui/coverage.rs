@@ -88,10 +88,7 @@ impl Coverage {
 /// times in the history; with a software renderer every pixel drawn costs). A visible
 /// run also keeps one segment on each side, so it meets the newer line it dips under.
 /// Returns polylines whose points are (sample index, value).
-pub(super) fn visible_runs(
-    lines: Vec<PlotLine>,
-    plot_size: egui::Vec2,
-) -> Vec<PlotLine> {
+pub(super) fn visible_runs(lines: Vec<PlotLine>, plot_size: egui::Vec2) -> Vec<PlotLine> {
     let mut coverage = Coverage::new(&lines, plot_size);
     // Merge points within a cell of each other (the first and last of a line stay).
     let lines: Vec<PlotLine> = lines

@@ -81,3 +81,4 @@ pub(super) fn cycle_details(ui: &mut egui::Ui, c: &LimitCycle) {
         };
         ui.label(format!("{value}   (modulus {modulus:.5})"));
     }
+}

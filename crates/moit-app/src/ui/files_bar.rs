@@ -15,7 +15,11 @@ pub(crate) struct Paths<'a> {
 
 /// The top bar: scenario file (load, save) and exports; returns the path of a PNG
 /// export when one was asked for.
-pub(super) fn files_bar(ui: &mut egui::Ui, state: &mut AppState, paths: Paths<'_>) -> Option<String> {
+pub(super) fn files_bar(
+    ui: &mut egui::Ui,
+    state: &mut AppState,
+    paths: Paths<'_>,
+) -> Option<String> {
     let mut png = None;
     ui.horizontal(|ui| {
         let label = ui.label("Scenario file");

@@ -21,10 +21,7 @@ pub(super) fn param_sliders(ui: &mut egui::Ui, state: &mut AppState) {
     let specs = state.scenario().params.specs();
     let mut change: Option<(&str, f64)> = None;
     for group in SliderGroup::ALL {
-        let members: Vec<&ParamSpec> = specs
-            .iter()
-            .filter(|s| slider_group(s) == group)
-            .collect();
+        let members: Vec<&ParamSpec> = specs.iter().filter(|s| slider_group(s) == group).collect();
         if members.is_empty() {
             continue;
         }
