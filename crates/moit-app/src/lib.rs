@@ -20,8 +20,6 @@
 //! - [`solid`]: untextured shapes drawn with a one-line fragment shader (software
 //!   renderers);
 //! - [`Settings`]: what persists between runs (eframe storage);
-//! - `model_facts`: what the app guesses about a model until the core's registry answers
-//!   it (the status verb, a ground to draw, the slider groups).
 //!
 //! The fronts compute no physics: everything drawn comes from `moit-core` (the model's
 //! `draw()`, `phase_pairs()` and `energy()`, and the simulation's events).
@@ -32,7 +30,6 @@ pub mod cycle;
 pub mod experiments;
 pub mod export;
 mod frame_log;
-mod model_facts;
 pub mod series;
 pub mod solid;
 pub mod state;

@@ -3,7 +3,7 @@
 
 use super::{AppState, CONVERGED_TOL, Sample};
 use crate::cycle::{CycleStatus, LimitCycle};
-use crate::model_facts;
+use moit_core::models::Motion;
 
 impl AppState {
     /// One line for the status display: the outcome once the run has ended (`fell: ...`
@@ -20,7 +20,7 @@ impl AppState {
 
     /// `converged (|Δ| = …)`, `walking (|Δ| = … from the limit cycle)` or just the verb.
     fn motion_text(&self) -> String {
-        let verb = model_facts::status_verb(self.model_kind(), &self.drawing());
+        let verb = self.model_kind().info().motion.verb();
         match self.section_distance {
             Some(d) if d < CONVERGED_TOL => format!("converged to the limit cycle (|Δ| = {d:.1e})"),
             Some(d) => format!("{verb} (|Δ| = {d:.1e} from the limit cycle)"),
@@ -28,9 +28,9 @@ impl AppState {
         }
     }
 
-    /// Whether the model is a legged walker (stance and swing legs in its drawing).
+    /// Whether the model is a legged walker (its registry entry's motion).
     pub fn is_walker(&self) -> bool {
-        model_facts::is_walker(&self.drawing())
+        self.model_kind().info().motion == Motion::Walk
     }
 
     /// Whether the last crossing of the cycle's section was within [`CONVERGED_TOL`] of

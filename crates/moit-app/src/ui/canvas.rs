@@ -6,11 +6,11 @@ use eframe::egui::{
     self, Align2, Color32, FontId, Painter, Pos2, Rect, Sense, Shape, Stroke, emath::RectTransform,
     pos2, vec2,
 };
-use moit_core::models::ModelKind;
+use moit_core::models::{Ground, ModelKind};
 use moit_core::pose::{Drawing, Role};
 
 use super::palette::{BACKGROUND, FADE_BANDS, NOW_COLOR, TRAJECTORY_RGB};
-use crate::model_facts;
+
 use crate::state::{AppState, RunStatus};
 
 /// Depth (points) of the earth band drawn below a slope.
@@ -128,7 +128,7 @@ pub(super) fn canvas(ui: &mut egui::Ui, state: &AppState, camera: &mut Camera) {
         &painter,
         &view,
         &drawing,
-        model_facts::has_ground(state.model_kind()),
+        state.model_kind().info().ground == Ground::Slope,
     );
     footprints(&painter, &view, state);
     trail(&painter, &view, state);
@@ -160,7 +160,7 @@ fn grid(painter: &Painter, view: &WorldView) {
     }
 }
 
-/// The ground: for models on a slope (`slope`: [`model_facts::has_ground`]) the ground
+/// The ground: for models on a slope (`slope`: the registry entry's [`Ground::Slope`]) the ground
 /// segments are lines through the whole view, with the earth below them filled.
 fn ground(painter: &Painter, view: &WorldView, drawing: &Drawing, slope: bool) {
     let f = drawing.focus;

@@ -1,11 +1,10 @@
 //! The side panel's parameter sliders, generic from the model's parameter table, in the
-//! groups of [`SliderGroup`]: the other live parameters (group actions and controls such
-//! as the wheel's speed control `eps`), the CPG's, and the body and terrain parameters.
+//! groups each parameter declares ([`ParamGroup`]: live controls, group actions, the
+//! CPG's, the body's, the terrain's), so a new model's sliders need no edit here.
 
 use eframe::egui::{self, RichText, Slider};
-use moit_core::params::ParamSpec;
+use moit_core::params::{ParamGroup, ParamSpec};
 
-use crate::model_facts::{SliderGroup, slider_group};
 use crate::state::AppState;
 
 fn param_label(key: &str, unit: &str) -> String {
@@ -20,8 +19,8 @@ fn param_label(key: &str, unit: &str) -> String {
 pub(super) fn param_sliders(ui: &mut egui::Ui, state: &mut AppState) {
     let specs = state.scenario().params.specs();
     let mut change: Option<(&str, f64)> = None;
-    for group in SliderGroup::ALL {
-        let members: Vec<&ParamSpec> = specs.iter().filter(|s| slider_group(s) == group).collect();
+    for group in ParamGroup::ALL {
+        let members: Vec<&ParamSpec> = specs.iter().filter(|s| s.group == group).collect();
         if members.is_empty() {
             continue;
         }
