@@ -3,7 +3,7 @@
 //! of 1,000 wheels stepped for one 60 Hz frame with RK4, and 0.1 s of every model in the
 //! registry.
 //!
-//! `cargo bench --bench core` runs them; the README's performance section quotes them.
+//! `cargo bench --bench core` runs them; docs/performance.md quotes them.
 
 use std::hint::black_box;
 

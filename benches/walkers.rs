@@ -6,7 +6,7 @@
 //! Targets (2-core machine class): a step in 10 µs or less at rtol 1e-8, the fixed point
 //! in 5 ms or less, 1,000 walkers per frame in 8 ms or less on one core.
 //!
-//! `cargo bench --bench walkers` runs them; the README's performance section quotes them.
+//! `cargo bench --bench walkers` runs them; docs/performance.md quotes them.
 
 use std::borrow::Cow;
 use std::cell::Cell;

@@ -1,5 +1,5 @@
 //! One passive kneed-walker step (from just after heel strike on the passive gait to the
-//! next heel strike), repeated: the harness behind the README's instruction counts.
+//! next heel strike), repeated: the harness behind docs/performance.md's instruction counts.
 //!
 //! ```text
 //! cargo build --release --example walker_step

@@ -1,6 +1,6 @@
 //! Every experiment `moit reproduce` reports agrees with the thesis (or the cited source)
 //! within its stated tolerance, except the disagreements listed in [`KNOWN`], which must
-//! still disagree (so a fix has to update the list, the README and the report).
+//! still disagree (so a fix has to update the list, docs/experiments.md and the report).
 
 /// `(section, start of the quantity)` of the rows where moit disagrees with the thesis:
 ///

@@ -771,7 +771,7 @@ fn app_runs_a_thesis_experiment_in_its_window_and_shows_the_comparison() {
         std::thread::sleep(Duration::from_millis(5));
     }
     h.run_steps(2);
-    // The entrained walker on level ground: the README's numbers.
+    // The entrained walker on level ground: docs/experiments.md's numbers.
     h.get_by_label_contains("back on the cycle for k from 0.90 to 1.50 (13 of 21 starts");
     assert!(
         h.query_by_label_contains("for earlier parameters")

@@ -419,7 +419,7 @@ mod tests {
             panic!("{:?}", ex.basin());
         };
         assert_eq!(**asked, walker);
-        // The passive gait on 0.0504 rad: k from 0.95 to 1.20, 6 of 21 (the README's
+        // The passive gait on 0.0504 rad: k from 0.95 to 1.20, 6 of 21 (docs/experiments.md's
         // numbers; fig. 6.46's passive basin is as narrow).
         assert!(
             (lo - 0.95).abs() < 1e-9 && (hi - 1.2).abs() < 1e-9 && *n == 6,
