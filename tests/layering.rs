@@ -188,6 +188,9 @@ fn imports(file: &str, text: &str) -> Vec<Import> {
             .collect();
         found.push((line_at(start), parts));
     }
+    // A `use crate::a::B;` is seen by both scans: keep each (line, path) once.
+    found.sort();
+    found.dedup();
     found
         .into_iter()
         .filter_map(|(line, path)| {
@@ -241,6 +244,9 @@ fn layering_violations(krate: &Crate, floors: &BTreeMap<String, usize>) -> Vec<S
     let mut out = Vec::new();
     for (file, text) in &krate.files {
         let module = Crate::module_of(file);
+        if module.last().is_some_and(|m| m == "tests") {
+            continue; // a `#[cfg(test)] mod tests;` file: tests may use anything
+        }
         let Some(top) = module.first() else { continue }; // lib.rs: the root may name all
         let Some(&floor) = floors.get(top) else {
             out.push(format!(
@@ -275,6 +281,9 @@ fn file_cycles(krate: &Crate) -> Vec<Vec<String>> {
     let edges: Vec<BTreeSet<usize>> = names
         .iter()
         .map(|file| {
+            if Crate::module_of(file).last().is_some_and(|m| m == "tests") {
+                return BTreeSet::new();
+            }
             imports(file, &krate.files[*file])
                 .into_iter()
                 .filter_map(|i| krate.file_of(&i.module))
@@ -383,7 +392,8 @@ fn moit_core_has_no_file_level_import_cycle() {
 }
 
 /// The check on a fixture crate whose lowest floor imports a higher one, and whose two
-/// files import each other: it must name the file and line, and find the cycle.
+/// files import each other: it must name the file and line (each import once), and find
+/// the cycle; a test module's file (`tests.rs`) is not checked.
 #[test]
 fn the_checks_fail_on_a_wrong_way_import() {
     let krate = Crate::read(&root().join("tests/fixtures/layering/src"));
