@@ -301,8 +301,8 @@ pub(crate) const INFO: ModelInfo = ModelInfo {
         ),
     ],
     build: |p, _| Ok(Box::new(BallCpg::from_params(p))),
-    initial: initial,
-    cycle: cycle,
+    initial,
+    cycle,
 };
 
 /// Dropped from rest at 8, the CPG at its start state (one neuron active).

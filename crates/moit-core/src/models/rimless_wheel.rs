@@ -466,8 +466,8 @@ pub(crate) const INFO: ModelInfo = ModelInfo {
         ),
     ],
     build: |p, _| Ok(Box::new(RimlessWheel::from_params(p))),
-    initial: initial,
-    cycle: cycle,
+    initial,
+    cycle,
 };
 
 /// Just after a strike, rolling a little faster than the steady speed.

@@ -243,8 +243,8 @@ pub(crate) const INFO: ModelInfo = ModelInfo {
         include_str!("../../scenarios/simplest-walker.toml"),
     )],
     build: |p, _| Ok(Box::new(SimplestWalker::from_params(p))),
-    initial: initial,
-    cycle: cycle,
+    initial,
+    cycle,
 };
 
 /// On Garcia's long-period gait, just after heel strike.
