@@ -184,7 +184,7 @@ pub(crate) const INFO: ModelInfo = ModelInfo {
     ],
     build: |p, _| Ok(Box::new(BouncingBall::from_params(p))),
     initial: |_, _| (0, vec![5.0, 0.0]),
-    cycle: super::no_cycle,
+    cycle: super::without_cycle,
 };
 
 mechanical_model!(

@@ -99,7 +99,7 @@ pub(crate) const INFO: ModelInfo = ModelInfo {
     scenarios: &[("duffing", include_str!("../../scenarios/duffing.toml"))],
     build: |p, _| Ok(Box::new(Duffing::from_params(p))),
     initial: |_, _| (0, vec![1.0, 0.0]),
-    cycle: super::no_cycle,
+    cycle: super::without_cycle,
 };
 
 mechanical_model!(

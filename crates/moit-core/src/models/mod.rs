@@ -70,7 +70,7 @@ pub use compass_gait::{ARC_FOOT_WALKER_PARAMS, COMPASS_GAIT_PARAMS, CompassGait}
 pub use duffing::{DUFFING_PARAMS, Duffing};
 pub use kneed_walker::{KNEED_WALKER_PARAMS, KneedWalker, LegMasses};
 pub use model::{Model, push};
-pub use registry::{BuildFn, Ground, InitialFn, ModelInfo, Motion, no_cycle};
+pub use registry::{BuildFn, Ground, InitialFn, ModelInfo, Motion, without_cycle};
 pub use rimless_wheel::{RIMLESS_WHEEL_PARAMS, RimlessWheel, WheelFate};
 pub use ship::{SHIP_PARAMS, Ship};
 pub use simplest_walker::{SIMPLEST_WALKER_PARAMS, SimplestWalker};

@@ -80,8 +80,9 @@ pub struct ModelInfo {
     pub cycle: fn() -> Option<CycleSpec>,
 }
 
-/// No cycle: the [`ModelInfo::cycle`] of models without one.
-pub fn no_cycle() -> Option<CycleSpec> {
+/// The [`ModelInfo::cycle`] of models without a limit cycle (not to be confused with
+/// [`crate::cycle::no_cycle`], the error for asking one of them for its cycle).
+pub fn without_cycle() -> Option<CycleSpec> {
     None
 }
 

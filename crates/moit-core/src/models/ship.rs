@@ -139,7 +139,7 @@ pub(crate) const INFO: ModelInfo = ModelInfo {
     scenarios: &[("ship", include_str!("../../scenarios/ship.toml"))],
     build: |p, _| Ok(Box::new(Ship::from_params(p))),
     initial: |_, _| (0, vec![2.5, 0.0]),
-    cycle: super::no_cycle,
+    cycle: super::without_cycle,
 };
 
 mechanical_model!(

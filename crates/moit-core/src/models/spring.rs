@@ -208,7 +208,7 @@ pub(crate) const MASS_SPRING_INFO: ModelInfo = ModelInfo {
     )],
     build: |p, _| Ok(Box::new(MassSpring::from_params(p))),
     initial: |_, _| (0, vec![1.0, 0.0]),
-    cycle: super::no_cycle,
+    cycle: super::without_cycle,
 };
 
 /// The registry's entry for `damped-spring`.
@@ -225,7 +225,7 @@ pub(crate) const DAMPED_SPRING_INFO: ModelInfo = ModelInfo {
     )],
     build: |p, _| Ok(Box::new(DampedSpring::from_params(p))),
     initial: |_, _| (0, vec![1.0, 0.0]),
-    cycle: super::no_cycle,
+    cycle: super::without_cycle,
 };
 
 mechanical_model!(

@@ -4,13 +4,8 @@
 
 use super::{OffsetPolicy, TerrainPlant, TerrainWalker};
 use crate::Error;
-use crate::cpg::{MATSUOKA_C1, MATSUOKA_C2, MATSUOKA_C3};
 use crate::hybrid::{Invariants, Mode};
-use crate::models::kneed_walker::{
-    KW_A1, KW_A2, KW_ALPHA_B, KW_ALPHA_L, KW_ALPHA_M, KW_B1, KW_B2, KW_G, KW_M_H, KW_M_S, KW_M_T,
-    kneed_pushed,
-};
-use crate::models::walker_cpg::{WC_H_I, WC_H_O, WC_TAU1, WC_TAU2};
+use crate::models::kneed_walker::kneed_pushed;
 use crate::models::{
     Ground, KNEED_WALKER_CPG_PARAMS, KneedWalker, KneedWalkerCpg, Model, ModelInfo, ModelKind,
     Motion,
@@ -23,25 +18,32 @@ use crate::terrain::Terrain;
 /// Parameter table of the `kneed-walker-terrain` model: the entrained walker's
 /// ([`crate::models::KNEED_WALKER_CPG_PARAMS`]; its `slope` is replaced by the terrain's)
 /// and the look-ahead offset controller's (applied from the next heel strike, so live).
-pub const KNEED_WALKER_TERRAIN_PARAMS: &[ParamSpec] = &[
-    KW_M_H,
-    KW_M_T,
-    KW_M_S,
-    KW_A1,
-    KW_B1,
-    KW_A2,
-    KW_B2,
-    KW_G,
-    MATSUOKA_C1,
-    MATSUOKA_C2,
-    MATSUOKA_C3,
-    WC_TAU1,
-    WC_TAU2,
-    WC_H_I,
-    WC_H_O,
-    KW_ALPHA_B,
-    KW_ALPHA_M,
-    KW_ALPHA_L,
+pub const KNEED_WALKER_TERRAIN_PARAMS: &[ParamSpec] = &{
+    // The entrained walker's table without `slope` (the terrain gives it), in its order,
+    // then the controller's: derived, so a parameter added to the walker lands here too.
+    const WALKER: &[ParamSpec] = KNEED_WALKER_CPG_PARAMS;
+    const N: usize = WALKER.len() - 1 + CONTROLLER_PARAMS.len();
+    let mut out = [CONTROLLER_PARAMS[0]; N];
+    let (mut i, mut n) = (0, 0);
+    while i < WALKER.len() {
+        if !matches!(WALKER[i].key.as_bytes(), b"slope") {
+            out[n] = WALKER[i];
+            n += 1;
+        }
+        i += 1;
+    }
+    let mut k = 0;
+    while k < CONTROLLER_PARAMS.len() {
+        out[n] = CONTROLLER_PARAMS[k];
+        n += 1;
+        k += 1;
+    }
+    out
+};
+
+/// The look-ahead and capture controller's parameters (the tail of
+/// [`KNEED_WALKER_TERRAIN_PARAMS`]).
+const CONTROLLER_PARAMS: &[ParamSpec] = &[
     ParamSpec::new(
         "look_ahead",
         "on/off",
@@ -260,7 +262,7 @@ pub(crate) const INFO: ModelInfo = ModelInfo {
         let terrain = terrain.cloned().unwrap_or_else(Terrain::hills);
         TerrainWalker::<KneedWalkerCpg>::from_params(p, terrain).default_initial()
     },
-    cycle: crate::models::no_cycle,
+    cycle: crate::models::without_cycle,
 };
 
 impl Model for TerrainWalker<KneedWalkerCpg> {
