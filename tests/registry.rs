@@ -46,10 +46,15 @@ fn every_kind_builds_starts_and_runs_from_its_entry() {
         let (mode, x) = kind.default_initial(&params);
         model.check_state(mode, &x).unwrap();
         assert_eq!(x.len(), model.dim(), "{kind}");
-        // dof from the one place, and a layout that fits the state.
+        // dof from the one place, and it is the state's: `[q, q̇, extras…]`, the rates
+        // named after their coordinates.
         assert_eq!(model.dof(), info.dof, "{kind}");
         if let Some(dof) = info.dof {
             assert!(2 * dof <= x.len(), "{kind}");
+            for k in 0..dof {
+                let (q, rate) = (model.state_name(k), model.state_name(dof + k));
+                assert_eq!(rate, format!("{q}_dot"), "{kind}: state {k} and {}", dof + k);
+            }
         }
         // The cycle it declares is on its own modes and coordinates.
         if let Some(spec) = model.cycle_spec() {
