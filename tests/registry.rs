@@ -53,7 +53,12 @@ fn every_kind_builds_starts_and_runs_from_its_entry() {
             assert!(2 * dof <= x.len(), "{kind}");
             for k in 0..dof {
                 let (q, rate) = (model.state_name(k), model.state_name(dof + k));
-                assert_eq!(rate, format!("{q}_dot"), "{kind}: state {k} and {}", dof + k);
+                assert_eq!(
+                    rate,
+                    format!("{q}_dot"),
+                    "{kind}: state {k} and {}",
+                    dof + k
+                );
             }
         }
         // The cycle it declares is on its own modes and coordinates.
