@@ -125,20 +125,21 @@ impl Character {
             .forward_push(self.sim.mode(), self.sim.state(), self.sim.input())
     }
 
-    /// Change a parameter live (`"eps=0.5"`: an action's parameter, a gain, a slope):
-    /// the model is rebuilt with the new value and the motion continues from the current
-    /// time and state. The value is checked against the model's parameter table.
+    /// Change a parameter live (`"speed=1.2"`, `"offset=0.05"`: a group parameter, a gain,
+    /// a slope): the model is rebuilt with the new value and the motion continues from the
+    /// current time and state; a group parameter's change maps the state by the group
+    /// ([`crate::models::group::live_change`]), so a walker on its gait walks the new
+    /// gait at once. The value is checked against the model's parameter table.
     pub fn set_param(&mut self, assignment: &str) -> Result<(), Error> {
         let mut scenario = self.scenario.clone();
         scenario.params.set_text(assignment)?;
-        // The scenario builds it: the same terrain, if the model walks one.
-        let model = scenario.build()?;
-        let sim = Simulation::new_at(
-            model,
-            self.sim.time(),
-            self.sim.mode(),
-            self.sim.state(),
-            *self.sim.options(),
+        // Rebuilt on the same terrain; a group parameter's change maps the state too.
+        let sim = crate::models::group::live_change(
+            scenario.model,
+            &self.scenario.params,
+            &scenario.params,
+            scenario.terrain.as_ref(),
+            &self.sim,
         )?;
         self.scenario = scenario;
         self.sim = sim;

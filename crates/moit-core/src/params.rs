@@ -218,6 +218,16 @@ impl Params {
         Ok(())
     }
 
+    /// Set `key` without the range check, for values derived inside the crate (a
+    /// walker's ground slope under an offset, checked by its own rule). Panics on a key
+    /// not in the table, as [`Params::get`].
+    pub(crate) fn set_unchecked(&mut self, key: &str, value: f64) {
+        match self.index(key) {
+            Ok(i) => self.values[i] = value,
+            Err(e) => panic!("{} has no parameter: {e}", self.model),
+        }
+    }
+
     /// Parse and apply `key=value`.
     pub fn set_text(&mut self, assignment: &str) -> Result<(), Error> {
         let (key, value) = assignment.split_once('=').ok_or_else(|| Error::Invalid {

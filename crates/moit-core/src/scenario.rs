@@ -45,8 +45,9 @@ use std::collections::BTreeMap;
 
 use crate::Error;
 use crate::hybrid::Mode;
+use crate::models::group::{self, GroupValues};
 use crate::models::{Model, ModelKind};
-use crate::params::Params;
+use crate::params::{ParamGroup, Params};
 use crate::sim::{SimOptions, Simulation};
 use crate::terrain::{Segment, Terrain};
 
@@ -70,6 +71,10 @@ struct RawScenario {
     initial_mode: Option<String>,
     #[serde(default)]
     params: BTreeMap<String, f64>,
+    /// The group parameters (`offset`, `speed`, `energy`, `time_shift`, `adjoint`): the
+    /// same keys as in `[params]`, kept apart for readers.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    action: BTreeMap<String, f64>,
     #[serde(default)]
     initial: BTreeMap<String, f64>,
     #[serde(default)]
@@ -192,6 +197,25 @@ impl Scenario {
         for (k, v) in &raw.params {
             params.set(k, *v)?;
         }
+        for (k, v) in &raw.action {
+            let is_action = params
+                .specs()
+                .iter()
+                .any(|s| s.key == k && s.group == ParamGroup::Action);
+            if !is_action {
+                return Err(Error::UnknownKey {
+                    field: format!("action.{k}"),
+                    allowed: params
+                        .specs()
+                        .iter()
+                        .filter(|s| s.group == ParamGroup::Action)
+                        .map(|s| s.key)
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                });
+            }
+            params.set(k, *v)?;
+        }
         let terrain = raw.terrain.map(Terrain::new).transpose()?;
         let system = model.build_on(&params, terrain.as_ref())?;
         let (default_mode, _) = model.default_initial_on(&params, terrain.as_ref());
@@ -249,12 +273,15 @@ impl Scenario {
         given: &BTreeMap<String, f64>,
     ) -> Result<Vec<f64>, Error> {
         let system = model.build_on(params, terrain)?;
-        let (_, mut initial) = model.default_initial_on(params, terrain);
-        for (i, x) in initial.iter_mut().enumerate() {
-            if let Some(v) = given.get(system.state_name(i).as_ref()) {
-                *x = *v;
+        // The reference initial state with the given components, mapped by the group
+        // action (the identity when no action is set).
+        let (_, initial, _) = group::initial(model, params, terrain, &|x: &mut Vec<f64>| {
+            for (i, x) in x.iter_mut().enumerate() {
+                if let Some(v) = given.get(system.state_name(i).as_ref()) {
+                    *x = *v;
+                }
             }
-        }
+        })?;
         Ok(initial)
     }
 
@@ -270,8 +297,19 @@ impl Scenario {
                 .map(|s| s.mode_name(self.initial_mode).into_owned()),
             params: self
                 .params
+                .specs()
                 .iter()
-                .map(|(k, v)| (k.to_string(), v))
+                .zip(self.params.values())
+                .filter(|(s, _)| s.group != ParamGroup::Action)
+                .map(|(s, v)| (s.key.to_string(), *v))
+                .collect(),
+            action: self
+                .params
+                .specs()
+                .iter()
+                .zip(self.params.values())
+                .filter(|(s, v)| s.group == ParamGroup::Action && **v != s.default)
+                .map(|(s, v)| (s.key.to_string(), *v))
                 .collect(),
             initial: self.initial_given.clone(),
             sim: Some(self.sim),
@@ -345,10 +383,13 @@ impl Scenario {
         self.model.build_on(&self.params, self.terrain.as_ref())
     }
 
-    /// Build the model and a simulation at the initial state.
+    /// Build the model and a simulation at the initial state, from time 0, or from the
+    /// time shift `τ` when the scenario sets one (so the run is the unshifted one, `τ`
+    /// seconds late: `x̃(t) = x(t - τ)`).
     pub fn simulation(&self) -> Result<Simulation<Box<dyn Model>>, Error> {
         let system = self.build()?;
         system.check_state(self.initial_mode, &self.initial)?;
-        Simulation::new(system, self.initial_mode, &self.initial, self.sim)
+        let t0 = GroupValues::of(&self.params).time_shift;
+        Simulation::new_at(system, t0, self.initial_mode, &self.initial, self.sim)
     }
 }

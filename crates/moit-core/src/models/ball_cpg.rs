@@ -71,7 +71,7 @@ use crate::pose::Drawing;
 use super::BouncingBall;
 use super::bouncing_ball::{BALL_G, BALL_RESTITUTION};
 
-use super::{Ground, Model, ModelInfo, ModelKind, Motion};
+use super::{EnergySupport, Ground, Model, ModelInfo, ModelKind, Motion, Symmetries};
 use crate::analysis::CycleSpec;
 use crate::hybrid::{Invariants, Mode};
 
@@ -285,6 +285,15 @@ impl BallCpg {
 
 crate::hybrid::delegate_hybrid_system!([] BallCpg, |s| s.system);
 
+/// The registry's adjoint ([`super::group`]): the ball from `p` with its CPG transformed
+/// for the ball's action (an energy scaling: the position drive moves the paddle `a`
+/// times as far, the velocity input is rescaled by `1/(a s)`).
+fn adjoint_build(p: &Params, action: &Action) -> Result<Box<dyn Model>, Error> {
+    let model = BallCpg::from_params(p);
+    let (_, coupling) = adjoint(model.cpg(), model.coupling_of(), action, Measure::Velocity)?;
+    Ok(Box::new(BallCpg::with_coupling(*model.ball(), coupling)?))
+}
+
 /// The registry's entry for `bouncing-ball-cpg`.
 pub(crate) const INFO: ModelInfo = ModelInfo {
     name: "bouncing-ball-cpg",
@@ -303,6 +312,12 @@ pub(crate) const INFO: ModelInfo = ModelInfo {
     build: |p, _| Ok(Box::new(BallCpg::from_params(p))),
     initial,
     cycle,
+    symmetry: Symmetries {
+        energy: Some(EnergySupport::Natural { posture: 2 }),
+        time_shift: true,
+        adjoint: Some(adjoint_build),
+        ..Symmetries::NONE
+    },
 };
 
 /// Dropped from rest at 8, the CPG at its start state (one neuron active).

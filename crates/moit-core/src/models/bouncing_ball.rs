@@ -20,7 +20,7 @@ use crate::hybrid::{GuardSpec, HybridSystem, Invariants, Jump, Mode, Termination
 use crate::params::{ParamSpec, Params};
 use crate::pose::{Drawing, Role, v2};
 
-use super::{Ground, ModelInfo, ModelKind, Motion};
+use super::{EnergySupport, Ground, ModelInfo, ModelKind, Motion, Symmetries};
 
 /// Parameter table of [`BouncingBall`].
 pub const BOUNCING_BALL_PARAMS: &[ParamSpec] = &[BALL_G, BALL_RESTITUTION];
@@ -185,6 +185,10 @@ pub(crate) const INFO: ModelInfo = ModelInfo {
     build: |p, _| Ok(Box::new(BouncingBall::from_params(p))),
     initial: |_, _| (0, vec![5.0, 0.0]),
     cycle: super::without_cycle,
+    symmetry: Symmetries {
+        energy: Some(EnergySupport::Natural { posture: 2 }),
+        ..Symmetries::NONE
+    },
 };
 
 mechanical_model!(
@@ -192,6 +196,7 @@ mechanical_model!(
     kind = |_m| ModelKind::BouncingBall,
     draw = |_m, _, x, u| BouncingBall::draw_at(x, u),
     {
+        is_mechanical!();
         fn check_state(&self, _mode: Mode, x: &[f64]) -> Result<(), crate::Error> {
             if x[0] < 0.0 {
                 return Err(crate::Error::OutOfRange {

@@ -14,7 +14,9 @@ use std::borrow::Cow;
 use crate::hybrid::{HybridSystem, Invariants, Mode};
 use crate::params::{ParamSpec, Params};
 
-use super::{Ground, MassSpring, ModelInfo, ModelKind, Motion};
+use super::{
+    EnergySupport, Exactness, Ground, MassSpring, ModelInfo, ModelKind, Motion, Symmetries,
+};
 
 /// Parameter table of [`Duffing`].
 pub const DUFFING_PARAMS: &[ParamSpec] = &[
@@ -100,10 +102,21 @@ pub(crate) const INFO: ModelInfo = ModelInfo {
     build: |p, _| Ok(Box::new(Duffing::from_params(p))),
     initial: |_, _| (0, vec![1.0, 0.0]),
     cycle: super::without_cycle,
+    symmetry: Symmetries::oscillator(
+        "m",
+        10.0,
+        Exactness::ExactWhenZero {
+            key: "delta",
+            doc: "speed action eps (thesis 4.2 eq. 4.10): t -> t/eps, q' -> eps q', torque \
+                  u = (1 - eps^2) grad V; exact for delta = 0 (the default): damping is linear in q'",
+        },
+        EnergySupport::Controlled { posture: 1 },
+    ),
 };
 
 mechanical_model!(
     Duffing,
     kind = |_m| ModelKind::Duffing,
-    draw = |_m, _, x, _| MassSpring::draw_at(x[0])
+    draw = |_m, _, x, _| MassSpring::draw_at(x[0]),
+    { is_mechanical!(); }
 );

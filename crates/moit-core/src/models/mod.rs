@@ -49,10 +49,21 @@ macro_rules! mechanical_model {
     };
 }
 
+/// `fn mechanical` of a model that is [`crate::hybrid::Mechanical`] (its potential can be
+/// shaped by the group actions).
+macro_rules! is_mechanical {
+    () => {
+        fn mechanical(&self) -> Option<&dyn $crate::hybrid::Mechanical> {
+            Some(self)
+        }
+    };
+}
+
 mod ball_cpg;
 mod bouncing_ball;
 mod compass_gait;
 mod duffing;
+pub mod group;
 mod kneed_walker;
 mod model;
 mod registry;
@@ -70,6 +81,7 @@ pub use compass_gait::{ARC_FOOT_WALKER_PARAMS, COMPASS_GAIT_PARAMS, CompassGait}
 pub use duffing::{DUFFING_PARAMS, Duffing};
 pub use kneed_walker::{KNEED_WALKER_PARAMS, KneedWalker, LegMasses};
 pub use model::{Model, push};
+pub use group::{EnergySupport, Exactness, OffsetKind, OffsetSupport, Symmetries};
 pub use registry::{BuildFn, Ground, InitialFn, ModelInfo, Motion, without_cycle};
 pub use rimless_wheel::{RIMLESS_WHEEL_PARAMS, RimlessWheel, WheelFate};
 pub use ship::{SHIP_PARAMS, Ship};

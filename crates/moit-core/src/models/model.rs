@@ -3,7 +3,7 @@
 use super::ModelKind;
 use crate::Error;
 use crate::analysis::CycleSpec;
-use crate::hybrid::{HybridSystem, Mode};
+use crate::hybrid::{HybridSystem, Mechanical, Mode};
 use crate::pose::Drawing;
 use crate::sim::Simulation;
 use crate::terrain::Terrain;
@@ -29,6 +29,12 @@ pub trait Model: HybridSystem + Send + Sync {
     /// the model's [`ModelInfo`](super::ModelInfo) (`dof`), the one place that says it.
     fn dof(&self) -> Option<usize> {
         self.kind().info().dof
+    }
+    /// The model as a [`Mechanical`] system (potential, actuated coordinates), for the
+    /// group actions' potential shaping ([`super::group`]); `None` for models without a
+    /// potential to shape.
+    fn mechanical(&self) -> Option<&dyn Mechanical> {
+        None
     }
     /// For models coupled to a CPG: the CPG's output at state `x`, with its name and unit
     /// (`"CPG output: hip torque (N m)"`), for plots and traces.

@@ -3,6 +3,7 @@
 //! and the built-in scenarios. Nothing outside this file and the list matches on a
 //! model: fronts and services ask the kind's [`ModelInfo`].
 
+use super::group::{self, GroupValues, Symmetries};
 use super::{Model, ModelKind};
 use crate::Error;
 use crate::analysis::CycleSpec;
@@ -78,6 +79,9 @@ pub struct ModelInfo {
     pub initial: InitialFn,
     /// Where its limit cycle lives at default parameters (`None`: no cycle).
     pub cycle: fn() -> Option<CycleSpec>,
+    /// Which group actions it has; the registry appends their parameters to its table
+    /// ([`super::group`]).
+    pub symmetry: Symmetries,
 }
 
 /// The [`ModelInfo::cycle`] of models without a limit cycle (not to be confused with
@@ -105,6 +109,18 @@ macro_rules! registry {
             pub fn info(self) -> &'static ModelInfo {
                 match self {
                     $(ModelKind::$variant => &$info,)+
+                }
+            }
+
+            /// The parameter table: the model's own ([`ModelInfo::params`]) followed by
+            /// its group actions' ([`super::group`]), built at compile time.
+            pub fn params(self) -> &'static [$crate::params::ParamSpec] {
+                match self {
+                    $(ModelKind::$variant => {
+                        const N: usize = $info.params.len() + $info.symmetry.count();
+                        static TABLE: [$crate::params::ParamSpec; N] = $crate::models::group::table::<N>(&$info);
+                        &TABLE
+                    })+
                 }
             }
         }
@@ -138,11 +154,6 @@ impl ModelKind {
     /// One-line description with its place in the thesis.
     pub fn title(self) -> &'static str {
         self.info().title
-    }
-
-    /// The parameter table.
-    pub fn params(self) -> &'static [ParamSpec] {
-        self.info().params
     }
 
     /// Parameters at their defaults.
@@ -226,7 +237,11 @@ impl ModelKind {
                 ),
             });
         }
-        (self.info().build)(params, terrain)
+        if GroupValues::of(params).plant_is_identity() {
+            (self.info().build)(params, terrain)
+        } else {
+            group::build(self.info(), params, terrain)
+        }
     }
 }
 

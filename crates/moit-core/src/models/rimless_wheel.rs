@@ -51,7 +51,9 @@ use crate::params::{ParamSpec, Params};
 use crate::pose::{Drawing, Role, v2};
 use crate::sim::Outcome;
 
-use super::{Ground, ModelInfo, ModelKind, Motion};
+use super::{
+    Exactness, Ground, ModelInfo, ModelKind, Motion, OffsetKind, OffsetSupport, Symmetries,
+};
 use crate::analysis::CycleSpec;
 
 /// Parameter table of [`RimlessWheel`].
@@ -468,6 +470,23 @@ pub(crate) const INFO: ModelInfo = ModelInfo {
     build: |p, _| Ok(Box::new(RimlessWheel::from_params(p))),
     initial,
     cycle,
+    symmetry: Symmetries {
+        offset: Some(OffsetSupport {
+            unit: "rad",
+            min: -0.15,
+            max: 0.15,
+            kind: OffsetKind::RotateGround { sign: 1.0 },
+            exactness: Exactness::Exact,
+        }),
+        speed: Some(Exactness::ExactWhenZero {
+            key: "eps",
+            doc: "speed action eps (thesis 4.2 eq. 4.10, 1.3.5): t -> t/eps, theta' -> eps theta', \
+                  torque u = (1 - eps^2) grad V; exact for the wheel's own eps = 0 (its torque is \
+                  not scaled)",
+        }),
+        time_shift: true,
+        ..Symmetries::NONE
+    },
 };
 
 /// Just after a strike, rolling a little faster than the steady speed.
@@ -488,6 +507,7 @@ mechanical_model!(
     kind = |_m| ModelKind::RimlessWheel,
     draw = |m, _, x, _| m.draw_at(x),
     {
+        is_mechanical!();
         fn check_state(&self, _mode: Mode, x: &[f64]) -> Result<(), crate::Error> {
             let (lo, hi) = (self.slope - self.alpha, self.slope + self.alpha);
             if x[0] < lo || x[0] > hi {

@@ -22,7 +22,7 @@ use crate::hybrid::{HybridSystem, Invariants, Mode};
 use crate::params::{ParamSpec, Params};
 use crate::pose::{Drawing, Role, v2};
 
-use super::{Ground, ModelInfo, ModelKind, Motion};
+use super::{EnergySupport, Exactness, Ground, ModelInfo, ModelKind, Motion, Symmetries};
 
 /// Parameter table of [`Ship`].
 pub const SHIP_PARAMS: &[ParamSpec] = &[
@@ -140,10 +140,21 @@ pub(crate) const INFO: ModelInfo = ModelInfo {
     build: |p, _| Ok(Box::new(Ship::from_params(p))),
     initial: |_, _| (0, vec![2.5, 0.0]),
     cycle: super::without_cycle,
+    symmetry: Symmetries::oscillator(
+        "rad",
+        1.0,
+        Exactness::ExactWhenZero {
+            key: "d",
+            doc: "speed action eps (thesis 4.2 eq. 4.10): t -> t/eps, q' -> eps q', torque \
+                  u = (1 - eps^2) grad V; exact only for d = 0: the roll damping is linear in q'",
+        },
+        EnergySupport::Controlled { posture: 1 },
+    ),
 };
 
 mechanical_model!(
     Ship,
     kind = |_m| ModelKind::Ship,
-    draw = |_m, _, x, _| Ship::draw_at(x[0])
+    draw = |_m, _, x, _| Ship::draw_at(x[0]),
+    { is_mechanical!(); }
 );

@@ -39,7 +39,7 @@ use crate::hybrid::{GuardSpec, HybridSystem, Invariants, Jump, Mode, Termination
 use crate::params::{ParamSpec, Params};
 use crate::pose::{Drawing, Role, v2};
 
-use super::{Ground, ModelInfo, ModelKind, Motion};
+use super::{Ground, ModelInfo, ModelKind, Motion, Symmetries};
 use crate::analysis::CycleSpec;
 
 /// Parameter table of [`SimplestWalker`]: the slope alone (dimensionless model).
@@ -245,6 +245,7 @@ pub(crate) const INFO: ModelInfo = ModelInfo {
     build: |p, _| Ok(Box::new(SimplestWalker::from_params(p))),
     initial,
     cycle,
+    symmetry: Symmetries::TIME_SHIFT,
 };
 
 /// On Garcia's long-period gait, just after heel strike.

@@ -17,7 +17,7 @@ use crate::hybrid::{HybridSystem, Invariants, Mode};
 use crate::params::{ParamSpec, Params};
 use crate::pose::{Drawing, Role, v2};
 
-use super::{Ground, ModelInfo, ModelKind, Motion};
+use super::{EnergySupport, Exactness, Ground, ModelInfo, ModelKind, Motion, Symmetries};
 
 /// Parameter table of [`MassSpring`].
 pub const MASS_SPRING_PARAMS: &[ParamSpec] = &[
@@ -209,6 +209,7 @@ pub(crate) const MASS_SPRING_INFO: ModelInfo = ModelInfo {
     build: |p, _| Ok(Box::new(MassSpring::from_params(p))),
     initial: |_, _| (0, vec![1.0, 0.0]),
     cycle: super::without_cycle,
+    symmetry: Symmetries::oscillator("m", 10.0, Exactness::Exact, EnergySupport::Natural { posture: 1 }),
 };
 
 /// The registry's entry for `damped-spring`.
@@ -226,12 +227,17 @@ pub(crate) const DAMPED_SPRING_INFO: ModelInfo = ModelInfo {
     build: |p, _| Ok(Box::new(DampedSpring::from_params(p))),
     initial: |_, _| (0, vec![1.0, 0.0]),
     cycle: super::without_cycle,
+    symmetry: Symmetries {
+        energy: Some(EnergySupport::Natural { posture: 1 }),
+        ..Symmetries::NONE
+    },
 };
 
 mechanical_model!(
     MassSpring,
     kind = |_m| ModelKind::MassSpring,
-    draw = |_m, _, x, _| MassSpring::draw_at(x[0])
+    draw = |_m, _, x, _| MassSpring::draw_at(x[0]),
+    { is_mechanical!(); }
 );
 mechanical_model!(
     DampedSpring,

@@ -67,7 +67,7 @@ use super::kneed_walker::{
     KW_SLOPE,
 };
 use super::kneed_walker::{kneed_cycle_spec, kneed_pushed};
-use super::{Ground, KneedWalker, Model, ModelInfo, ModelKind, Motion};
+use super::{Ground, KneedWalker, Model, ModelInfo, ModelKind, Motion, Symmetries};
 use crate::analysis::CycleSpec;
 use crate::hybrid::Invariants;
 
@@ -500,6 +500,25 @@ impl crate::hybrid::Mechanical for KneedWalkerCpg {
     }
 }
 
+/// The registry's adjoint ([`super::group`]): the walker from `p` with its CPG
+/// transformed for the walker's action (thesis 5.1.2). The CPG's input (the hip angle
+/// `q1 - q2`) and output (a hip torque) are invariant under the uniform offset, so only
+/// the scale and the speed act: `τ ↦ τ/s`, `h_i ↦ h_i/a`, `h_o ↦ a s² h_o` (a force drive).
+fn adjoint_build(p: &Params, action: &crate::symmetry::Action) -> Result<Box<dyn Model>, Error> {
+    let model = KneedWalkerCpg::from_params(p);
+    let without_offset = crate::symmetry::Action {
+        offset: vec![0.0; action.dof()],
+        ..action.clone()
+    };
+    let (cpg, _) = crate::symmetry::adjoint(
+        model.cpg(),
+        &model.system.coupling,
+        &without_offset,
+        crate::symmetry::Measure::Position,
+    )?;
+    Ok(Box::new(model.with_cpg(cpg)))
+}
+
 /// The registry's entry for `kneed-walker-cpg`.
 pub(crate) const INFO: ModelInfo = ModelInfo {
     name: "kneed-walker-cpg",
@@ -521,6 +540,11 @@ pub(crate) const INFO: ModelInfo = ModelInfo {
     build: |p, _| Ok(Box::new(KneedWalkerCpg::from_params(p))),
     initial: |p, _| KneedWalkerCpg::from_params(p).default_initial(),
     cycle,
+    symmetry: Symmetries {
+        energy: None,
+        adjoint: Some(adjoint_build),
+        ..Symmetries::walker(-1.0)
+    },
 };
 
 /// As the kneed walker's, the map free on the walker's angles and rates and the CPG's
@@ -536,6 +560,7 @@ fn cycle() -> Option<CycleSpec> {
 }
 
 impl Model for KneedWalkerCpg {
+    is_mechanical!();
     fn cycle_spec(&self) -> Option<CycleSpec> {
         kneed_cycle_spec(self.walker(), cycle())
     }

@@ -4,7 +4,7 @@ use super::{ARC_FOOT_WALKER_PARAMS, COMPASS_GAIT_PARAMS, CompassGait};
 use crate::Error;
 use crate::analysis::CycleSpec;
 use crate::hybrid::Mode;
-use crate::models::{Ground, ModelInfo, ModelKind, Motion};
+use crate::models::{Ground, ModelInfo, ModelKind, Motion, Symmetries};
 use crate::params::Params;
 use crate::terrain::Terrain;
 
@@ -23,6 +23,7 @@ pub(crate) const COMPASS_GAIT_INFO: ModelInfo = ModelInfo {
     build,
     initial,
     cycle,
+    symmetry: Symmetries::walker(-1.0),
 };
 
 /// The registry's entry for `arc-foot-walker` (no scenario of its own: fronts build it
@@ -67,6 +68,7 @@ mechanical_model!(
     },
     draw = |m, _, x, _| m.draw_at(x),
     {
+        is_mechanical!();
         fn check_state(&self, _mode: Mode, x: &[f64]) -> Result<(), Error> {
             self.check_initial(x)
         }

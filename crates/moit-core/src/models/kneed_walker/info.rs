@@ -5,7 +5,7 @@ use super::{KNEED_WALKER_PARAMS, KneedWalker};
 use crate::Error;
 use crate::analysis::{CycleSpec, Section};
 use crate::hybrid::Mode;
-use crate::models::{Ground, Model, ModelInfo, ModelKind, Motion, add_velocity};
+use crate::models::{Ground, Model, ModelInfo, ModelKind, Motion, Symmetries, add_velocity};
 use crate::params::Params;
 use crate::terrain::Terrain;
 
@@ -24,6 +24,7 @@ pub(crate) const INFO: ModelInfo = ModelInfo {
     build: |p, _| Ok(Box::new(KneedWalker::from_params(p))),
     initial,
     cycle,
+    symmetry: Symmetries::walker(-1.0),
 };
 
 fn initial(p: &Params, _: Option<&Terrain>) -> (Mode, Vec<f64>) {
@@ -74,6 +75,7 @@ mechanical_model!(
     kind = |_m| ModelKind::KneedWalker,
     draw = |m, mode, x, _| m.draw_at(mode, x),
     {
+        is_mechanical!();
         fn check_state(&self, mode: Mode, x: &[f64]) -> Result<(), Error> {
             self.check_initial(mode, x)
         }

@@ -263,6 +263,7 @@ pub(crate) const INFO: ModelInfo = ModelInfo {
         TerrainWalker::<KneedWalkerCpg>::from_params(p, terrain).default_initial()
     },
     cycle: crate::models::without_cycle,
+    symmetry: crate::models::Symmetries::TIME_SHIFT,
 };
 
 impl Model for TerrainWalker<KneedWalkerCpg> {
