@@ -15,6 +15,10 @@ pub mod terrain {
 // only under `cfg(doctest)`, they add nothing to the crate's API or its rendered docs.
 
 #[cfg(doctest)]
+#[doc = include_str!("../docs/actions.md")]
+pub struct ActionsDoc;
+
+#[cfg(doctest)]
 #[doc = include_str!("../docs/architecture.md")]
 pub struct ArchitectureDoc;
 

@@ -45,7 +45,12 @@ fn conjugacy(reference: &Scenario, acted: &Scenario, t_end: f64, dt: f64) -> (f6
     let mut sim = reference.simulation().unwrap();
     let mut trace = Trace::sampled(&sim, dt);
     sim.run_until(t_end, &mut trace);
-    assert!(sim.outcome().is_none(), "{}: {:?}", reference.name, sim.outcome());
+    assert!(
+        sim.outcome().is_none(),
+        "{}: {:?}",
+        reference.name,
+        sim.outcome()
+    );
     let mut other = acted.simulation().unwrap();
     // Clocks (a walker's `step_time`, time since the last strike) are not coordinates:
     // the action does not map them.
@@ -154,12 +159,30 @@ fn the_mass_spring_period_shrinks_by_one_over_speed() {
             .zip(&s.initial)
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
-        assert!(back < 1e-9, "speed {eps}: after 20 periods {back:e} from the start");
+        assert!(
+            back < 1e-9,
+            "speed {eps}: after 20 periods {back:e} from the start"
+        );
         // Half a period is the opposite turning point: the period is not shorter.
         let mut half = s.simulation().unwrap();
         half.run_until(0.5 * period, &mut ());
         assert!((half.state()[0] + s.initial[0]).abs() < 1e-9);
     }
+}
+
+#[test]
+fn the_arc_foot_offset_is_labelled_an_approximation_and_is_one() {
+    let reference = scenario("arc-foot-walker", 1e4);
+    let acted = with(&reference, &["offset=0.02"]);
+    assert!(!acted.model.group_action_is_exact(&acted.params));
+    let (err, _, _) = conjugacy(&reference, &acted, 10.0, 0.01);
+    println!("arc-foot-walker offset 0.02: {err:.3e} from the rotated gait");
+    assert!(err > 1e-6, "{err:e}");
+    // Its speed action is exact.
+    let fast = with(&reference, &["speed=1.2"]);
+    assert!(fast.model.group_action_is_exact(&fast.params));
+    let (err, _, _) = conjugacy(&reference, &fast, 10.0, 0.01);
+    assert!(err < 1e-9, "{err:e}");
 }
 
 #[test]
@@ -199,7 +222,12 @@ fn moduli(c: &moit::metrics::Cycle) -> Vec<f64> {
 
 #[test]
 fn speed_divides_the_period_and_keeps_the_multipliers() {
-    for name in ["rimless-wheel", "compass-gait", "kneed-walker", "kneed-walker-cpg"] {
+    for name in [
+        "rimless-wheel",
+        "compass-gait",
+        "kneed-walker",
+        "kneed-walker-cpg",
+    ] {
         let base = scenario(name, 60.0);
         let c0 = cycle(&base);
         for eps in [0.7, 1.4] {
@@ -305,11 +333,17 @@ fn the_adjoint_carries_the_ball_from_5_to_15_and_the_plant_alone_does_not() {
     let eps = 3f64.sqrt();
     let adjoint = settled_apex(&with(&base, &[&format!("energy={eps}")]), 120.0);
     println!("apex: reference {reference:.4}, energy^2 = 3 with the adjoint {adjoint:.4}");
-    assert!((adjoint - 3.0 * reference).abs() < 1e-6 * reference, "{adjoint}");
+    assert!(
+        (adjoint - 3.0 * reference).abs() < 1e-6 * reference,
+        "{adjoint}"
+    );
     // Plant only: the CPG keeps its period, so the ball falls back to its own height.
-    let plant_only = settled_apex(&with(&base, &[&format!("energy={eps}"), "adjoint=0"]), 200.0);
+    let plant_only = settled_apex(
+        &with(&base, &[&format!("energy={eps}"), "adjoint=0"]),
+        200.0,
+    );
     println!("plant only: apex {plant_only:.4}");
-    assert!((plant_only - 15.0).abs() > 1.0, "{plant_only}");
+    assert!((plant_only - reference).abs() < 0.05, "{plant_only}");
 }
 
 #[test]
@@ -324,10 +358,16 @@ fn bad_actions_are_refused_by_name() {
     let e = message(s.set("energy=-1"));
     assert!(e.contains("params.energy"), "{e}");
     let e = message(s.set("offset=0.3"));
-    assert!(e.contains("params.offset") && e.contains("[-0.15, 0.15] rad"), "{e}");
+    assert!(
+        e.contains("params.offset") && e.contains("[-0.15, 0.15] rad"),
+        "{e}"
+    );
     // The walker's energy walks the gait of slope energy^2 slope: beyond its slopes, no.
     let e = message(s.set("energy=3"));
-    assert!(e.contains("params.energy") && e.contains("[0.8, 1.4]"), "{e}");
+    assert!(
+        e.contains("params.energy") && e.contains("[0.8, 1.4]"),
+        "{e}"
+    );
     let mut steep = Scenario::builtin("kneed-walker").unwrap();
     steep.set("slope=0.4").unwrap();
     let e = message(steep.set("energy=1.3"));

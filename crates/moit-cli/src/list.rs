@@ -29,13 +29,17 @@ pub fn models(out: &mut dyn Write) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// `moit params MODEL`: the parameter table with aligned columns.
+/// `moit params MODEL`: the parameter table with aligned columns, the group actions'
+/// parameters (offset, speed, energy, time shift: group "Group actions") last.
 pub fn params(args: &ParamsArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let kind = ModelKind::from_name(&args.model)?;
-    let mut t = Table::new(["key", "unit", "default", "range", "restarts", "doc"]);
+    let mut t = Table::new([
+        "key", "group", "unit", "default", "range", "restarts", "doc",
+    ]);
     for spec in kind.params() {
         t.row([
             spec.key.to_string(),
+            spec.group.title().to_string(),
             spec.unit.to_string(),
             spec.default.to_string(),
             format!("[{}, {}]", spec.min, spec.max),
@@ -79,6 +83,36 @@ mod tests {
         assert_eq!(lines.len(), 2 + ModelKind::BouncingBall.params().len());
         let col = lines[1].find("unit").unwrap();
         assert_eq!(&lines[2][col..col + 5], "m/s^2");
+    }
+
+    #[test]
+    fn params_lists_the_group_actions() {
+        for kind in ModelKind::ALL {
+            let mut out = Vec::new();
+            let args = ParamsArgs {
+                model: kind.name().into(),
+            };
+            params(&args, &mut out).unwrap();
+            let text = String::from_utf8(out).unwrap();
+            assert!(text.contains("Group actions"), "{kind}: {text}");
+        }
+        let mut out = Vec::new();
+        let args = ParamsArgs {
+            model: "kneed-walker".into(),
+        };
+        params(&args, &mut out).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        for key in ["offset ", "speed ", "energy ", "time_shift "] {
+            let line = text.lines().find(|l| l.starts_with(key)).unwrap();
+            assert!(
+                line.contains("Group actions") && line.contains("thesis"),
+                "{line}"
+            );
+        }
+        assert!(
+            text.contains("approximation"),
+            "the walker's energy is labelled"
+        );
     }
 
     #[test]

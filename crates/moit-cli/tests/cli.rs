@@ -533,6 +533,42 @@ fn cycle_that_is_not_reached_is_an_error() {
 
 // ---- sweep, shard, merge, resume -----------------------------------------------------
 
+/// The speed action (issue 16) is a parameter of `cycle` and `sweep`: the period divides
+/// by the speed, exactly.
+#[test]
+fn the_speed_action_is_a_parameter_of_cycle_and_sweep() {
+    let period = |extra: &str| {
+        let text = stdout(&mut moit(&format!("cycle kneed-walker {extra} --json")));
+        let v: serde_json::Value = serde_json::from_str(&text).expect("valid JSON");
+        v["period"].as_f64().unwrap()
+    };
+    let p0 = period("");
+    let p = period("--set speed=1.3");
+    assert!((p * 1.3 / p0 - 1.0).abs() < 1e-8, "{p0} {p}");
+    let dir = tempfile::tempdir().unwrap();
+    stdout(moit_in(
+        dir.path(),
+        "sweep kneed-walker --vary speed=0.8:1.4:4 -o s.csv",
+    ));
+    let (header, rows) = read_csv(&dir.path().join("s.csv"));
+    assert_eq!(
+        header[1], "params.speed",
+        "the action beside the walking speed"
+    );
+    let (s, t) = (column(&header, "params.speed"), column(&header, "period"));
+    assert_eq!(rows.len(), 4);
+    for row in &rows {
+        let (eps, period) = (num(row, s), num(row, t));
+        assert!((period * eps / p0 - 1.0).abs() < 1e-6, "{row:?}");
+    }
+    // Out of range: the key and the range, exit 2.
+    let (stderr, _) = error_line(&mut moit("cycle kneed-walker --set speed=0"));
+    assert!(
+        stderr.contains("params.speed") && stderr.contains("[0.2, 3]"),
+        "{stderr}"
+    );
+}
+
 /// A 2-D sweep with falls and converged points (14 points).
 const GRID: &str = "--vary slope=0.02:0.16:7 --vary theta_dot=0.8:2.5:2";
 

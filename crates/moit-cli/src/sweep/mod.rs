@@ -165,10 +165,17 @@ pub struct Sweep {
 }
 
 impl Sweep {
-    /// The header row.
+    /// The header row. A varied key that is also a metric's name (the `speed` action
+    /// beside the walking speed) is written `params.<key>`, as errors name it.
     pub fn header(&self) -> Vec<String> {
         std::iter::once("index".to_string())
-            .chain(self.points.keys.iter().cloned())
+            .chain(self.points.keys.iter().map(|k| {
+                if METRIC_COLUMNS.contains(&k.as_str()) {
+                    format!("params.{k}")
+                } else {
+                    k.clone()
+                }
+            }))
             .chain(METRIC_COLUMNS.iter().map(|c| c.to_string()))
             .collect()
     }

@@ -118,5 +118,7 @@ mechanical_model!(
     Duffing,
     kind = |_m| ModelKind::Duffing,
     draw = |_m, _, x, _| MassSpring::draw_at(x[0]),
-    { is_mechanical!(); }
+    {
+        is_mechanical!();
+    }
 );

@@ -156,5 +156,7 @@ mechanical_model!(
     Ship,
     kind = |_m| ModelKind::Ship,
     draw = |_m, _, x, _| Ship::draw_at(x[0]),
-    { is_mechanical!(); }
+    {
+        is_mechanical!();
+    }
 );

@@ -209,7 +209,12 @@ pub(crate) const MASS_SPRING_INFO: ModelInfo = ModelInfo {
     build: |p, _| Ok(Box::new(MassSpring::from_params(p))),
     initial: |_, _| (0, vec![1.0, 0.0]),
     cycle: super::without_cycle,
-    symmetry: Symmetries::oscillator("m", 10.0, Exactness::Exact, EnergySupport::Natural { posture: 1 }),
+    symmetry: Symmetries::oscillator(
+        "m",
+        10.0,
+        Exactness::Exact,
+        EnergySupport::Natural { posture: 1 },
+    ),
 };
 
 /// The registry's entry for `damped-spring`.
@@ -237,7 +242,9 @@ mechanical_model!(
     MassSpring,
     kind = |_m| ModelKind::MassSpring,
     draw = |_m, _, x, _| MassSpring::draw_at(x[0]),
-    { is_mechanical!(); }
+    {
+        is_mechanical!();
+    }
 );
 mechanical_model!(
     DampedSpring,

@@ -4,7 +4,7 @@ use super::{ARC_FOOT_WALKER_PARAMS, COMPASS_GAIT_PARAMS, CompassGait};
 use crate::Error;
 use crate::analysis::CycleSpec;
 use crate::hybrid::Mode;
-use crate::models::{Ground, ModelInfo, ModelKind, Motion, Symmetries};
+use crate::models::{Exactness, Ground, ModelInfo, ModelKind, Motion, OffsetSupport, Symmetries};
 use crate::params::Params;
 use crate::terrain::Terrain;
 
@@ -33,7 +33,24 @@ pub(crate) const ARC_FOOT_WALKER_INFO: ModelInfo = ModelInfo {
     title: "arc-foot walker (thesis fig. 8.2; McGeer 1990)",
     params: ARC_FOOT_WALKER_PARAMS,
     scenarios: &[],
+    symmetry: Symmetries {
+        offset: Some(OffsetSupport {
+            exactness: Exactness::Approximate(
+                "offset action b (thesis 6.3.1): every angle + b, torque u = N(q) - N(q - b), \
+                 the ground tilted with it; an approximation for R > 0: the rolling foot's \
+                 potential term (2m + m_h) g R sin(slope) does not turn with the ground",
+            ),
+            ..ARC_OFFSET
+        }),
+        ..Symmetries::walker(-1.0)
+    },
     ..COMPASS_GAIT_INFO
+};
+
+/// The walkers' offset (the arc-foot walker's differs only in its exactness).
+const ARC_OFFSET: OffsetSupport = match Symmetries::walker(-1.0).offset {
+    Some(o) => o,
+    None => unreachable!(),
 };
 
 fn build(p: &Params, _: Option<&Terrain>) -> Result<Box<dyn crate::models::Model>, Error> {
