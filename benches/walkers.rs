@@ -413,5 +413,39 @@ fn crowd(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, flow, one_step, fixed_point, crowd);
+/// The crowd under the speed action (issue 16): each walker's model is the entrained
+/// walker wrapped in `Symmetric` with `speed = 1.2` (the potential-shaping torque on
+/// every flow evaluation, the CPG transformed by the adjoint), against the plain crowd of
+/// the same walkers at `speed = 1` (not wrapped). What a game pays for a live group
+/// parameter: the ratio of the two.
+fn crowd_acted(c: &mut Criterion) {
+    let substep = 1.0 / 1000.0;
+    let n = 1000;
+    let mut g = c.benchmark_group("crowd, group action");
+    for speed in [1.0, 1.2] {
+        let mut walkers: Vec<Character> = (0..n)
+            .map(|i| {
+                let mut w = walker(i, n, substep);
+                w.set_param(&format!("speed={speed}")).unwrap();
+                w
+            })
+            .collect();
+        g.bench_function(
+            format!("1000 walkers at speed {speed}, one 60 Hz frame"),
+            |b| {
+                b.iter(|| {
+                    for w in walkers.iter_mut() {
+                        w.step(1.0 / 60.0);
+                    }
+                    black_box(walkers[0].time())
+                })
+            },
+        );
+        let walking = walkers.iter().filter(|w| w.outcome().is_none()).count();
+        eprintln!("crowd at speed {speed}: {walking} of {n} still walking");
+    }
+    g.finish();
+}
+
+criterion_group!(benches, flow, one_step, fixed_point, crowd, crowd_acted);
 criterion_main!(benches);

@@ -85,7 +85,7 @@ fn assert_conjugate(name: &str, sets: &[&str], t_end: f64) {
     // The entrained walker's Matsuoka flow has kinks (`[s]⁺`) that are not events: the two
     // runs step across them differently, which bounds their agreement at ~1e-7 for any
     // tolerance (measured: 6.4e-8 at dop853 1e-12); the passive models reach 1e-10.
-    let tol = if name.ends_with("-cpg") { 2e-7 } else { 1e-9 };
+    let tol = if name.contains("cpg") { 2e-7 } else { 1e-9 };
     assert!(err < tol, "{name} {sets:?}: conjugacy error {err:e}");
     assert_eq!(events, acted_events, "{name} {sets:?}");
 }
@@ -168,6 +168,42 @@ fn the_mass_spring_period_shrinks_by_one_over_speed() {
         half.run_until(0.5 * period, &mut ());
         assert!((half.state()[0] + s.initial[0]).abs() < 1e-9);
     }
+}
+
+#[test]
+fn the_cpg_ball_under_energy_with_the_adjoint_is_the_transformed_run() {
+    // 20 bounces of 2 s; energy^2 = 3 (the thesis's 5 -> 15) and a time shift.
+    let eps = format!("energy={}", 3f64.sqrt());
+    assert_conjugate("ball-cpg", &[&eps], 40.0);
+    assert_conjugate("ball-cpg", &["energy=0.8", "time_shift=0.5"], 40.0);
+    // Its bounce period is ε times the reference's (t ↦ ε t), the multipliers are kept.
+    let base = scenario("ball-cpg", 400.0);
+    let c0 = cycle(&base);
+    let c = cycle(&with(&base, &[&eps]));
+    println!(
+        "ball-cpg energy^2 = 3: period {:.9} -> {:.9}, |lambda| {:?} -> {:?}",
+        c0.period(),
+        c.period(),
+        moduli(&c0),
+        moduli(&c)
+    );
+    assert!((c.period() / (3f64.sqrt() * c0.period()) - 1.0).abs() < 1e-9);
+    for (a, b) in moduli(&c0).iter().zip(moduli(&c)) {
+        assert!((a - b).abs() < 1e-3, "{a} -> {b}");
+    }
+}
+
+#[test]
+fn given_initial_components_are_mapped_with_the_rest() {
+    let mut s = Scenario::builtin("mass-spring").unwrap();
+    s.set("offset=0.5").unwrap();
+    s.set_initial("q", 2.0).unwrap();
+    assert_eq!(s.initial[0], 2.5);
+    let text = "model = \"mass-spring\"\n[action]\noffset = 0.5\n[initial]\nq = 2.0\n";
+    assert_eq!(
+        Scenario::from_toml_str(text, "t").unwrap().initial,
+        s.initial
+    );
 }
 
 #[test]

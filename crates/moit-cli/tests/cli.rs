@@ -546,7 +546,7 @@ fn the_speed_action_is_a_parameter_of_cycle_and_sweep() {
     let p = period("--set speed=1.3");
     assert!((p * 1.3 / p0 - 1.0).abs() < 1e-8, "{p0} {p}");
     let dir = tempfile::tempdir().unwrap();
-    stdout(moit_in(
+    stdout(&mut moit_in(
         dir.path(),
         "sweep kneed-walker --vary speed=0.8:1.4:4 -o s.csv",
     ));

@@ -358,8 +358,13 @@ impl Scenario {
                 field: format!("initial.{name}"),
             });
         }
-        self.initial_given.insert(name.to_string(), value);
-        self.initial[i] = value;
+        let mut given = self.initial_given.clone();
+        given.insert(name.to_string(), value);
+        // Given components are the reference's: the group action maps them with the rest.
+        let initial = Self::initial_state(self.model, &self.params, self.terrain.as_ref(), &given)?;
+        debug_assert!(i < initial.len());
+        self.initial_given = given;
+        self.initial = initial;
         Ok(())
     }
 
