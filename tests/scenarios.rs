@@ -81,7 +81,7 @@ fn bad_scenario_files_give_named_errors() {
     ]));
     assert_eq!(
         err("model = 'rimless-wheel'\n[params]\nalpah = 0.3"),
-        "params.alpah: unknown key (allowed: alpha, slope, l, g, eps)"
+        "params.alpah: unknown key (allowed: alpha, slope, l, g, eps, offset, speed, time_shift)"
     );
     assert_eq!(
         err("model = 'rimless-wheel'\n[params]\nalpha = 2.0"),
@@ -150,9 +150,10 @@ fn overrides_are_checked_against_the_table() {
         s.set("slope").unwrap_err().to_string(),
         "slope: expected key=value"
     );
+    // The group parameters are keys of every table (the wheel has no energy action).
     assert_eq!(
-        s.set("speed=1").unwrap_err().to_string(),
-        "params.speed: unknown key (allowed: alpha, slope, l, g, eps)"
+        s.set("energy=1").unwrap_err().to_string(),
+        "params.energy: unknown key (allowed: alpha, slope, l, g, eps, offset, speed, time_shift)"
     );
 }
 
