@@ -74,9 +74,11 @@ pub fn compute(scenario: &Scenario) -> Result<LimitCycle, String> {
     Ok(LimitCycle { cycle, spec, orbit })
 }
 
-/// The background jobs: the wanted generation, the running job and the last result.
+/// The background jobs: the wanted generation (and its scenario, for the job that starts
+/// when the running one finishes stale), the running job and the last result.
 pub(crate) struct CycleJobs {
     wanted: u64,
+    latest: Option<Scenario>,
     running: Option<(u64, Receiver<Result<LimitCycle, String>>)>,
     status: CycleStatus,
     /// Finished jobs (for tests and the frame log).
@@ -87,6 +89,7 @@ impl CycleJobs {
     pub(crate) fn new() -> Self {
         Self {
             wanted: 0,
+            latest: None,
             running: None,
             status: CycleStatus::NotApplicable,
             finished: 0,
@@ -99,15 +102,24 @@ impl CycleJobs {
 
     /// The parameters changed: the cycle of `scenario` is wanted now.
     pub(crate) fn request(&mut self, scenario: &Scenario) {
-        self.wanted += 1;
         if cycle_spec(scenario.model).is_none() {
-            self.status = CycleStatus::NotApplicable;
+            self.set(CycleStatus::NotApplicable);
             return;
         }
+        self.wanted += 1;
+        self.latest = Some(scenario.clone());
         self.status = CycleStatus::Computing;
         if self.running.is_none() {
             self.spawn(scenario);
         }
+    }
+
+    /// A result known without a job (the reference cycle taken over from the current
+    /// one): a running job's result becomes stale and starts nothing.
+    pub(crate) fn set(&mut self, status: CycleStatus) {
+        self.wanted += 1;
+        self.latest = None;
+        self.status = status;
     }
 
     fn spawn(&mut self, scenario: &Scenario) {
@@ -127,7 +139,7 @@ impl CycleJobs {
 
     /// Collect a finished job; start the next one if the parameters changed meanwhile.
     /// Returns whether the status changed.
-    pub(crate) fn poll(&mut self, scenario: &Scenario) -> bool {
+    pub(crate) fn poll(&mut self) -> bool {
         let Some((generation, rx)) = &self.running else {
             return false;
         };
@@ -144,8 +156,9 @@ impl CycleJobs {
                 Ok(cycle) => CycleStatus::Ready(Box::new(cycle)),
                 Err(e) => CycleStatus::Failed(e),
             };
-        } else if matches!(self.status, CycleStatus::Computing) {
-            self.spawn(scenario);
+        } else if let (CycleStatus::Computing, Some(scenario)) = (&self.status, self.latest.clone())
+        {
+            self.spawn(&scenario);
         }
         true
     }

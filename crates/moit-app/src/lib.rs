@@ -44,6 +44,11 @@ pub use state::{AppState, RunStatus, default_scenario};
 
 use frame_log::FrameLog;
 
+/// What Up and Down add to the speed action (ε).
+pub const SPEED_STEP: f64 = 0.05;
+/// What Right and Left add to and take from the offset action (its unit: rad or m).
+pub const OFFSET_STEP: f64 = 0.01;
+
 /// The moit window.
 pub struct MoitApp {
     /// The logic (scenario, simulation, history).
@@ -209,6 +214,34 @@ impl MoitApp {
         }
         if step {
             self.state.step_once();
+        }
+        self.group_keys(ui);
+    }
+
+    /// Up and Down change the speed action by ±[`SPEED_STEP`], Left and Right the offset
+    /// by ∓/±[`OFFSET_STEP`], on models that have them. A value out of range stays as
+    /// it was, and the core's error shows.
+    fn group_keys(&mut self, ui: &egui::Ui) {
+        use moit_core::models::group::{OFFSET, SPEED};
+        if ui.memory(|m| m.focused().is_some()) {
+            // A focused widget takes the arrows (egui moves the focus or the slider).
+            return;
+        }
+        let nudges = ui.input(|i| {
+            [
+                (egui::Key::ArrowUp, SPEED, SPEED_STEP),
+                (egui::Key::ArrowDown, SPEED, -SPEED_STEP),
+                (egui::Key::ArrowRight, OFFSET, OFFSET_STEP),
+                (egui::Key::ArrowLeft, OFFSET, -OFFSET_STEP),
+            ]
+            .into_iter()
+            .filter(|(key, _, _)| i.key_pressed(*key))
+            .map(|(_, param, delta)| (param, delta))
+            .collect::<Vec<_>>()
+        });
+        for (param, delta) in nudges {
+            // The error is kept in the state and shown.
+            let _ = self.state.nudge_param(param, delta);
         }
     }
 }

@@ -3,7 +3,7 @@
 
 use egui::accesskit::Role;
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
+use egui_kittest::kittest::{NodeT, Queryable};
 use std::time::{Duration, Instant};
 
 use moit_app::state::TICK;
@@ -809,4 +809,192 @@ fn app_cycle_line_shows_the_fixed_point_and_every_multiplier_on_hover() {
     h.get_by_label("0.564328 s");
     h.get_by_label("q1");
     h.get_by_label_contains("0.18818");
+}
+
+/// The text of the first label containing `needle`.
+fn label_text(h: &Harness<'_, MoitApp>, needle: &str) -> String {
+    h.get_by_label_contains(needle)
+        .accesskit_node()
+        .label()
+        .unwrap_or_default()
+}
+
+/// The number after `prefix` in `text`, up to the next space.
+fn number_after(text: &str, prefix: &str) -> f64 {
+    let rest = &text[text
+        .find(prefix)
+        .unwrap_or_else(|| panic!("{prefix:?} in {text:?}"))
+        + prefix.len()..];
+    rest.split_whitespace().next().unwrap().parse().unwrap()
+}
+
+/// Step until neither the current nor the reference cycle is being computed.
+fn wait_for_both_cycles(h: &mut Harness<'_, MoitApp>, timeout: Duration) {
+    let start = Instant::now();
+    loop {
+        h.step();
+        let s = &h.state().state;
+        let computing = |c: &CycleStatus| matches!(c, CycleStatus::Computing);
+        if !computing(s.cycle_status()) && !computing(s.reference_cycle_status()) {
+            return;
+        }
+        assert!(start.elapsed() < timeout, "no cycles after {timeout:?}");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+/// Issue 16: the speed slider of the group panel maps the run live, and the phase
+/// portrait's panel shows the predicted period `T_ref / s` (the reference cycle mapped by
+/// the action, no simulation) beside the measured one: equal, the speed action being
+/// exact on the kneed walker.
+#[test]
+fn app_group_panel_speed_predicts_the_measured_period() {
+    let mut h = harness(MoitApp::from_scenario("kneed-walker"));
+    h.get_by_label("Group actions");
+    h.get_by_label("Reset to identity");
+    let CycleStatus::Ready(reference) = wait_for_cycle(&mut h, Duration::from_secs(240)) else {
+        panic!("no cycle for the passive walker");
+    };
+    assert!(h.query_by_label_contains("predicted period").is_none());
+    let t0 = time(&h);
+    h.get_by_role_and_label(Role::Slider, "speed")
+        .set_value_accesskit(1.25);
+    h.step();
+    let s = &h.state().state;
+    assert_eq!(s.scenario().params.get("speed"), 1.25);
+    assert!(s.error().is_none(), "{:?}", s.error());
+    assert!(time(&h) >= t0, "live: the run goes on");
+    // The reference is the cycle found at the identity: nothing to compute again.
+    let kept = s.reference_cycle().expect("the reference cycle is kept");
+    assert_eq!(kept.cycle.period(), reference.cycle.period());
+    h.get_by_label_contains("g: scale a = 1.0000, offset b = 0.0000 rad, time scale s = 1.2500");
+    h.get_by_label_contains("g⁻¹: scale a = 1.0000, offset b = 0.0000 rad, time scale s = 0.8000");
+    h.get_by_label("exact: a symmetry here");
+    wait_for_both_cycles(&mut h, Duration::from_secs(240));
+    h.run_steps(2);
+    let predicted = number_after(&label_text(&h, "predicted period"), "T_ref / s = ");
+    let measured = number_after(&label_text(&h, "measured period"), "T = ");
+    println!("speed 1.25: predicted T = {predicted:.9} s, measured T = {measured:.9} s");
+    assert!((predicted - reference.cycle.period() / 1.25).abs() < 1e-9);
+    assert!(
+        (predicted - measured).abs() <= 1e-6 * measured,
+        "predicted {predicted}, measured {measured}"
+    );
+    let conjugacy = label_text(&h, "conjugacy error");
+    assert!(conjugacy.contains("(exact: should be ~0)"), "{conjugacy}");
+    let e = number_after(&conjugacy, "= ");
+    println!("{conjugacy}");
+    assert!(e < 1e-5, "{conjugacy}");
+    let p = h.state().state.prediction().unwrap();
+    assert_eq!(p.orbit.len(), reference.orbit.len());
+
+    // Back to the identity: one change, the prediction goes.
+    h.get_by_label("Reset to identity").click();
+    h.run_steps(2);
+    assert_eq!(h.state().state.scenario().params.get("speed"), 1.0);
+    assert!(h.state().state.actions_at_identity());
+    assert!(h.query_by_label_contains("predicted period").is_none());
+}
+
+/// The keys nudge the speed (Up/Down) and the offset (Right/Left); an out-of-range value
+/// keeps the previous one and shows the core's message.
+#[test]
+fn app_group_keys_nudge_and_bad_values_keep_the_previous_one() {
+    let mut h = harness(MoitApp::from_scenario("rimless-wheel"));
+    h.run_steps(5);
+    let key = |h: &mut Harness<'_, MoitApp>, k| {
+        h.key_press(k);
+        h.step();
+    };
+    let get = |h: &Harness<'_, MoitApp>, k| h.state().state.scenario().params.get(k);
+    key(&mut h, egui::Key::ArrowUp);
+    assert_eq!(get(&h, "speed"), 1.05);
+    key(&mut h, egui::Key::ArrowUp);
+    key(&mut h, egui::Key::ArrowDown);
+    assert_eq!(get(&h, "speed"), 1.05);
+    key(&mut h, egui::Key::ArrowRight);
+    assert_eq!(get(&h, "offset"), 0.01);
+    key(&mut h, egui::Key::ArrowLeft);
+    key(&mut h, egui::Key::ArrowLeft);
+    assert_eq!(get(&h, "offset"), -0.01);
+    assert!(
+        h.state().state.error().is_none(),
+        "{:?}",
+        h.state().state.error()
+    );
+    assert_eq!(h.state().state.status(), RunStatus::Running);
+
+    // Out of range from a key: the value stays, the core's error shows.
+    h.state_mut().state.set_param("speed", 3.0).unwrap();
+    key(&mut h, egui::Key::ArrowUp);
+    assert_eq!(get(&h, "speed"), 3.0);
+    let err = h.state().state.error().expect("an error").to_string();
+    assert!(
+        err.contains("params.speed") && err.contains("[0.2, 3]"),
+        "{err}"
+    );
+    h.get_by_label_contains("params.speed");
+    // And from the state API.
+    let err = h.state_mut().state.set_param("speed", 0.1).unwrap_err();
+    assert!(err.contains("params.speed"), "{err}");
+    assert_eq!(get(&h, "speed"), 3.0);
+
+    // A model without an offset ignores Left and Right.
+    h.state_mut().state.set_model(ModelKind::BouncingBall);
+    h.step();
+    let has_offset = h
+        .state()
+        .state
+        .action_specs()
+        .iter()
+        .any(|s| s.key == "offset");
+    key(&mut h, egui::Key::ArrowRight);
+    if !has_offset {
+        assert!(h.state().state.error().is_none());
+    }
+}
+
+/// A time shift moves the clock, also backwards: the history starts again at the new
+/// time, and the run goes on from the same state.
+#[test]
+fn app_time_shift_moves_the_clock_and_restarts_the_history() {
+    let mut state = MoitApp::from_scenario("rimless-wheel").state;
+    run(&mut state, 60);
+    let (t0, x0) = (state.time(), state.sim().state().to_vec());
+    state.set_param("time_shift", -0.5).unwrap();
+    assert!(
+        (state.time() - (t0 - 0.5)).abs() < 1e-12,
+        "{t0} -> {}",
+        state.time()
+    );
+    assert_eq!(state.sim().state(), &x0[..]);
+    assert_eq!(state.samples().len(), 1, "the history starts again");
+    run(&mut state, 30);
+    let times: Vec<f64> = state.samples().iter().map(|s| s.t).collect();
+    assert!(times.windows(2).all(|w| w[0] <= w[1]), "{times:?}");
+    assert!(state.trace().rows.iter().all(|r| r.t >= t0 - 0.5 - 1e-12));
+    assert_eq!(state.status(), RunStatus::Running);
+}
+
+/// The walkers' energy action is the thesis's approximation: the panel says so. On the
+/// CPG walker the adjoint is a switch.
+#[test]
+fn app_group_panel_labels_approximations_and_has_the_adjoint_switch() {
+    let mut h = harness(MoitApp::from_scenario("kneed-walker"));
+    h.step();
+    h.state_mut().state.set_param("energy", 1.1).unwrap();
+    h.step();
+    assert!(!h.state().state.group_action_is_exact());
+    h.get_by_label_contains("approximation: the run may differ");
+
+    let mut h = harness(MoitApp::from_scenario("kneed-walker-cpg"));
+    h.step();
+    h.get_by_label("adjoint: transform the CPG too").click();
+    h.step();
+    assert_eq!(h.state().state.scenario().params.get("adjoint"), 0.0);
+    // With the plant at the identity, "plant only" is still exact.
+    assert!(h.state().state.group_action_is_exact());
+    h.state_mut().state.set_param("speed", 1.2).unwrap();
+    h.step();
+    assert!(!h.state().state.group_action_is_exact());
 }

@@ -2,6 +2,7 @@
 //! pull.
 
 use moit_core::models::Model;
+use moit_core::models::group::live_change;
 use moit_core::scenario::Scenario;
 use moit_core::sim::Simulation;
 use moit_core::terrain::{Segment, Terrain};
@@ -13,40 +14,44 @@ use super::{AppState, EVENT_HISTORY, EventMark};
 impl AppState {
     /// Set a parameter of the model and rebuild it. A parameter whose table entry says
     /// `restarts` restarts the run from the initial state; the others apply live: the
-    /// rebuilt model carries on from the current time, mode and state (and the history
-    /// stays). Out-of-range values and unknown keys are errors (also kept for display)
-    /// and leave the run alone. The limit cycle is recomputed in the background.
+    /// rebuilt model carries on from the current time, mode and state (a group
+    /// parameter maps the state, and a time shift moves the clock, by the core's
+    /// `live_change`). Out-of-range values and unknown keys are errors (also kept for
+    /// display) and leave the run alone. The limit cycle is recomputed in the background.
     pub fn set_param(&mut self, key: &str, value: f64) -> Result<(), String> {
+        self.set_params(&[(key, value)])
+    }
+
+    /// Set several parameters in one change (live if every one is live), as
+    /// [`AppState::set_param`] does one; the first bad value is the error and nothing
+    /// changes.
+    pub fn set_params(&mut self, changes: &[(&str, f64)]) -> Result<(), String> {
         let mut scenario = self.scenario.clone();
-        let restarts = scenario
-            .params
-            .specs()
+        let specs = scenario.params.specs();
+        let restarts = changes.iter().any(|(key, _)| {
+            specs
+                .iter()
+                .find(|s| s.key == *key)
+                .is_none_or(|s| s.restarts)
+        });
+        let result = changes
             .iter()
-            .find(|s| s.key == key)
-            .is_none_or(|s| s.restarts);
-        let result = scenario
-            .params
-            .set(key, value)
+            .try_for_each(|&(key, value)| scenario.params.set(key, value))
             .map_err(|e| e.to_string())
             .and_then(|()| {
                 if restarts {
                     return simulation_for(&mut scenario).map(|sim| (sim, true));
                 }
-                // Live: the same time, mode and state under the new model; if the state
-                // does not suit it, restart instead.
-                let live = scenario
-                    .build()
-                    .map_err(|e| e.to_string())
-                    .and_then(|model| {
-                        Simulation::new_at(
-                            model,
-                            self.sim.time(),
-                            self.sim.mode(),
-                            self.sim.state(),
-                            *self.sim.options(),
-                        )
-                        .map_err(|e| e.to_string())
-                    });
+                // Live: the running state under the new model (mapped by the change of
+                // group element); if the state does not suit it, restart instead.
+                let live = live_change(
+                    scenario.model,
+                    &self.scenario.params,
+                    &scenario.params,
+                    scenario.terrain.as_ref(),
+                    &self.sim,
+                )
+                .map_err(|e| e.to_string());
                 match live {
                     Ok(sim) if self.outcome.is_none() => Ok((sim, false)),
                     _ => simulation_for(&mut scenario).map(|sim| (sim, true)),
@@ -69,17 +74,35 @@ impl AppState {
                     self.sim = sim;
                     self.restarted();
                 } else {
-                    self.events_before += self.sim.events();
-                    self.sim = sim;
+                    self.go_on_with(sim);
                 }
                 self.error = None;
-                self.cycle.request(&self.scenario);
+                self.request_cycles();
                 Ok(())
             }
             Err(message) => {
                 self.error = Some(message.clone());
                 Err(message)
             }
+        }
+    }
+
+    /// Carry on with `sim`, the rebuilt simulation of a live change.
+    fn go_on_with(&mut self, sim: Simulation<Box<dyn Model>>) {
+        let clock_moved = sim.time() != self.sim.time();
+        let state_moved = sim.state() != self.sim.state();
+        self.events_before += self.sim.events();
+        self.sim = sim;
+        if clock_moved {
+            // A time shift moved the clock, maybe backwards: the plots and the trace
+            // assume a clock that only goes forward, so they start again here.
+            self.clear_history();
+        } else if state_moved {
+            // The group mapped the state: a jump in the plots, not a line across, and
+            // the distance from the cycle is for the new cycle, at the next crossing.
+            self.piece += 1;
+            self.section_distance = None;
+            self.record_sample();
         }
     }
 

@@ -9,7 +9,7 @@
 //!
 //! The state is one [`AppState`]; its methods live by concern in the files of this
 //! module: `open` (opening scenarios and models), `edit` (parameters, terrain, reset,
-//! push), `driver` (the fixed timestep), `history` (samples, events, trail, foot prints),
+//! push), `group` (the group actions and the predicted cycle), `driver` (the fixed timestep), `history` (samples, events, trail, foot prints),
 //! `readout` (what the UI displays), `files` (save and export) and [`settings`] (what
 //! persists between runs).
 //!
@@ -29,6 +29,7 @@ pub mod settings;
 mod driver;
 mod edit;
 mod files;
+mod group;
 mod history;
 mod open;
 mod readout;
@@ -43,6 +44,7 @@ use moit_core::sim::{Outcome, Simulation, Trace};
 
 use crate::cycle::CycleJobs;
 pub use crate::series::{EventMark, Sample};
+pub use group::{Prediction, reference_scenario};
 
 /// Simulated seconds per tick of the fixed timestep.
 pub const TICK: f64 = 1.0 / 120.0;
@@ -132,6 +134,13 @@ pub struct AppState {
     /// Events of simulations replaced by a live parameter change (the count carries on).
     events_before: usize,
     cycle: CycleJobs,
+    /// The reference cycle's jobs (every group parameter at the identity), when it is not
+    /// the current cycle itself (`reference_shared`); see `group`.
+    reference: CycleJobs,
+    /// The reference scenario last asked for.
+    reference_of: Option<Scenario>,
+    /// Whether the reference cycle is the current one (every action at the identity).
+    reference_shared: bool,
     /// Distance from the fixed point at the last section crossing (with a known cycle).
     section_distance: Option<f64>,
     /// Ticks taken by the last call to `advance`.

@@ -106,11 +106,14 @@ impl AppState {
             dropped_backlog: 0,
             events_before: 0,
             cycle: CycleJobs::new(),
+            reference: CycleJobs::new(),
+            reference_of: None,
+            reference_shared: true,
             section_distance: None,
             last_ticks: 0,
         };
         state.clear_history();
-        state.cycle.request(&state.scenario);
+        state.request_cycles();
         state
     }
 
@@ -163,6 +166,6 @@ impl AppState {
         self.series_channel = None;
         self.notice = None;
         self.restarted();
-        self.cycle.request(&self.scenario);
+        self.request_cycles();
     }
 }

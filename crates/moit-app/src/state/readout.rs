@@ -62,12 +62,15 @@ impl AppState {
     /// Collect the background cycle computation if it has finished (the UI calls this
     /// every frame). Returns whether anything changed.
     pub fn poll_cycle(&mut self) -> bool {
-        self.cycle.poll(&self.scenario)
+        // Both, whatever the first says.
+        let current = self.cycle.poll();
+        self.reference.poll() | current
     }
 
-    /// Whether a background cycle computation is running.
+    /// Whether a background cycle computation (the current or the reference cycle) is
+    /// running.
     pub fn cycle_busy(&self) -> bool {
-        self.cycle.busy()
+        self.cycle.busy() || self.reference.busy()
     }
 
     /// Names of the time-series channels: the state components, the inputs (`u.name`)

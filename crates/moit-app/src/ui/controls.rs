@@ -1,12 +1,12 @@
 //! The side panel: the scenario's title and messages, the model and scenario pickers,
-//! the terrain editor, the parameter sliders, playback, push and pull, and the status.
+//! the terrain editor, the group actions, the other parameter sliders, playback, push and pull, and the status.
 
 use eframe::egui::{self, ComboBox, RichText, Slider};
 use moit_core::models::ModelKind;
 use moit_core::scenario::BUILTIN;
 
 use super::palette::ERROR_COLOR;
-use super::{params, status, terrain_editor};
+use super::{group_panel, params, status, terrain_editor};
 use crate::state::{AppState, PUSH_RANGE, RunStatus, SPEED_RANGE, TICK};
 
 /// The side panel, section by section.
@@ -15,6 +15,7 @@ pub(super) fn controls(ui: &mut egui::Ui, state: &mut AppState) {
     ui.separator();
     pickers(ui, state);
     terrain_editor::terrain_editor(ui, state);
+    group_panel::group_panel(ui, state);
     params::param_sliders(ui, state);
     ui.separator();
     playback(ui, state);

@@ -1,11 +1,12 @@
 //! The limit cycle in words: a one-line summary above the phase portrait and its
-//! details on hover.
+//! details on hover; with a group action set, the predicted cycle against the measured
+//! one.
 
 use eframe::egui::{self, Color32, RichText};
 
-use super::palette::{CYCLE_COLOR, ERROR_COLOR};
+use super::palette::{CYCLE_COLOR, ERROR_COLOR, PREDICTED_COLOR};
 use crate::cycle::{CycleStatus, LimitCycle};
-use crate::state::AppState;
+use crate::state::{AppState, Prediction};
 
 /// The one-line summary of where the limit cycle stands, and its colour.
 pub(super) fn cycle_text(state: &AppState) -> (String, Color32) {
@@ -29,6 +30,63 @@ pub(super) fn cycle_text(state: &AppState) -> (String, Color32) {
             (text, CYCLE_COLOR)
         }
         CycleStatus::Failed(why) => (format!("no limit cycle found: {why}"), ERROR_COLOR),
+    }
+}
+
+/// With a group action set: the predicted period `T_ref / s`, the measured period and
+/// the conjugacy error (`|g(x*_ref) − x*|` over the free coordinates), which is ~0 where
+/// the action is exact and the approximation's gap elsewhere.
+pub(super) fn prediction_lines(
+    ui: &mut egui::Ui,
+    state: &AppState,
+    prediction: Option<&Prediction>,
+) {
+    if state.actions_at_identity() {
+        return;
+    }
+    let small = |ui: &mut egui::Ui, text: String, color: Color32| {
+        ui.label(RichText::new(text).small().color(color));
+    };
+    let Some(p) = prediction else {
+        match state.reference_cycle_status() {
+            CycleStatus::Computing => small(
+                ui,
+                "predicted (g · cycle): computing the reference cycle…".into(),
+                Color32::GRAY,
+            ),
+            CycleStatus::Failed(why) => small(
+                ui,
+                format!("predicted (g · cycle): no reference cycle: {why}"),
+                ERROR_COLOR,
+            ),
+            _ => {}
+        }
+        return;
+    };
+    small(
+        ui,
+        format!(
+            "predicted period T_ref / s = {:.9} s (T_ref = {:.6} s, s = {:.4})",
+            p.period, p.reference_period, p.action.time_scale
+        ),
+        PREDICTED_COLOR,
+    );
+    let measured = match p.measured_period {
+        Some(t) => format!("measured period T = {t:.9} s"),
+        None => "measured period: computing…".into(),
+    };
+    small(ui, measured, CYCLE_COLOR);
+    if let Some(e) = p.conjugacy_error {
+        let (label, color) = if p.exact {
+            ("exact: should be ~0", PREDICTED_COLOR)
+        } else {
+            ("approximation", ERROR_COLOR)
+        };
+        small(
+            ui,
+            format!("conjugacy error |g(x*_ref) − x*| = {e:.2e} ({label})"),
+            color,
+        );
     }
 }
 

@@ -1,6 +1,6 @@
 //! The UI: the files bar on top, the side panel of controls, the model's drawing in the
 //! centre, the plots on the right. One file per panel or widget: [`files_bar`],
-//! [`controls`] (with [`params`], [`terrain_editor`] and [`status`]), [`canvas`], and the
+//! [`controls`] (with [`group_panel`], [`params`], [`terrain_editor`] and [`status`]), [`canvas`], and the
 //! plots' [`phase_portrait`] and [`time_series`] (with [`cycle_info`], and the lines of
 //! [`plot_lines`] and [`coverage`]). The logic they call is in [`crate::state`].
 
@@ -16,6 +16,7 @@ mod controls;
 mod coverage;
 mod cycle_info;
 mod files_bar;
+mod group_panel;
 mod palette;
 mod params;
 mod phase_portrait;

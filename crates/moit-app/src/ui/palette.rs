@@ -7,6 +7,8 @@ pub(crate) const BACKGROUND: Color32 = Color32::from_rgb(22, 24, 30);
 pub(super) const ERROR_COLOR: Color32 = Color32::from_rgb(255, 110, 100);
 pub(super) const TRAJECTORY_RGB: [u8; 3] = [110, 180, 255];
 pub(super) const CYCLE_COLOR: Color32 = Color32::from_rgb(245, 245, 245);
+/// The predicted cycle `g · C_ref`, beside the measured one.
+pub(super) const PREDICTED_COLOR: Color32 = Color32::from_rgb(190, 255, 90);
 pub(super) const NOW_COLOR: Color32 = Color32::from_rgb(255, 240, 120);
 /// Colours of event markers, by guard in order of first appearance.
 pub(super) const EVENT_COLORS: [Color32; 5] = [

@@ -1,6 +1,7 @@
 //! The side panel's parameter sliders, generic from the model's parameter table, in the
-//! groups each parameter declares ([`ParamGroup`]: live controls, group actions, the
-//! CPG's, the body's, the terrain's), so a new model's sliders need no edit here.
+//! groups each parameter declares ([`ParamGroup`]: live controls, the CPG's, the body's,
+//! the terrain's; the group actions have their own panel, [`super::group_panel`]), so a
+//! new model's sliders need no edit here.
 
 use eframe::egui::{self, RichText, Slider};
 use moit_core::params::{ParamGroup, ParamSpec};
@@ -15,11 +16,15 @@ fn param_label(key: &str, unit: &str) -> String {
     }
 }
 
-/// Every group that has parameters, with its heading; a moved slider sets its parameter.
+/// Every group that has parameters (but the actions), with its heading; a moved slider
+/// sets its parameter.
 pub(super) fn param_sliders(ui: &mut egui::Ui, state: &mut AppState) {
     let specs = state.scenario().params.specs();
     let mut change: Option<(&str, f64)> = None;
     for group in ParamGroup::ALL {
+        if group == ParamGroup::Action {
+            continue;
+        }
         let members: Vec<&ParamSpec> = specs.iter().filter(|s| s.group == group).collect();
         if members.is_empty() {
             continue;
@@ -48,7 +53,7 @@ pub(super) fn param_sliders(ui: &mut egui::Ui, state: &mut AppState) {
 /// One parameter's slider (logarithmic over a range of 100 or more), with its doc, range
 /// and default on hover and a "live" mark when it applies without a restart; the new
 /// value when it was moved.
-fn slider(ui: &mut egui::Ui, spec: &ParamSpec, mut value: f64) -> Option<f64> {
+pub(super) fn slider(ui: &mut egui::Ui, spec: &ParamSpec, mut value: f64) -> Option<f64> {
     let log = spec.min > 0.0 && spec.max / spec.min >= 100.0;
     ui.horizontal(|ui| {
         let response = ui

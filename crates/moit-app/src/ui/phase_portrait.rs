@@ -1,14 +1,15 @@
 //! The phase portrait: the chosen `(q, q̇)` pair of the recent history, fading with age,
-//! with the limit cycle dashed, the event markers and the current state.
+//! with the limit cycle dashed, the predicted cycle `g · C_ref` dotted when a group
+//! action is set, the event markers and the current state.
 
 use eframe::egui::{self, ComboBox, Rect, RichText, Sense, vec2};
 use egui_plot::{ColorConflictHandling, Legend, Line, Plot, PlotPoints, Points};
 
-use super::cycle_info::{cycle_details, cycle_text};
-use super::palette::{CYCLE_COLOR, NOW_COLOR};
+use super::cycle_info::{cycle_details, cycle_text, prediction_lines};
+use super::palette::{CYCLE_COLOR, NOW_COLOR, PREDICTED_COLOR};
 use super::plot_lines::{event_points, faded_lines, plot_frame, x_axis};
-use crate::series::pieces;
-use crate::state::AppState;
+use crate::series::{PlotLine, pieces};
+use crate::state::{AppState, Prediction};
 
 /// The heading with the pair picker, the limit cycle's summary and the plot; returns
 /// where the plot was drawn (for the PNG export).
@@ -17,7 +18,12 @@ pub(super) fn phase_portrait(ui: &mut egui::Ui, state: &mut AppState) -> Rect {
     let indices = state.phase_indices();
     heading(ui, state);
     cycle_label(ui, state);
-    plot(ui, state, indices)
+    // At the identity the prediction is the measured cycle itself: nothing to compare.
+    let prediction = (!state.actions_at_identity())
+        .then(|| state.prediction())
+        .flatten();
+    prediction_lines(ui, state, prediction.as_ref());
+    plot(ui, state, indices, prediction.as_ref())
 }
 
 /// "Phase portrait", and a picker when the model has more than one phase pair.
@@ -57,7 +63,12 @@ fn cycle_label(ui: &mut egui::Ui, state: &AppState) {
 }
 
 /// The plot of state components `(qi, vi)`; returns its rect.
-fn plot(ui: &mut egui::Ui, state: &AppState, (qi, vi): (usize, usize)) -> Rect {
+fn plot(
+    ui: &mut egui::Ui,
+    state: &AppState,
+    (qi, vi): (usize, usize),
+    prediction: Option<&Prediction>,
+) -> Rect {
     let (q_name, v_name) = (state.state_name(qi), state.state_name(vi));
     let height = ((ui.available_height() - 60.0) * 0.55).max(120.0);
     let get = |x: &[f64], i: usize| x.get(i).copied();
@@ -67,6 +78,7 @@ fn plot(ui: &mut egui::Ui, state: &AppState, (qi, vi): (usize, usize)) -> Rect {
     let orbit = state
         .limit_cycle()
         .map(|c| pieces(c.orbit.iter(), |s| pair(&s.x)));
+    let predicted = prediction.map(|p| pieces(p.orbit.iter(), |s| pair(&s.x)));
     let now_phase = pair(state.sim().state());
     let phase_size = vec2(ui.available_width(), height);
     let response = Plot::new("phase")
@@ -82,16 +94,12 @@ fn plot(ui: &mut egui::Ui, state: &AppState, (qi, vi): (usize, usize)) -> Rect {
         .show(ui, |plot| {
             faded_lines(plot, phase, n, "phase", phase_size);
             if let Some(orbit) = orbit {
-                for (i, line) in orbit.into_iter().enumerate() {
-                    let points: Vec<[f64; 2]> = line.into_iter().map(|(_, p)| p).collect();
-                    plot.line(
-                        Line::new("limit cycle", PlotPoints::new(points))
-                            .color(CYCLE_COLOR)
-                            .width(2.0)
-                            .style(egui_plot::LineStyle::dashed_loose())
-                            .id(("cycle", i)),
-                    );
-                }
+                let style = egui_plot::LineStyle::dashed_loose();
+                cycle_lines(plot, orbit, "limit cycle", CYCLE_COLOR, style);
+            }
+            if let Some(predicted) = predicted {
+                let style = egui_plot::LineStyle::dotted_dense();
+                cycle_lines(plot, predicted, PREDICTED, PREDICTED_COLOR, style);
             }
             event_points(plot, state, pair, pair);
             if let Some(p) = now_phase {
@@ -104,4 +112,27 @@ fn plot(ui: &mut egui::Ui, state: &AppState, (qi, vi): (usize, usize)) -> Rect {
         });
     plot_frame(ui, &response.transform);
     response.response.rect
+}
+
+/// The predicted cycle's name in the legend.
+const PREDICTED: &str = "predicted (g · cycle)";
+
+/// One plot line per piece of a cycle (a jump starts a new piece).
+fn cycle_lines(
+    plot: &mut egui_plot::PlotUi<'_>,
+    orbit: Vec<PlotLine>,
+    name: &'static str,
+    color: egui::Color32,
+    style: egui_plot::LineStyle,
+) {
+    for (i, line) in orbit.into_iter().enumerate() {
+        let points: Vec<[f64; 2]> = line.into_iter().map(|(_, p)| p).collect();
+        plot.line(
+            Line::new(name, PlotPoints::new(points))
+                .color(color)
+                .width(2.0)
+                .style(style)
+                .id((name, i)),
+        );
+    }
 }
