@@ -813,10 +813,9 @@ fn app_cycle_line_shows_the_fixed_point_and_every_multiplier_on_hover() {
 
 /// The text of the first label containing `needle`.
 fn label_text(h: &Harness<'_, MoitApp>, needle: &str) -> String {
-    h.get_by_label_contains(needle)
-        .accesskit_node()
-        .label()
-        .unwrap_or_default()
+    let node = h.get_by_label_contains(needle);
+    let node = node.accesskit_node();
+    node.label().or_else(|| node.value()).unwrap_or_default()
 }
 
 /// The number after `prefix` in `text`, up to the next space.
@@ -868,7 +867,7 @@ fn app_group_panel_speed_predicts_the_measured_period() {
     let kept = s.reference_cycle().expect("the reference cycle is kept");
     assert_eq!(kept.cycle.period(), reference.cycle.period());
     h.get_by_label_contains("g: scale a = 1.0000, offset b = 0.0000 rad, time scale s = 1.2500");
-    h.get_by_label_contains("g⁻¹: scale a = 1.0000, offset b = 0.0000 rad, time scale s = 0.8000");
+    h.get_by_label_contains("g^-1: scale a = 1.0000, offset b = 0.0000 rad, time scale s = 0.8000");
     h.get_by_label("exact: a symmetry here");
     wait_for_both_cycles(&mut h, Duration::from_secs(240));
     h.run_steps(2);
@@ -887,6 +886,14 @@ fn app_group_panel_speed_predicts_the_measured_period() {
     assert!(e < 1e-5, "{conjugacy}");
     let p = h.state().state.prediction().unwrap();
     assert_eq!(p.orbit.len(), reference.orbit.len());
+    println!(
+        "kneed-walker: T_ref = {:.12} s, T_ref / 1.25 = {:.12} s, measured {:.12} s",
+        p.reference_period,
+        p.period,
+        p.measured_period.unwrap()
+    );
+    // The predicted cycle is drawn, in the legend under its own name.
+    assert!(h.query_by_label("predicted (g · cycle)").is_some());
 
     // Back to the identity: one change, the prediction goes.
     h.get_by_label("Reset to identity").click();
@@ -894,6 +901,26 @@ fn app_group_panel_speed_predicts_the_measured_period() {
     assert_eq!(h.state().state.scenario().params.get("speed"), 1.0);
     assert!(h.state().state.actions_at_identity());
     assert!(h.query_by_label_contains("predicted period").is_none());
+
+    // The default scenario, the entrained walker: the CPG is transformed by the adjoint,
+    // and the speed action is exact there too.
+    let mut h = harness(MoitApp::from_scenario(default_scenario()));
+    wait_for_cycle(&mut h, Duration::from_secs(240));
+    h.state_mut().state.set_param("speed", 1.25).unwrap();
+    wait_for_both_cycles(&mut h, Duration::from_secs(240));
+    h.run_steps(2);
+    let p = h.state().state.prediction().expect("a prediction");
+    let measured = p.measured_period.expect("a measured cycle");
+    println!(
+        "{}: T_ref = {:.12} s, T_ref / 1.25 = {:.12} s, measured {measured:.12} s, conjugacy {:.2e}",
+        default_scenario(),
+        p.reference_period,
+        p.period,
+        p.conjugacy_error.unwrap()
+    );
+    assert!(p.exact);
+    assert!((p.period - measured).abs() <= 1e-6 * measured);
+    h.get_by_label_contains("(exact: should be ~0)");
 }
 
 /// The keys nudge the speed (Up/Down) and the offset (Right/Left); an out-of-range value

@@ -34,9 +34,13 @@ impl AppState {
                 .find(|s| s.key == *key)
                 .is_none_or(|s| s.restarts)
         });
+        let mut params = scenario.params.clone();
         let result = changes
             .iter()
-            .try_for_each(|&(key, value)| scenario.params.set(key, value))
+            .try_for_each(|&(key, value)| params.set(key, value))
+            // Through the scenario, so that the initial state follows the parameters (an
+            // actioned scenario starts at g(x0): its cycle search starts there too).
+            .and_then(|()| scenario.set_params(params))
             .map_err(|e| e.to_string())
             .and_then(|()| {
                 if restarts {

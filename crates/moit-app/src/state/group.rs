@@ -31,10 +31,13 @@ const NUDGE_GRID: f64 = 1e9;
 /// actions transform.
 pub fn reference_scenario(scenario: &Scenario) -> Scenario {
     let mut reference = scenario.clone();
+    let mut params = scenario.params.clone();
     for spec in action_specs(scenario) {
         // A spec's default is in its range: this cannot fail.
-        let _ = reference.params.set(spec.key, spec.default);
+        let _ = params.set(spec.key, spec.default);
     }
+    // The initial state follows (x0, not g(x0)); if it cannot, the cycle search says so.
+    let _ = reference.set_params(params);
     reference
 }
 
@@ -175,7 +178,7 @@ impl AppState {
     /// reference scenario changed (see the module docs).
     pub(super) fn request_cycles(&mut self) {
         let reference = reference_scenario(&self.scenario);
-        if reference == self.scenario {
+        if self.actions_at_identity() {
             // The reference is the current cycle itself: no job of its own.
             self.reference_shared = true;
             self.reference.set(CycleStatus::NotApplicable);

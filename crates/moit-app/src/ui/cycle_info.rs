@@ -34,7 +34,7 @@ pub(super) fn cycle_text(state: &AppState) -> (String, Color32) {
 }
 
 /// With a group action set: the predicted period `T_ref / s`, the measured period and
-/// the conjugacy error (`|g(x*_ref) − x*|` over the free coordinates), which is ~0 where
+/// the conjugacy error (`|g(x*_ref) - x*|` over the free coordinates), which is ~0 where
 /// the action is exact and the approximation's gap elsewhere.
 pub(super) fn prediction_lines(
     ui: &mut egui::Ui,
@@ -84,7 +84,7 @@ pub(super) fn prediction_lines(
         };
         small(
             ui,
-            format!("conjugacy error |g(x*_ref) − x*| = {e:.2e} ({label})"),
+            format!("conjugacy error |g(x*_ref) - x*| = {e:.2e} ({label})"),
             color,
         );
     }

@@ -71,7 +71,7 @@ fn readout(ui: &mut egui::Ui, state: &AppState, specs: &[ParamSpec]) {
     match state.group_action() {
         Ok(g) => {
             ui.label(RichText::new(format!("g: {}", action_text(&g, unit))).small());
-            ui.label(RichText::new(format!("g⁻¹: {}", action_text(&g.inverse(), unit))).small());
+            ui.label(RichText::new(format!("g^-1: {}", action_text(&g.inverse(), unit))).small());
             if state.group_action_is_exact() {
                 ui.label(
                     RichText::new("exact: a symmetry here")
