@@ -69,6 +69,10 @@ fn readout(ui: &mut egui::Ui, state: &AppState, specs: &[ParamSpec]) {
         .find(|s| s.key == moit_core::models::group::OFFSET)
         .map_or("", |s| s.unit);
     match state.group_action() {
+        // One short line: every frame's text is drawn by egui's costlier shader (`solid`).
+        Ok(_) if state.actions_at_identity() => {
+            ui.label(RichText::new("g = g^-1 = identity").small());
+        }
         Ok(g) => {
             ui.label(RichText::new(format!("g: {}", action_text(&g, unit))).small());
             ui.label(RichText::new(format!("g^-1: {}", action_text(&g.inverse(), unit))).small());
