@@ -9,9 +9,9 @@
 //!
 //! The state is one [`AppState`]; its methods live by concern in the files of this
 //! module: `open` (opening scenarios and models), `edit` (parameters, terrain, reset,
-//! push), `group` (the group actions and the predicted cycle), `driver` (the fixed timestep), `history` (samples, events, trail, foot prints),
-//! `readout` (what the UI displays), `files` (save and export) and [`settings`] (what
-//! persists between runs).
+//! push), `group` (the group actions and the predicted cycle), `driver` (the fixed
+//! timestep), `history` (samples, events, trail, foot prints), `readout` (what the UI
+//! displays), `files` (save and export) and [`settings`] (what persists between runs).
 //!
 //! ```
 //! use moit_app::state::{AppState, TICK};

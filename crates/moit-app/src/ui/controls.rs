@@ -1,5 +1,6 @@
 //! The side panel: the scenario's title and messages, the model and scenario pickers,
-//! the terrain editor, the group actions, the other parameter sliders, playback, push and pull, and the status.
+//! the terrain editor, the group actions, the other parameter sliders, playback, push
+//! and pull, and the status.
 
 use eframe::egui::{self, ComboBox, RichText, Slider};
 use moit_core::models::ModelKind;
