@@ -47,7 +47,7 @@ use crate::Error;
 use crate::hybrid::Mode;
 use crate::models::group::{self, GroupValues};
 use crate::models::{Model, ModelKind};
-use crate::params::{ParamGroup, Params};
+use crate::params::{ParamGroup, ParamSpec, Params};
 use crate::sim::{SimOptions, Simulation};
 use crate::terrain::{Segment, Terrain};
 
@@ -81,6 +81,27 @@ struct RawScenario {
     sim: Option<SimOptions>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     terrain: Option<Vec<Segment>>,
+}
+
+/// Apply a scenario file's `[action]` table: the model's group parameters only.
+fn set_actions(params: &mut Params, action: &BTreeMap<String, f64>) -> Result<(), Error> {
+    for (k, v) in action {
+        let is_action = |s: &&ParamSpec| s.group == ParamGroup::Action;
+        if !params.specs().iter().filter(is_action).any(|s| s.key == k) {
+            return Err(Error::UnknownKey {
+                field: format!("action.{k}"),
+                allowed: params
+                    .specs()
+                    .iter()
+                    .filter(is_action)
+                    .map(|s| s.key)
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            });
+        }
+        params.set(k, *v)?;
+    }
+    Ok(())
 }
 
 /// A validated scenario.
@@ -197,25 +218,7 @@ impl Scenario {
         for (k, v) in &raw.params {
             params.set(k, *v)?;
         }
-        for (k, v) in &raw.action {
-            let is_action = params
-                .specs()
-                .iter()
-                .any(|s| s.key == k && s.group == ParamGroup::Action);
-            if !is_action {
-                return Err(Error::UnknownKey {
-                    field: format!("action.{k}"),
-                    allowed: params
-                        .specs()
-                        .iter()
-                        .filter(|s| s.group == ParamGroup::Action)
-                        .map(|s| s.key)
-                        .collect::<Vec<_>>()
-                        .join(", "),
-                });
-            }
-            params.set(k, *v)?;
-        }
+        set_actions(&mut params, &raw.action)?;
         let terrain = raw.terrain.map(Terrain::new).transpose()?;
         let system = model.build_on(&params, terrain.as_ref())?;
         let (default_mode, _) = model.default_initial_on(&params, terrain.as_ref());
