@@ -39,7 +39,8 @@ fn params_shows_alpha_with_its_unit_and_range() {
         .find(|l| l.starts_with("alpha "))
         .expect("alpha row");
     let fields: Vec<&str> = alpha.split_whitespace().collect();
-    assert_eq!(fields[1], "rad", "{alpha}");
+    // key, group ("Body and slope": three words), unit
+    assert_eq!(fields[4], "rad", "{alpha}");
     assert!(alpha.contains("[0.05, 1.2]"), "{alpha}");
     // Columns are aligned: the unit of every row starts where the header's does.
     let unit_col = header.find("unit").unwrap();

@@ -38,7 +38,7 @@
 //! let err = Scenario::from_toml_str("model = 'rimless-wheel'\n[params]\nalpah = 0.3\n", "demo")
 //!     .unwrap_err()
 //!     .to_string();
-//! assert!(err.starts_with("params.alpah: unknown key (allowed: alpha, slope, l, g, eps)"), "{err}");
+//! assert!(err.starts_with("params.alpah: unknown key (allowed: alpha, slope, l, g, eps, offset"), "{err}");
 //! ```
 
 use std::collections::BTreeMap;
