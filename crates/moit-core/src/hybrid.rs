@@ -427,4 +427,10 @@ pub trait Mechanical: HybridSystem {
     /// The input index through which a generalised force on coordinate `k` enters the
     /// flow (so that `u` adds to `M q̈`), or `None` if `k` is not actuated.
     fn force_input(&self, k: usize) -> Option<usize>;
+    /// Whether the guards and `check` read the force inputs (a guard on a contact force
+    /// would). `false` lets a controlled symmetry skip forming its torque for them: a
+    /// walker's guards are geometry, and they are evaluated as often as its flow.
+    fn guards_read_forces(&self) -> bool {
+        true
+    }
 }

@@ -192,6 +192,17 @@ impl Action {
         out: &mut [f64],
     ) {
         let n = self.dof();
+        if self.scale == 1.0 && self.offset.iter().all(|b| *b == 0.0) {
+            // Pure time scaling: `u = (1 - s²) ∇V(q)` (eq. 4.10), one gradient instead of
+            // two; a walker's gravity is trigonometric, and this runs in every flow,
+            // guard and reset evaluation.
+            system.potential_gradient(mode, q, out);
+            let factor = 1.0 - self.time_scale * self.time_scale;
+            for o in &mut out[..n] {
+                *o *= factor;
+            }
+            return;
+        }
         let mut back = [0.0; MAX_INPUTS];
         let mut grad_back = [0.0; MAX_INPUTS];
         for k in 0..n {
@@ -280,6 +291,23 @@ impl<S: Mechanical> Symmetric<S> {
         f(&self.plant, x, u)
     }
 
+    /// [`Symmetric::with_u`] for guards and `check`, skipping the torque when the plant's
+    /// guards do not read forces ([`Mechanical::guards_read_forces`]).
+    fn with_u_for_guards<R>(
+        &self,
+        mode: Mode,
+        t: f64,
+        x: &[f64],
+        u_ext: &[f64],
+        f: impl FnOnce(&S, &[f64], &[f64]) -> R,
+    ) -> R {
+        if self.plant.guards_read_forces() {
+            self.with_u(mode, t, x, u_ext, f)
+        } else {
+            f(&self.plant, x, u_ext)
+        }
+    }
+
     /// The symmetry control at `(mode, x)`.
     pub fn control(&self, mode: Mode, x: &[f64]) -> Vec<f64> {
         let n = self.plant.dof();
@@ -294,7 +322,8 @@ impl<S: Mechanical> HybridSystem for Symmetric<S> {
     delegate_hybrid_methods!(|s| s.plant =>
         dim, input_dim, state_name, input_name, mode_count, mode_name, flow_constants,
         guards);
-    delegate_hybrid_methods!(via with_u => flow, flow_prepared, guard, reset, check);
+    delegate_hybrid_methods!(via with_u => flow, flow_prepared, reset);
+    delegate_hybrid_methods!(via with_u_for_guards => guard, check);
 }
 
 /// The conjugacy check: simulate `plant` from `x0` and the controlled system

@@ -437,6 +437,9 @@ impl crate::hybrid::Mechanical for RimlessWheel {
     fn force_input(&self, _k: usize) -> Option<usize> {
         Some(0)
     }
+    fn guards_read_forces(&self) -> bool {
+        false
+    }
 }
 
 impl Invariants for RimlessWheel {

@@ -498,6 +498,9 @@ impl crate::hybrid::Mechanical for KneedWalkerCpg {
     fn force_input(&self, k: usize) -> Option<usize> {
         self.walker().force_input(k)
     }
+    fn guards_read_forces(&self) -> bool {
+        false
+    }
 }
 
 /// The registry's adjoint ([`super::group`]): the walker from `p` with its CPG
@@ -535,6 +538,10 @@ pub(crate) const INFO: ModelInfo = ModelInfo {
         (
             "kneed-walker-cpg-slope",
             include_str!("../../scenarios/kneed-walker-cpg-slope.toml"),
+        ),
+        (
+            "kneed-walker-cpg-fast",
+            include_str!("../../scenarios/kneed-walker-cpg-fast.toml"),
         ),
     ],
     build: |p, _| Ok(Box::new(KneedWalkerCpg::from_params(p))),

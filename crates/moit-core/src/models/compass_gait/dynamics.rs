@@ -92,6 +92,9 @@ impl crate::hybrid::Mechanical for CompassGait {
     fn force_input(&self, k: usize) -> Option<usize> {
         (k < 2).then_some(k)
     }
+    fn guards_read_forces(&self) -> bool {
+        false
+    }
 }
 
 impl Invariants for CompassGait {

@@ -46,6 +46,9 @@ impl Mechanical for MechanicalModel {
     fn force_input(&self, k: usize) -> Option<usize> {
         self.mech().force_input(k)
     }
+    fn guards_read_forces(&self) -> bool {
+        self.mech().guards_read_forces()
+    }
 }
 
 /// A model under its group action: the plant's answers, the flow with the symmetry torque.

@@ -282,6 +282,9 @@ impl crate::hybrid::Mechanical for KneedWalker {
     fn force_input(&self, k: usize) -> Option<usize> {
         (k < 3).then_some(k)
     }
+    fn guards_read_forces(&self) -> bool {
+        false
+    }
 }
 
 impl Invariants for KneedWalker {
