@@ -141,8 +141,73 @@ fn oscillators_under_actions_are_the_transformed_runs() {
         assert_conjugate("mass-spring", sets, t);
         assert_conjugate("duffing", sets, t);
     }
-    // The linear damped spring's energy scaling is natural (it decays, no cycle).
+    // The linear damped spring's energy scaling is natural (it decays, no cycle), and so
+    // is the ball's in gravity (`q ↦ ε² q`) until its bounces pile up.
     assert_conjugate("damped-spring", &["energy=2"], 30.0);
+    assert_conjugate("bouncing-ball", &["energy=1.5"], 3.0);
+    // The damped ship: the offset and the controlled energy scaling stay exact with its
+    // damping (linear in q', which both leave linear); its speed would not.
+    assert_conjugate("ship", &["offset=0.2"], 40.0);
+    assert_conjugate("ship", &["energy=0.7", "time_shift=0.4"], 40.0);
+    let ship = Scenario::builtin("ship").unwrap();
+    let fast = with(&ship, &["speed=1.3"]);
+    assert!(
+        !fast.model.group_action_is_exact(&fast.params),
+        "d > 0: approximate"
+    );
+}
+
+#[test]
+fn at_the_identity_the_model_is_the_one_without_actions_bit_for_bit() {
+    // The registry's table (with the actions at their defaults) against the model's own
+    // table (no action keys at all): the same trajectory, bit for bit.
+    for name in [
+        "kneed-walker",
+        "kneed-walker-cpg",
+        "mass-spring",
+        "ball-cpg",
+    ] {
+        let s = Scenario::builtin(name).unwrap();
+        let own = moit::params::Params::defaults(s.model.name(), s.model.info().params);
+        let mut a = s.simulation().unwrap();
+        let b = s.model.build(&own).unwrap();
+        let mut b = moit::sim::Simulation::new(b, s.initial_mode, &s.initial, s.sim).unwrap();
+        a.run_until(3.0, &mut ());
+        b.run_until(3.0, &mut ());
+        assert_eq!(a.state(), b.state(), "{name}");
+    }
+}
+
+#[test]
+fn time_shifts_relabel_the_clock_and_keep_the_run_length() {
+    let base = scenario("kneed-walker-cpg", 5.0);
+    let shifted = with(&base, &["time_shift=1.5"]);
+    let mut sim = shifted.simulation().unwrap();
+    assert_eq!(sim.time(), 1.5);
+    sim.run(&mut ());
+    assert!(
+        (sim.time() - 6.5).abs() < 1e-9,
+        "5 s long from 1.5: {}",
+        sim.time()
+    );
+    // A live speed change with a time shift set leaves the clock alone; a change of the
+    // time shift moves it by the change.
+    let mut live = base.simulation().unwrap();
+    live.run_until(2.0, &mut ());
+    let live =
+        moit::models::group::live_change(base.model, &base.params, &shifted.params, None, &live)
+            .unwrap();
+    assert!((live.time() - 3.5).abs() < 1e-12);
+    let faster = with(&shifted, &["speed=1.2"]);
+    let live =
+        moit::models::group::live_change(base.model, &shifted.params, &faster.params, None, &live)
+            .unwrap();
+    assert!((live.time() - 3.5).abs() < 1e-12, "{}", live.time());
+    // The group element composes the two by the group law: t ↦ t/s + τ, not (t + τ)/s.
+    let g = faster.model.group_action(&faster.params).unwrap();
+    assert!((g.apply_time(2.4) - (2.4 / 1.2 + 1.5)).abs() < 1e-15);
+    let back = g.inverse();
+    assert!((back.apply_time(g.apply_time(0.7)) - 0.7).abs() < 1e-15);
 }
 
 #[test]
@@ -417,6 +482,22 @@ fn bad_actions_are_refused_by_name() {
     assert_eq!(s.params.get("speed"), 2.0);
     let round = Scenario::from_toml_str(&s.to_toml(), "t").unwrap();
     assert_eq!(round.params, s.params);
+    let twice = "model = \"mass-spring\"\n[params]\nspeed = 2.0\n[action]\nspeed = 1.5\n";
+    let e = Scenario::from_toml_str(twice, "t").unwrap_err().to_string();
+    assert!(e.contains("action.speed") && e.contains("once"), "{e}");
+    // The adjoint is a switch: 0 or 1.
+    let mut ball = Scenario::builtin("ball-cpg").unwrap();
+    let e = message(ball.set("adjoint=0.3"));
+    assert!(
+        e.contains("params.adjoint") && e.contains("0 (the plant only) or 1"),
+        "{e}"
+    );
+    // The wheel leaves the ground past 1.8 times its speed: the range says so.
+    let e = message(Scenario::builtin("rimless-wheel").unwrap().set("speed=2"));
+    assert!(
+        e.contains("params.speed") && e.contains("[0.2, 1.8]"),
+        "{e}"
+    );
     let bad = "model = \"mass-spring\"\n[action]\nk = 2.0\n";
     let e = Scenario::from_toml_str(bad, "t").unwrap_err().to_string();
     assert!(e.contains("action.k") && e.contains("speed"), "{e}");

@@ -61,7 +61,9 @@ impl Character {
         options.validate()?;
         let model = scenario.build()?;
         model.check_state(scenario.initial_mode, &scenario.initial)?;
-        let sim = Simulation::new(model, scenario.initial_mode, &scenario.initial, options)?;
+        // From the scenario's time shift, as `Scenario::simulation` starts.
+        let t0 = crate::models::group::GroupValues::of(&scenario.params).time_shift;
+        let sim = Simulation::new_at(model, t0, scenario.initial_mode, &scenario.initial, options)?;
         Ok(Self {
             scenario: scenario.clone(),
             sim,

@@ -218,6 +218,12 @@ impl Scenario {
         for (k, v) in &raw.params {
             params.set(k, *v)?;
         }
+        if let Some(k) = raw.action.keys().find(|k| raw.params.contains_key(*k)) {
+            return Err(Error::Invalid {
+                field: format!("action.{k}"),
+                message: format!("also given in [params]: give it once"),
+            });
+        }
         set_actions(&mut params, &raw.action)?;
         let terrain = raw.terrain.map(Terrain::new).transpose()?;
         let system = model.build_on(&params, terrain.as_ref())?;
@@ -398,6 +404,9 @@ impl Scenario {
         let system = self.build()?;
         system.check_state(self.initial_mode, &self.initial)?;
         let t0 = GroupValues::of(&self.params).time_shift;
-        Simulation::new_at(system, t0, self.initial_mode, &self.initial, self.sim)
+        // `t_max` is the run's length: it ends `t_max` after its (shifted) start.
+        let mut options = self.sim;
+        options.t_max += t0;
+        Simulation::new_at(system, t0, self.initial_mode, &self.initial, options)
     }
 }

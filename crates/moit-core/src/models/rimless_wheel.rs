@@ -479,14 +479,21 @@ pub(crate) const INFO: ModelInfo = ModelInfo {
             min: -0.15,
             max: 0.15,
             kind: OffsetKind::RotateGround { sign: 1.0 },
-            exactness: Exactness::Exact,
+            exactness: Exactness::ExactWhenZero {
+                key: "eps",
+                doc: "offset action b (thesis 6.3.1): theta + b, torque u = grad V(theta) - \
+                      grad V(theta - b), the ground tilted with it: the same roll on another \
+                      slope; exact for the wheel's own eps = 0 (its torque does not turn)",
+            },
         }),
         speed: Some(Exactness::ExactWhenZero {
             key: "eps",
             doc: "speed action eps (thesis 4.2 eq. 4.10, 1.3.5): t -> t/eps, theta' -> eps theta', \
                   torque u = (1 - eps^2) grad V; exact for the wheel's own eps = 0 (its torque is \
-                  not scaled)",
+                  not scaled); at most 1.8: near 1.9 the sped-up wheel would leave the ground \
+                  at its defaults (lift-off sees plain g), which the passive one never does",
         }),
+        speed_max: 1.8,
         time_shift: true,
         ..Symmetries::NONE
     },

@@ -35,11 +35,12 @@ pub(crate) const ARC_FOOT_WALKER_INFO: ModelInfo = ModelInfo {
     scenarios: &[],
     symmetry: Symmetries {
         offset: Some(OffsetSupport {
-            exactness: Exactness::Approximate(
-                "offset action b (thesis 6.3.1): every angle + b, torque u = N(q) - N(q - b), \
+            exactness: Exactness::ExactWhenZero {
+                key: "R",
+                doc: "offset action b (thesis 6.3.1): every angle + b, torque u = N(q) - N(q - b), \
                  the ground tilted with it; an approximation for R > 0: the rolling foot's \
                  potential term (2m + m_h) g R sin(slope) does not turn with the ground",
-            ),
+            },
             ..ARC_OFFSET
         }),
         ..Symmetries::walker(-1.0)

@@ -22,9 +22,10 @@ impl ModelKind {
 
 /// A live change of a running simulation's parameters (a slider, `set_param`, a key): the
 /// model rebuilt for `to`, and the run going on from the current state mapped by
-/// [`ModelKind::group_change`] (the identity unless a group parameter changed) at the
-/// current time plus the change's time shift (a later `time_shift` delays the motion:
-/// the clock jumps ahead and the state stays). Other parameters keep the state as it is.
+/// [`ModelKind::group_change`]'s spatial part (the identity unless a group parameter
+/// changed), at the current time plus the change of `time_shift` (a later `time_shift`
+/// delays the motion: the clock jumps ahead and the state stays; a speed change with a
+/// time shift set leaves the clock alone). Other parameters keep the state as it is.
 pub fn live_change(
     kind: ModelKind,
     from: &Params,
@@ -39,13 +40,8 @@ pub fn live_change(
         g.apply_state(sim.state(), &mut x);
     }
     model.check_state(sim.mode(), &x)?;
-    crate::sim::Simulation::new_at(
-        model,
-        sim.time() + g.time_shift,
-        sim.mode(),
-        &x,
-        *sim.options(),
-    )
+    let shift = GroupValues::of(to).time_shift - GroupValues::of(from).time_shift;
+    crate::sim::Simulation::new_at(model, sim.time() + shift, sim.mode(), &x, *sim.options())
 }
 
 /// How a model with actions is built: the parameters its plant is built from (a walker's
@@ -61,6 +57,16 @@ struct Plan {
 
 fn plan(info: &ModelInfo, params: &Params) -> Result<Plan, Error> {
     let v = GroupValues::of(params);
+    if let Ok(a) = params.try_get(super::ADJOINT)
+        && a != 0.0
+        && a != 1.0
+    {
+        return Err(Error::OutOfRange {
+            field: format!("params.{}", super::ADJOINT),
+            value: a,
+            range: "0 (the plant only) or 1 (with the CPG's adjoint)".into(),
+        });
+    }
     let s = &info.symmetry;
     let dof = info.dof.unwrap_or(0);
     let mut base = params.clone();
@@ -171,7 +177,9 @@ impl ModelKind {
         let speed_ok = v.speed == 1.0 || s.speed.is_some_and(|e| e.holds(params));
         let offset_ok = v.offset == 0.0 || s.offset.is_some_and(|o| o.exactness.holds(params));
         let energy_ok = v.energy == 1.0 || s.energy != Some(EnergySupport::GaitSlope);
-        let adjoint_ok = s.adjoint.is_none() || v.adjoint || v.plant_is_identity();
+        // Without the adjoint only the offset keeps the coupled system conjugate (the
+        // CPG's input and output do not see a uniform offset); speed and energy do not.
+        let adjoint_ok = s.adjoint.is_none() || v.adjoint || (v.speed == 1.0 && v.energy == 1.0);
         speed_ok && offset_ok && energy_ok && adjoint_ok
     }
 }

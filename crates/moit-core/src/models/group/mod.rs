@@ -186,6 +186,9 @@ pub struct Symmetries {
     pub offset: Option<OffsetSupport>,
     /// The speed action.
     pub speed: Option<Exactness>,
+    /// The largest speed (3 unless the model leaves its validity sooner: a wheel sped up
+    /// enough leaves the ground).
+    pub speed_max: f64,
     /// The energy action.
     pub energy: Option<EnergySupport>,
     /// The time shift (models with a periodic motion).
@@ -199,6 +202,7 @@ impl Symmetries {
     pub const NONE: Symmetries = Symmetries {
         offset: None,
         speed: None,
+        speed_max: 3.0,
         energy: None,
         time_shift: false,
         adjoint: None,
@@ -222,6 +226,7 @@ impl Symmetries {
                 exactness: Exactness::Exact,
             }),
             speed: Some(Exactness::Exact),
+            speed_max: 3.0,
             energy: Some(EnergySupport::GaitSlope),
             time_shift: true,
             adjoint: None,
@@ -246,6 +251,7 @@ impl Symmetries {
                 exactness: Exactness::Exact,
             }),
             speed: Some(speed),
+            speed_max: 3.0,
             energy: Some(energy),
             time_shift: true,
             adjoint: None,

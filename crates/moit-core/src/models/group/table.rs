@@ -44,7 +44,7 @@ pub(crate) const fn table<const N: usize>(info: &ModelInfo) -> [ParamSpec; N] {
     }
     if let Some(e) = &s.speed {
         let doc = e.doc_or(SPEED_EXACT);
-        out[n] = action(SPEED, "1", 1.0, 0.2, 3.0, doc);
+        out[n] = action(SPEED, "1", 1.0, 0.2, s.speed_max, doc);
         n += 1;
     }
     if let Some(e) = &s.energy {
