@@ -952,19 +952,20 @@ fn app_group_keys_nudge_and_bad_values_keep_the_previous_one() {
     assert_eq!(h.state().state.status(), RunStatus::Running);
 
     // Out of range from a key: the value stays, the core's error shows.
-    h.state_mut().state.set_param("speed", 3.0).unwrap();
+    // (The wheel's speed stops at 1.8: sped up further it would leave the ground.)
+    h.state_mut().state.set_param("speed", 1.8).unwrap();
     key(&mut h, egui::Key::ArrowUp);
-    assert_eq!(get(&h, "speed"), 3.0);
+    assert_eq!(get(&h, "speed"), 1.8);
     let err = h.state().state.error().expect("an error").to_string();
     assert!(
-        err.contains("params.speed") && err.contains("[0.2, 3]"),
+        err.contains("params.speed") && err.contains("[0.2, 1.8]"),
         "{err}"
     );
     h.get_by_label_contains("params.speed");
     // And from the state API.
     let err = h.state_mut().state.set_param("speed", 0.1).unwrap_err();
     assert!(err.contains("params.speed"), "{err}");
-    assert_eq!(get(&h, "speed"), 3.0);
+    assert_eq!(get(&h, "speed"), 1.8);
 
     // A model without an offset ignores Left and Right.
     h.state_mut().state.set_model(ModelKind::BouncingBall);
@@ -975,10 +976,11 @@ fn app_group_keys_nudge_and_bad_values_keep_the_previous_one() {
         .action_specs()
         .iter()
         .any(|s| s.key == "offset");
+    assert!(!has_offset, "the bouncing ball has no offset action");
+    let before = h.state().state.scenario().params.clone();
     key(&mut h, egui::Key::ArrowRight);
-    if !has_offset {
-        assert!(h.state().state.error().is_none());
-    }
+    assert!(h.state().state.error().is_none());
+    assert_eq!(h.state().state.scenario().params, before);
 }
 
 /// A time shift moves the clock, also backwards: the history starts again at the new
