@@ -221,7 +221,7 @@ impl Scenario {
         if let Some(k) = raw.action.keys().find(|k| raw.params.contains_key(*k)) {
             return Err(Error::Invalid {
                 field: format!("action.{k}"),
-                message: format!("also given in [params]: give it once"),
+                message: "also given in [params]: give it once".into(),
             });
         }
         set_actions(&mut params, &raw.action)?;
