@@ -284,7 +284,7 @@ impl Scenario {
         let system = model.build_on(params, terrain)?;
         // The reference initial state with the given components, mapped by the group
         // action (the identity when no action is set).
-        let (_, initial, _) = group::initial(model, params, terrain, &|x: &mut Vec<f64>| {
+        let initial = group::initial(model, params, terrain, &|x: &mut Vec<f64>| {
             for (i, x) in x.iter_mut().enumerate() {
                 if let Some(v) = given.get(system.state_name(i).as_ref()) {
                     *x = *v;

@@ -15,6 +15,7 @@
 //! [`ModelKind::group_action`]: moit_core::models::ModelKind::group_action
 //! [`ModelKind::group_action_is_exact`]: moit_core::models::ModelKind::group_action_is_exact
 
+use moit_core::models::group::{self, GroupValues};
 use moit_core::params::{ParamGroup, ParamSpec};
 use moit_core::scenario::Scenario;
 use moit_core::symmetry::Action;
@@ -31,13 +32,8 @@ const NUDGE_GRID: f64 = 1e9;
 /// actions transform.
 pub fn reference_scenario(scenario: &Scenario) -> Scenario {
     let mut reference = scenario.clone();
-    let mut params = scenario.params.clone();
-    for spec in action_specs(scenario) {
-        // A spec's default is in its range: this cannot fail.
-        let _ = params.set(spec.key, spec.default);
-    }
     // The initial state follows (x0, not g(x0)); if it cannot, the cycle search says so.
-    let _ = reference.set_params(params);
+    let _ = reference.set_params(group::at_identity(&scenario.params));
     reference
 }
 
@@ -95,12 +91,7 @@ impl AppState {
 
     /// Whether every group parameter is at its default.
     pub fn actions_at_identity(&self) -> bool {
-        self.action_specs().iter().all(|s| {
-            self.scenario
-                .params
-                .try_get(s.key)
-                .is_ok_and(|v| v == s.default)
-        })
+        GroupValues::of(&self.scenario.params).is_identity()
     }
 
     /// Set every group parameter back to its default, in one live change.

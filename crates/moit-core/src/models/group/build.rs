@@ -3,7 +3,6 @@
 
 use super::{ENERGY, EnergySupport, GroupValues, MechanicalModel, OffsetKind};
 use crate::Error;
-use crate::hybrid::Mode;
 use crate::models::{Model, ModelInfo, ModelKind};
 use crate::params::{ParamSpec, Params};
 use crate::symmetry::{Action, Symmetric};
@@ -210,22 +209,22 @@ pub(crate) fn build(
 }
 
 /// The initial state of a scenario with actions: the reference initial state (of the
-/// gait's parameters) mapped by the plant action, and the start time (the time shift).
+/// gait's parameters) with the `given` components, mapped by the plant action. (The start
+/// time, the time shift, is [`crate::scenario::Scenario::simulation`]'s.)
 pub(crate) fn initial(
     kind: ModelKind,
     params: &Params,
     terrain: Option<&Terrain>,
     given: &dyn Fn(&mut Vec<f64>),
-) -> Result<(Mode, Vec<f64>, f64), Error> {
+) -> Result<Vec<f64>, Error> {
     let info = kind.info();
-    let v = GroupValues::of(params);
-    let (mode, mut x) = (info.initial)(&plan(info, params)?.gait, terrain);
+    let plan = plan(info, params)?;
+    let (_, mut x) = (info.initial)(&plan.gait, terrain);
     given(&mut x);
-    if v.plant_is_identity() || info.dof.is_none() {
-        return Ok((mode, x, v.time_shift));
+    if GroupValues::of(params).plant_is_identity() || info.dof.is_none() {
+        return Ok(x);
     }
-    let plant = plan(info, params)?.plant;
     let mut y = x.clone();
-    plant.apply_state(&x, &mut y);
-    Ok((mode, y, v.time_shift))
+    plan.plant.apply_state(&x, &mut y);
+    Ok(y)
 }

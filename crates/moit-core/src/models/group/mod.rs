@@ -74,7 +74,7 @@ pub use wrap::MechanicalModel;
 
 use super::Model;
 use crate::Error;
-use crate::params::Params;
+use crate::params::{ParamGroup, Params};
 use crate::symmetry::Action;
 
 /// Key of the offset action.
@@ -297,8 +297,27 @@ impl GroupValues {
         }
     }
 
+    /// Whether every group parameter is at the identity (the adjoint switch included).
+    pub fn is_identity(&self) -> bool {
+        self.plant_is_identity() && self.time_shift == 0.0 && self.adjoint
+    }
+
     /// Whether the plant is the unactioned one (the time shift never changes it).
     pub fn plant_is_identity(&self) -> bool {
         self.offset == 0.0 && self.speed == 1.0 && self.energy == 1.0
     }
+}
+
+/// `params` with every group parameter at its identity (the reference motion the actions
+/// transform): what the app's reference cycle and its *Reset to identity* use.
+pub fn at_identity(params: &Params) -> Params {
+    let mut out = params.clone();
+    for spec in params
+        .specs()
+        .iter()
+        .filter(|s| s.group == ParamGroup::Action)
+    {
+        out.set_unchecked(spec.key, spec.default);
+    }
+    out
 }

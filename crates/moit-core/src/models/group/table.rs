@@ -39,12 +39,12 @@ pub(crate) const fn table<const N: usize>(info: &ModelInfo) -> [ParamSpec; N] {
             OffsetKind::Potential => OFFSET_POTENTIAL,
             OffsetKind::RotateGround { .. } => OFFSET_GROUND,
         });
-        out[n] = action(OFFSET, o.unit, 0.0, o.min, o.max, doc);
+        out[n] = action(ParamSpec::new(OFFSET, o.unit, 0.0, o.min, o.max, doc));
         n += 1;
     }
     if let Some(e) = &s.speed {
         let doc = e.doc_or(SPEED_EXACT);
-        out[n] = action(SPEED, "1", 1.0, 0.2, s.speed_max, doc);
+        out[n] = action(ParamSpec::new(SPEED, "1", 1.0, 0.2, s.speed_max, doc));
         n += 1;
     }
     if let Some(e) = &s.energy {
@@ -58,30 +58,36 @@ pub(crate) const fn table<const N: usize>(info: &ModelInfo) -> [ParamSpec; N] {
             EnergySupport::GaitSlope => (0.8, 1.4),
             _ => (0.2, 3.0),
         };
-        out[n] = action(ENERGY, "1", 1.0, lo, hi, doc);
+        out[n] = action(ParamSpec::new(ENERGY, "1", 1.0, lo, hi, doc));
         n += 1;
     }
     if s.time_shift {
-        out[n] = action(TIME_SHIFT, "s", 0.0, -10.0, 10.0, TIME_SHIFT_DOC);
+        out[n] = action(ParamSpec::new(
+            TIME_SHIFT,
+            "s",
+            0.0,
+            -10.0,
+            10.0,
+            TIME_SHIFT_DOC,
+        ));
         n += 1;
     }
     if s.adjoint.is_some() {
-        out[n] = action(ADJOINT, "on/off", 1.0, 0.0, 1.0, ADJOINT_DOC);
+        out[n] = action(ParamSpec::new(
+            ADJOINT,
+            "on/off",
+            1.0,
+            0.0,
+            1.0,
+            ADJOINT_DOC,
+        ));
         n += 1;
     }
     assert!(n == N, "table length is params + actions");
     out
 }
 
-const fn action(
-    key: &'static str,
-    unit: &'static str,
-    default: f64,
-    min: f64,
-    max: f64,
-    doc: &'static str,
-) -> ParamSpec {
-    ParamSpec::new(key, unit, default, min, max, doc)
-        .live()
-        .in_group(ParamGroup::Action)
+/// A group parameter: live, in the Action group.
+const fn action(spec: ParamSpec) -> ParamSpec {
+    spec.live().in_group(ParamGroup::Action)
 }
