@@ -19,14 +19,17 @@
 //! 4. [`analysis`] and [`terrain`]: Poincaré maps, fixed points by damped Newton, Floquet
 //!    multipliers, convergence, basins of attraction, where a cycle lives
 //!    ([`analysis::CycleSpec`]); slope segments along a path;
-//! 5. [`cpg`] and [`symmetry`]: the Matsuoka oscillator and its coupling to a plant; the
-//!    Lie-group actions (offset, time scaling, energy scaling, time offset) and their
-//!    controlled symmetries (also at their old path, `actions`);
+//! 5. [`cpg`], [`symmetry`] and [`supervisor`]: the Matsuoka oscillator and its coupling
+//!    to a plant; the Lie-group actions (offset, time scaling, energy scaling, time
+//!    offset) and their controlled symmetries (also at their old path, `actions`);
+//!    controllers that switch actions at events (fast convergence, thesis 7.2.2);
 //! 6. [`models`]: one file per model, each declaring its [`models::ModelInfo`], and the
 //!    one `registry!` list that makes [`ModelKind`];
-//! 7. [`scenario`], [`cycle`], [`measures`], [`recovery`], [`cost`], [`game`]: TOML
-//!    scenario files, limit cycles and per-point measures for sweeps ([`metrics`] has them
-//!    together), cost of transport, characters on a fixed substep for a game loop;
+//! 7. [`scenario`], [`cycle`], [`measures`], [`recovery`], [`cost`], [`transition`],
+//!    [`game`]: TOML scenario files, limit cycles and per-point measures for sweeps
+//!    ([`metrics`] has them together), cost of transport, transitions between motion
+//!    primitives (walk and stance, thesis 7.3), characters on a fixed substep for a game
+//!    loop;
 //! 8. [`experiments`]: the thesis experiments as data, moit beside the thesis.
 //!
 //! ```
@@ -62,7 +65,9 @@ pub mod pose;
 pub mod recovery;
 pub mod scenario;
 pub mod sim;
+pub mod supervisor;
 pub mod symmetry;
+pub mod transition;
 pub mod terrain;
 
 /// The Lie-group actions at their old path ([`symmetry`]), kept for one release.

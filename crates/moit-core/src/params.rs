@@ -37,6 +37,9 @@ pub struct ParamSpec {
     pub restarts: bool,
     /// The panel it belongs to in a front (the app's side panel groups sliders by it).
     pub group: ParamGroup,
+    /// For a choice among named options: their names, the value being the index
+    /// (`region = geometric` is `region = 1`); empty for a number.
+    pub choices: &'static [&'static str],
 }
 
 /// What a parameter is about: the fronts group their controls by it, so a new model's
@@ -96,7 +99,27 @@ impl ParamSpec {
             doc,
             restarts: true,
             group: ParamGroup::Body,
+            choices: &[],
         }
+    }
+
+    /// A choice among named options (`names[i]` is the value `i`), the first the default.
+    pub const fn choice(
+        key: &'static str,
+        names: &'static [&'static str],
+        doc: &'static str,
+    ) -> Self {
+        let mut spec = Self::new(key, "choice", 0.0, 0.0, (names.len() - 1) as f64, doc);
+        spec.choices = names;
+        spec
+    }
+
+    /// The name of a choice's value (`None` for a number, or a value between names).
+    pub fn choice_name(&self, value: f64) -> Option<&'static str> {
+        if value.fract() != 0.0 || value < 0.0 {
+            return None;
+        }
+        self.choices.get(value as usize).copied()
     }
 
     /// The same parameter, applied live (no restart). A live body parameter is a control
@@ -117,7 +140,15 @@ impl ParamSpec {
 
     /// `"[min, max] unit"`.
     pub fn range_text(&self) -> String {
-        if self.unit == "on/off" {
+        if !self.choices.is_empty() {
+            let names: Vec<String> = self
+                .choices
+                .iter()
+                .enumerate()
+                .map(|(i, n)| format!("{n} ({i})"))
+                .collect();
+            names.join(" | ")
+        } else if self.unit == "on/off" {
             format!("[{}, {}] (0 off, 1 on)", self.min, self.max)
         } else if self.unit == "1" || self.unit.is_empty() {
             format!("[{}, {}]", self.min, self.max)
@@ -133,7 +164,8 @@ impl ParamSpec {
                 field: format!("params.{}", self.key),
             });
         }
-        if value < self.min || value > self.max {
+        if value < self.min || value > self.max || (!self.choices.is_empty() && value.fract() != 0.0)
+        {
             return Err(Error::OutOfRange {
                 field: format!("params.{}", self.key),
                 value,
@@ -236,13 +268,17 @@ impl Params {
         })?;
         let key = key.trim();
         let i = self.index(key)?;
+        let spec = &self.specs[i];
+        if let Some(k) = spec.choices.iter().position(|n| *n == value.trim()) {
+            return self.set(key, k as f64);
+        }
         let value: f64 = value.trim().parse().map_err(|_| Error::Invalid {
             field: format!("params.{key}"),
-            message: format!(
-                "'{}' is not a number (allowed {})",
-                value.trim(),
-                self.specs[i].range_text()
-            ),
+            message: if spec.choices.is_empty() {
+                format!("'{}' is not a number (allowed {})", value.trim(), spec.range_text())
+            } else {
+                format!("'{}' is not one of {}", value.trim(), spec.range_text())
+            },
         })?;
         self.set(key, value)
     }

@@ -50,6 +50,7 @@ use crate::models::{Model, ModelKind};
 use crate::params::{ParamGroup, ParamSpec, Params};
 use crate::sim::{SimOptions, Simulation};
 use crate::terrain::{Segment, Terrain};
+use crate::transition::plan::Planned;
 
 /// The built-in scenarios: `(name, TOML text)`, every model's
 /// ([`crate::models::ModelInfo`] `scenarios`, in registry order). These are the files under
@@ -81,6 +82,9 @@ struct RawScenario {
     sim: Option<SimOptions>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     terrain: Option<Vec<Segment>>,
+    /// Planned transitions, in `moit run --transition`'s syntax (`"stop@6"`, `"go@16"`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    transitions: Vec<String>,
 }
 
 /// Apply a scenario file's `[action]` table: the model's group parameters only.
@@ -130,6 +134,9 @@ pub struct Scenario {
     /// The terrain, for a model that walks one (`None`: its default); scenario files
     /// give it as `[[terrain]]` tables of `length` (m) and `slope` (rad, > 0 downhill).
     pub terrain: Option<Terrain>,
+    /// Planned transitions between walking and standing (a walker's scenario:
+    /// `transitions = ["stop@6", "go@16"]`, [`crate::transition::Switcher`]).
+    pub transitions: Vec<Planned>,
 }
 
 impl Scenario {
@@ -148,6 +155,7 @@ impl Scenario {
             initial_given: BTreeMap::new(),
             sim: SimOptions::default(),
             terrain: None,
+            transitions: Vec::new(),
         }
     }
 
@@ -257,9 +265,32 @@ impl Scenario {
             }
         }
         let initial = Self::initial_state(model, &params, terrain.as_ref(), &raw.initial)?;
+        // A model whose mode follows from the state (the stance's support phase) starts
+        // in the state's.
+        let initial_mode = system.mode_at(initial_mode, &initial);
         system.check_state(initial_mode, &initial)?;
         let sim = raw.sim.unwrap_or_default();
         sim.validate()?;
+        let transitions = raw
+            .transitions
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                Planned::parse(t).map_err(|e| Error::Invalid {
+                    field: format!("transitions[{i}]"),
+                    message: e.to_string(),
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        if !transitions.is_empty() && system.biped().is_none() {
+            return Err(Error::Invalid {
+                field: "transitions".into(),
+                message: format!(
+                    "model '{}' has no legs: only walkers stop and start",
+                    model.name()
+                ),
+            });
+        }
         Ok(Self {
             name: name.to_string(),
             title: raw.title.unwrap_or_else(|| model.title().to_string()),
@@ -271,6 +302,7 @@ impl Scenario {
             initial_given: raw.initial,
             sim,
             terrain,
+            transitions,
         })
     }
 
@@ -323,6 +355,7 @@ impl Scenario {
             initial: self.initial_given.clone(),
             sim: Some(self.sim),
             terrain: self.terrain.as_ref().map(|t| t.segments.clone()),
+            transitions: self.transitions.iter().map(Planned::to_text).collect(),
         };
         toml::to_string(&raw).unwrap_or_default()
     }
@@ -346,7 +379,15 @@ impl Scenario {
         )?;
         self.params = params;
         self.initial = initial;
+        self.settle_mode();
         Ok(())
+    }
+
+    /// The initial mode of a model whose mode follows from the state ([`Model::mode_at`]).
+    fn settle_mode(&mut self) {
+        if let Ok(system) = self.build() {
+            self.initial_mode = system.mode_at(self.initial_mode, &self.initial);
+        }
     }
 
     /// Set an initial component explicitly by state name.
@@ -374,6 +415,7 @@ impl Scenario {
         debug_assert!(i < initial.len());
         self.initial_given = given;
         self.initial = initial;
+        self.settle_mode();
         Ok(())
     }
 

@@ -60,6 +60,7 @@ macro_rules! is_mechanical {
 }
 
 mod ball_cpg;
+pub mod biped;
 mod bouncing_ball;
 mod compass_gait;
 mod duffing;
@@ -71,11 +72,13 @@ mod rimless_wheel;
 mod ship;
 mod simplest_walker;
 mod spring;
+pub mod stance;
 pub mod terrain_walker;
 pub mod walker_actions;
 pub mod walker_cpg;
 
 pub use ball_cpg::{BALL_CPG_PARAMS, BallCpg, BallCpgSystem};
+pub use biped::{Biped, Support};
 pub use bouncing_ball::{BOUNCING_BALL_PARAMS, BouncingBall};
 pub use compass_gait::{ARC_FOOT_WALKER_PARAMS, COMPASS_GAIT_PARAMS, CompassGait};
 pub use duffing::{DUFFING_PARAMS, Duffing};
@@ -87,6 +90,7 @@ pub use rimless_wheel::{RIMLESS_WHEEL_PARAMS, RimlessWheel, WheelFate};
 pub use ship::{SHIP_PARAMS, Ship};
 pub use simplest_walker::{SIMPLEST_WALKER_PARAMS, SimplestWalker};
 pub use spring::{DAMPED_SPRING_PARAMS, DampedSpring, MASS_SPRING_PARAMS, MassSpring};
+pub use stance::{STANCE_CPG_PARAMS, STANCE_PARAMS, Stance, StanceCpg};
 pub use terrain_walker::{KNEED_WALKER_TERRAIN_PARAMS, TerrainWalker};
 pub use walker_cpg::{KNEED_WALKER_CPG_PARAMS, KneedWalkerCpg, KneedWalkerCpgSystem};
 
@@ -120,4 +124,8 @@ registry::registry! {
     /// [`TerrainWalker`] of the entrained walker with the look-ahead offset controller,
     /// thesis 6.4.2 (fig. 6.41-6.45).
     KneedWalkerTerrain => terrain_walker::INFO,
+    /// [`Stance`], thesis 7.1-7.2: standing, the fixed-point primitive.
+    Stance => stance::INFO,
+    /// [`StanceCpg`], thesis 7.2.1: the stance entrained by a CPG.
+    StanceCpg => stance::CPG_INFO,
 }

@@ -1,5 +1,7 @@
 //! The [`Model`] trait: what the fronts ask of every model, and the one push of moit.
 
+use super::biped::Biped;
+use super::stance::Stance;
 use super::ModelKind;
 use crate::Error;
 use crate::analysis::CycleSpec;
@@ -62,6 +64,21 @@ pub trait Model: HybridSystem + Send + Sync {
     fn pushed(&self, mode: Mode, x: &[f64], delta_velocity: &[f64]) -> Result<Vec<f64>, Error> {
         let _ = mode;
         add_velocity(self, x, delta_velocity)
+    }
+    /// The mode a state belongs to, for models whose mode follows from the state (the
+    /// stance's support phase); `mode` for the rest. Scenarios start in this mode.
+    fn mode_at(&self, mode: Mode, _x: &[f64]) -> Mode {
+        mode
+    }
+    /// The model as a stance (its support region and frequency), for the transitions
+    /// and the fronts' support bands; `None` for other models.
+    fn as_stance(&self) -> Option<&Stance> {
+        None
+    }
+    /// The model as a biped whose gait can stop and start ([`Biped`]); `None` for
+    /// models without legs.
+    fn biped(&self) -> Option<&dyn Biped> {
+        None
     }
     /// The velocity change of a unit push *forward*: `+1` or `-1` on the first velocity,
     /// whichever moves the drawing's focus (a walker's hip) towards `+x` when the first

@@ -22,6 +22,8 @@ pub enum Motion {
     Bounce,
     /// A legged walker: stance and swing legs, heel strikes.
     Walk,
+    /// Standing in double support: a fixed-point attractor (thesis ch. 7).
+    Stand,
 }
 
 impl Motion {
@@ -31,6 +33,7 @@ impl Motion {
         match self {
             Motion::Walk => "walking",
             Motion::Roll => "rolling",
+            Motion::Stand => "standing",
             Motion::Oscillate | Motion::Bounce => "running",
         }
     }

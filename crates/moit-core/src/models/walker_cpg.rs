@@ -568,6 +568,10 @@ fn cycle() -> Option<CycleSpec> {
 
 impl Model for KneedWalkerCpg {
     is_mechanical!();
+    /// The walker's legs; the CPG's state rides along in the reference state.
+    fn biped(&self) -> Option<&dyn super::Biped> {
+        Some(self.walker())
+    }
     fn cycle_spec(&self) -> Option<CycleSpec> {
         kneed_cycle_spec(self.walker(), cycle())
     }

@@ -83,4 +83,13 @@ impl Model for Symmetric<MechanicalModel> {
     fn pushed(&self, mode: Mode, x: &[f64], delta_velocity: &[f64]) -> Result<Vec<f64>, Error> {
         self.plant.0.pushed(mode, x, delta_velocity)
     }
+    fn mode_at(&self, mode: Mode, x: &[f64]) -> Mode {
+        self.plant.0.mode_at(mode, x)
+    }
+    fn as_stance(&self) -> Option<&super::super::Stance> {
+        self.plant.0.as_stance()
+    }
+    fn biped(&self) -> Option<&dyn super::super::Biped> {
+        self.plant.0.biped()
+    }
 }

@@ -88,5 +88,8 @@ mechanical_model!(
         fn pushed(&self, mode: Mode, x: &[f64], delta_velocity: &[f64]) -> Result<Vec<f64>, Error> {
             kneed_pushed(self, mode, x, delta_velocity)
         }
+        fn biped(&self) -> Option<&dyn crate::models::Biped> {
+            Some(self)
+        }
     }
 );

@@ -1,0 +1,147 @@
+//! Stance → walk at mid-stance moving forward (thesis 7.3.2, 7.3.3).
+
+use super::plan::{GoSettings, VelocityRule};
+use super::{Primitive, Request, Switch, Switcher};
+use crate::cycle::{MetricsOptions, scenario_cycle};
+use crate::scenario::Scenario;
+use crate::sim::Simulation;
+
+/// How far the stance's feet may be from the walker's step (relative) for a go.
+pub const STEP_TOLERANCE: f64 = 0.1;
+
+impl Switcher {
+    /// The walker's cycle just after a heel strike at its own speed (speed action 1):
+    /// found by Newton from the model's initial state, or that state if there is no
+    /// cycle to find.
+    pub fn reference(&mut self) -> Result<Vec<f64>, String> {
+        if let Some(r) = &self.reference {
+            return Ok(r.clone());
+        }
+        let mut params = self.walker.params.clone();
+        if params.try_get("speed").is_ok() {
+            params.set("speed", 1.0).map_err(|e| e.to_string())?;
+        }
+        let mut sc = Scenario::for_model(self.walker.model);
+        sc.terrain = self.walker.terrain.clone();
+        sc.sim = self.walker.sim;
+        sc.set_params(params).map_err(|e| e.to_string())?;
+        let state = match scenario_cycle(&sc, &MetricsOptions::default()) {
+            Ok(c) => c.state,
+            Err(_) => sc.initial.clone(),
+        };
+        self.reference = Some(state.clone());
+        Ok(state)
+    }
+
+    /// Start walking from the stance state `x` at time `t` (mid-stance, moving forward).
+    pub(super) fn go(&mut self, set: &GoSettings, t: f64, x: &[f64]) -> Result<(), String> {
+        let stance = *self
+            .sim
+            .system()
+            .as_stance()
+            .ok_or("not standing: there is no stance to start from")?;
+        let v = x[1];
+        if v <= 0.0 {
+            return Err("the hip is not moving forward".into());
+        }
+        let reference = self.reference()?;
+        let mut params = self.walker.params.clone();
+        let base_speed = 1.0;
+        let plain = {
+            let mut p = params.clone();
+            if p.try_get("speed").is_ok() {
+                p.set("speed", base_speed).map_err(|e| e.to_string())?;
+            }
+            self.walker
+                .model
+                .build_on(&p, self.walker.terrain.as_ref())
+                .map_err(|e| e.to_string())?
+        };
+        let biped = plain
+            .biped()
+            .ok_or("the walking model has no legs to walk on")?;
+        let (q1, v_star) = biped.stance_angle_and_speed(&reference);
+        let step = biped.step_length(&reference) * self.placement.tilt.cos();
+        if (stance.d - step).abs() > STEP_TOLERANCE * step {
+            return Err(format!(
+                "the feet stand {:.4} m apart but the walker's gait steps {step:.4} m (more than {:.0} % off): stand with the gait's step to walk again",
+                stance.d,
+                100.0 * STEP_TOLERANCE
+            ));
+        }
+        let (_, front) = stance.feet(&self.placement);
+        let x_foot = front.0 / self.placement.tilt.cos();
+        let dof = 3;
+        let (state, eps) = match set.rule {
+            VelocityRule::Scaled => {
+                let eps = v / v_star;
+                let y = biped.post_strike(
+                    &reference,
+                    eps * reference[dof],
+                    eps * reference[dof + 1],
+                    x_foot,
+                );
+                (y, eps)
+            }
+            VelocityRule::SupportLeg => {
+                let q1_dot = -v / (biped.leg_length() * q1.cos());
+                let y = biped.post_strike(&reference, q1_dot, reference[dof + 1], x_foot);
+                (y, base_speed)
+            }
+        };
+        if params.try_get("speed").is_ok() {
+            params.set("speed", eps).map_err(|e| {
+                format!("the hip's speed {v:.4} m/s asks the walker's speed action {eps:.4}: {e}")
+            })?;
+        }
+        let model = self
+            .walker
+            .model
+            .build_on(&params, self.walker.terrain.as_ref())
+            .map_err(|e| e.to_string())?;
+        let mode = model.cycle_spec().map_or(0, |c| c.mode);
+        model.check_state(mode, &state).map_err(|e| e.to_string())?;
+        let sup = biped.support(mode, &state);
+        let sim = Simulation::new_at(model, t, mode, &state, *self.sim.options())
+            .map_err(|e| e.to_string())?;
+        let hip_before = stance.hip(x, &self.placement);
+        // The rows before the switch: the stance at the located centre.
+        let before = self.row_at(t, self.sim.mode(), x, "go-");
+        if let Some(r) = &mut self.rows {
+            r.rows.push(before);
+        }
+        self.sim = sim;
+        self.walker.params = params;
+        self.primitive = Primitive::Walk;
+        self.action = if eps != 1.0 { "speed" } else { "none" };
+        self.ramp = set.ramp.filter(|_| eps != 1.0);
+        // The walker's kinetic energy with the scaled velocities (its own support).
+        let ke_after = self
+            .sim
+            .system()
+            .biped()
+            .map_or(f64::NAN, |b| b.support(mode, &state).kinetic_energy);
+        self.switches.push(Switch {
+            t,
+            request: Request::Go,
+            eps,
+            hip_before: (hip_before.0, hip_before.1, v),
+            hip_after: (sup.hip.0, sup.hip.1, -biped.leg_length() * q1.cos() * state[dof]),
+            kinetic_energy: (0.5 * stance.m * v * v, ke_after),
+            vertical_energy: 0.0,
+            detail: format!(
+                "walker's cycle with {} velocities, speed action {eps:.4}{}",
+                match set.rule {
+                    VelocityRule::Scaled => "scaled",
+                    VelocityRule::SupportLeg => "support-leg",
+                },
+                match self.ramp {
+                    Some(r) => format!(", ramped to 1 by {r} per step"),
+                    None => String::new(),
+                }
+            ),
+        });
+        self.push_row("go+");
+        Ok(())
+    }
+}
