@@ -9,6 +9,10 @@ use crate::sim::Simulation;
 /// How far the stance's feet may be from the walker's step (relative) for a go.
 pub const STEP_TOLERANCE: f64 = 0.1;
 
+/// The most a wind-up multiplies the centre speed by per half swing (the energy action
+/// on the inward quarter over the speed action on the outward one).
+pub const WIND_UP_RATIO: f64 = 2.5;
+
 impl Switcher {
     /// The walker's cycle just after a heel strike at its own speed (speed action 1):
     /// found by Newton from the model's initial state, or that state if there is no
@@ -33,6 +37,90 @@ impl Switcher {
         Ok(state)
     }
 
+    /// Where a go fires: the gait's hip just after a strike, from the feet's midpoint
+    /// (horizontal, m): 0 on level ground, behind the midpoint on a slope.
+    pub fn go_q(&mut self) -> Result<f64, String> {
+        if let Some(q) = self.go_q {
+            return Ok(q);
+        }
+        let reference = self.reference()?;
+        let model = self.plain_walker()?;
+        let biped = model.biped().ok_or("the walking model has no legs to walk on")?;
+        let mode = model.cycle_spec().map_or(0, |c| c.mode);
+        let s = biped.support(mode, &reference);
+        let q = s.hip.0 - 0.5 * (s.stance_foot.0 + s.swing_foot.0);
+        self.go_q = Some(q);
+        Ok(q)
+    }
+
+    /// The hip speed a go starts walking at: `pace · v*`.
+    pub(super) fn start_speed(&mut self, set: &GoSettings) -> Result<f64, String> {
+        let reference = self.reference()?;
+        let model = self.plain_walker()?;
+        let biped = model.biped().ok_or("the walking model has no legs to walk on")?;
+        Ok(set.pace * biped.stance_angle_and_speed(&reference).1)
+    }
+
+    /// The walker at its own speed (speed action 1).
+    fn plain_walker(&self) -> Result<Box<dyn crate::models::Model>, String> {
+        let mut p = self.walker.params.clone();
+        if p.try_get("speed").is_ok() {
+            p.set("speed", 1.0).map_err(|e| e.to_string())?;
+        }
+        self.walker
+            .model
+            .build_on(&p, self.walker.terrain.as_ref())
+            .map_err(|e| e.to_string())
+    }
+
+    /// Mid-stance at `(t, x)` (the feet's midpoint, moving forward): grow the wobble by
+    /// the schedule with the energy action above the speed action, so that the hip passes
+    /// the gait's strike position `q_go` next time at `target` (or grows by at most
+    /// `WIND_UP_RATIO` per half swing), the speed action keeping the swing inside the
+    /// support region. With the ratio `r = ε_e/ε_s` the next centre speed is `v r²`, and
+    /// the speed at `q_go` is `√(v_c² − (ε ω0 q_go)²)` with the quarter's `ε` there.
+    pub(super) fn wind_up(&mut self, t: f64, x: &[f64], target: f64) -> Result<(), String> {
+        let stance = *self.sim.system().as_stance().ok_or("not standing")?;
+        let mut params = self
+            .stance_params
+            .clone()
+            .ok_or("the stance was not entered by a stop")?;
+        let q_go = self.go_q()?;
+        let v = x[1].max(1e-12);
+        let w0 = stance.omega0;
+        let v_top = (target * target + (3.0 * w0 * q_go).powi(2)).sqrt();
+        let eps_s = (1.05 * v_top / (w0 * stance.q_s()))
+            .max(params.get("eps_speed"))
+            .max(1.0);
+        let (a, b) = (v * v, (eps_s * w0 * q_go).powi(2));
+        let r2 = if q_go < 0.0 {
+            // q_go is passed in the inward quarter, under ε_e = r ε_s.
+            (b + (b * b + 4.0 * a * target * target).sqrt()) / (2.0 * a)
+        } else {
+            ((b + target * target) / a).sqrt()
+        };
+        let ratio = r2.sqrt().min(WIND_UP_RATIO);
+        let eps_e = (eps_s * ratio).min(10.0);
+        let set = |p: &mut crate::params::Params, k: &str, v: f64| {
+            p.set(k, v).map_err(|e| format!("winding the wobble up: {e}"))
+        };
+        set(&mut params, "speed", 1.0)?;
+        set(&mut params, "schedule", 1.0)?;
+        set(&mut params, "eps_speed", eps_s)?;
+        set(&mut params, "eps_energy", eps_e)?;
+        let model = crate::models::ModelKind::Stance
+            .build(&params)
+            .map_err(|e| e.to_string())?;
+        let mode = model.mode_at(0, x);
+        let sim = Simulation::new_at(model, t, mode, x, *self.sim.options())
+            .map_err(|e| e.to_string())?;
+        self.sim = sim;
+        self.stance_params = Some(params);
+        self.action = "none";
+        self.push_row("wind-up");
+        Ok(())
+    }
+
     /// Start walking from the stance state `x` at time `t` (mid-stance, moving forward).
     pub(super) fn go(&mut self, set: &GoSettings, t: f64, x: &[f64]) -> Result<(), String> {
         let stance = *self
@@ -47,16 +135,7 @@ impl Switcher {
         let reference = self.reference()?;
         let mut params = self.walker.params.clone();
         let base_speed = 1.0;
-        let plain = {
-            let mut p = params.clone();
-            if p.try_get("speed").is_ok() {
-                p.set("speed", base_speed).map_err(|e| e.to_string())?;
-            }
-            self.walker
-                .model
-                .build_on(&p, self.walker.terrain.as_ref())
-                .map_err(|e| e.to_string())?
-        };
+        let plain = self.plain_walker()?;
         let biped = plain
             .biped()
             .ok_or("the walking model has no legs to walk on")?;
@@ -112,6 +191,7 @@ impl Switcher {
         }
         self.sim = sim;
         self.walker.params = params;
+        self.stance_params = None;
         self.primitive = Primitive::Walk;
         self.action = if eps != 1.0 { "speed" } else { "none" };
         self.ramp = set.ramp.filter(|_| eps != 1.0);

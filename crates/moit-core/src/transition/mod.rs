@@ -127,12 +127,16 @@ pub struct Switcher {
     stance_start: (f64, f64),
     /// The walker's cycle state just after a strike (found at the first go).
     reference: Option<Vec<f64>>,
+    /// Where on the stance a go fires ([`Switcher::go_q`]).
+    go_q: Option<f64>,
     /// The walker's current speed action and its ramp per step.
     ramp: Option<f64>,
     /// A stop waiting for its slowed step (7.3.3: slow the walker first).
     slowed: bool,
     /// The stance's action in words while standing without a schedule.
     action: &'static str,
+    /// The stance's parameters while standing.
+    stance_params: Option<crate::params::Params>,
     switches: Vec<Switch>,
     messages: Vec<String>,
     rows: Option<rows::Recorder>,
@@ -151,9 +155,11 @@ impl Switcher {
             placement: Placement::default(),
             stance_start: (0.0, 0.0),
             reference: None,
+            go_q: None,
             ramp: None,
             slowed: false,
             action: "none",
+            stance_params: None,
             switches: Vec::new(),
             messages: Vec::new(),
             rows: None,
@@ -246,6 +252,7 @@ impl Switcher {
     pub fn set_walker(&mut self, walker: Scenario) {
         self.walker = walker;
         self.reference = None;
+        self.go_q = None;
     }
 
     /// The drawing of the running primitive in the world (the stance placed at its feet,
@@ -278,15 +285,22 @@ impl Switcher {
                     .plan
                     .front()
                     .is_some_and(|p| p.request == Request::Go && self.sim.time() >= p.after);
+            // Where the walker's gait has its hip just after a strike, from the feet's
+            // midpoint (0 on level ground; behind it on a slope).
+            let levels = if go_armed {
+                vec![self.go_q().unwrap_or(0.0), 0.0]
+            } else {
+                Vec::new()
+            };
             let mut watch = Watch {
                 inner: &mut *obs,
                 raw: self.rows.as_mut(),
-                centre: go_armed,
+                levels,
                 found: None,
             };
             let result = self.sim.step(t, &mut watch);
             let found = watch.found.take();
-            if let Some((tc, _)) = &found
+            if let Some((tc, _, _)) = &found
                 && let Some(r) = &mut self.rows
             {
                 // The stance stepped past the switch: its rows after it are not the journey's.
@@ -304,8 +318,8 @@ impl Switcher {
                 } => self.after_event(mode_before, guard),
                 StepResult::Step(_) => {}
             }
-            if let Some((tc, xc)) = found {
-                self.at_centre(tc, &xc);
+            if let Some((tc, level, xc)) = found {
+                self.at_crossing(tc, level, &xc);
             }
         }
     }
@@ -369,16 +383,34 @@ impl Switcher {
         }
     }
 
-    /// The hip passed mid-stance moving forward at `(t, x)`: a due go starts walking.
-    fn at_centre(&mut self, t: f64, x: &[f64]) {
+    /// The hip passed a watched level moving forward at `(t, x)`: at the gait's strike
+    /// position (`level` 0) a due go starts walking if the hip is fast enough; at the
+    /// feet's midpoint (`level` 1) a go that waits winds the wobble up.
+    fn at_crossing(&mut self, t: f64, level: usize, x: &[f64]) {
         let Some(p) = self.plan.front().cloned() else {
             return;
         };
         if p.request != Request::Go {
             return;
         }
-        self.plan.pop_front();
-        if let Err(why) = self.go(&p.go, t, x) {
+        let target = match self.start_speed(&p.go) {
+            Ok(v) => v,
+            Err(why) => {
+                self.plan.pop_front();
+                self.refuse(&p, &why);
+                return;
+            }
+        };
+        let result = if level == 0 && x[1] >= target * (1.0 - 1e-6) {
+            self.plan.pop_front();
+            self.go(&p.go, t, x)
+        } else if level == 1 {
+            self.wind_up(t, x, target)
+        } else {
+            Ok(())
+        };
+        if let Err(why) = result {
+            self.plan.retain(|q| q != &p);
             self.refuse(&p, &why);
         }
     }
@@ -481,8 +513,10 @@ impl Switcher {
 struct Watch<'a, O: ?Sized> {
     inner: &'a mut O,
     raw: Option<&'a mut rows::Recorder>,
-    centre: bool,
-    found: Option<(f64, Vec<f64>)>,
+    /// The levels `q` rising through is watched for.
+    levels: Vec<f64>,
+    /// The first crossing in the step: its time, the level's index and the state.
+    found: Option<(f64, usize, Vec<f64>)>,
 }
 
 impl<O: Observer + ?Sized> Observer for Watch<'_, O> {
@@ -491,11 +525,17 @@ impl<O: Observer + ?Sized> Observer for Watch<'_, O> {
         if let Some(r) = self.raw.as_deref_mut() {
             r.on_step(step, x);
         }
-        if self.centre && self.found.is_none() {
+        if !self.levels.is_empty() && self.found.is_none() {
             let mut a = vec![0.0; x.len()];
             step.state_at(step.t0(), &mut a);
-            if a[0] < 0.0 && x[0] >= 0.0 {
-                self.found = Some(locate_centre(step, a.len()));
+            for (k, &c) in self.levels.iter().enumerate() {
+                if a[0] < c && x[0] >= c {
+                    let (t, y) = locate_centre(step, a.len(), c);
+                    // The earlier crossing first; at a tie, the gait's level.
+                    if self.found.as_ref().is_none_or(|f| t < f.0) {
+                        self.found = Some((t, k, y));
+                    }
+                }
             }
         }
     }
@@ -506,14 +546,14 @@ impl<O: Observer + ?Sized> Observer for Watch<'_, O> {
         }
     }
     fn uses_dense_output(&self) -> bool {
-        self.centre
+        !self.levels.is_empty()
             || self.raw.as_ref().is_some_and(|r| r.every.is_some())
             || self.inner.uses_dense_output()
     }
 }
 
-/// Where `q` crosses 0 in the step, by bisection on the dense output (to the last bit).
-fn locate_centre(step: &StepView<'_>, n: usize) -> (f64, Vec<f64>) {
+/// Where `q` crosses `c` in the step, by bisection on the dense output (to the last bit).
+fn locate_centre(step: &StepView<'_>, n: usize, c: f64) -> (f64, Vec<f64>) {
     let (mut lo, mut hi) = (step.t0(), step.t1());
     let mut x = vec![0.0; n];
     for _ in 0..200 {
@@ -522,7 +562,7 @@ fn locate_centre(step: &StepView<'_>, n: usize) -> (f64, Vec<f64>) {
             break;
         }
         step.state_at(mid, &mut x);
-        if x[0] < 0.0 {
+        if x[0] < c {
             lo = mid;
         } else {
             hi = mid;

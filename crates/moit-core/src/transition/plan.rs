@@ -4,7 +4,7 @@
 //! ```text
 //!   stop@T[,eps_speed=E][,schedule=fast|none][,eps_energy=E][,region=proportional|geometric]
 //!         [,foot=F][,slow_to=E]
-//!   go@T[,rule=scaled|support-leg][,ramp=R]
+//!   go@T[,rule=scaled|support-leg][,ramp=R][,pace=P]
 //! ```
 //!
 //! ```
@@ -86,6 +86,10 @@ pub struct GoSettings {
     pub rule: VelocityRule,
     /// Ramp the walker's speed action back to 1 by at most this much per step.
     pub ramp: Option<f64>,
+    /// The hip speed to start walking at, as a fraction of the gait's post-strike hip
+    /// speed `v*`: the stance winds its wobble up to it first (the scaled rule then walks
+    /// under the speed action `pace`).
+    pub pace: f64,
 }
 
 impl Default for GoSettings {
@@ -93,6 +97,7 @@ impl Default for GoSettings {
         Self {
             rule: VelocityRule::Scaled,
             ramp: None,
+            pace: 1.0,
         }
     }
 }
@@ -201,6 +206,9 @@ impl Planned {
                 if let Some(r) = self.go.ramp {
                     t += &format!(",ramp={r}");
                 }
+                if self.go.pace != 1.0 {
+                    t += &format!(",pace={}", self.go.pace);
+                }
             }
         }
         t
@@ -209,7 +217,7 @@ impl Planned {
     /// Set one setting by key (the keys of [`Planned::parse`]).
     pub fn set(&mut self, key: &str, value: &str) -> Result<(), Error> {
         let stop_keys = "eps_speed, schedule, eps_energy, region, foot, slow_to";
-        let go_keys = "rule, ramp";
+        let go_keys = "rule, ramp, pace";
         match (self.request, key) {
             (Request::Stop, "eps_speed") => self.stop.eps_speed = Some(number(key, value, 1.0, 10.0)?),
             (Request::Stop, "schedule") => {
@@ -244,6 +252,7 @@ impl Planned {
                 }
             }
             (Request::Go, "ramp") => self.go.ramp = Some(number(key, value, 1e-4, 1.0)?),
+            (Request::Go, "pace") => self.go.pace = number(key, value, 0.2, 1.5)?,
             (Request::Stop, _) => {
                 return Err(Error::UnknownKey {
                     field: format!("transition.{key}"),

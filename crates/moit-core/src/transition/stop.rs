@@ -122,6 +122,7 @@ impl Switcher {
         self.push_row("stop-");
         let sup = start.support;
         self.sim = sim;
+        self.stance_params = Some(start.params.clone());
         self.primitive = Primitive::Stand;
         self.placement = start.placement;
         self.stance_start = (t, start.h0);
