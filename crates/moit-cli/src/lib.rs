@@ -31,6 +31,7 @@ pub mod common;
 pub mod cycle;
 pub mod figure;
 pub mod grid;
+pub mod journey;
 pub mod list;
 pub mod merge;
 pub mod output;

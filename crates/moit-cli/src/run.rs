@@ -20,6 +20,7 @@ use std::path::PathBuf;
 use anyhow::{Context, bail};
 use clap::Args;
 use moit_core::integrate::Method;
+use moit_core::models::stance::support_and_action;
 use moit_core::prelude::*;
 use moit_core::sim::{Row, RowKind};
 
@@ -71,6 +72,15 @@ pub struct RunArgs {
     /// coordinate. The same push as the app's buttons and the game API's.
     #[arg(long, value_name = "T:DV", allow_hyphen_values = true)]
     pub push: Vec<String>,
+
+    /// Stop or start a walker (repeatable, performed in order): `stop@T` stands at the
+    /// first heel strike after T s, `go@T` walks again at the first mid-stance moving
+    /// forward after T, with settings after commas (`stop@6,schedule=none,eps_speed=1.3`,
+    /// `go@16,rule=support-leg,pace=0.9,ramp=0.02`; thesis 7.3). The trace then has one
+    /// layout for both primitives: t, primitive, mode, support, action, hip_x, hip_y,
+    /// hip_vx, q1, q1_dot, kinetic_energy, event.
+    #[arg(long, value_name = "REQUEST@T[,K=V...]")]
+    pub transition: Vec<String>,
 }
 
 /// One `--push`: its time and velocity change (one entry: a push forward of that size).
@@ -189,6 +199,9 @@ pub fn apply_overrides(scenario: &mut Scenario, args: &RunArgs) -> anyhow::Resul
 pub fn execute(args: &RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Result<()> {
     let mut scenario = args.scenario.load()?;
     apply_overrides(&mut scenario, args)?;
+    if !args.transition.is_empty() || !scenario.transitions.is_empty() {
+        return crate::journey::execute(scenario, args, out, err);
+    }
     let mut sim = simulation(&scenario, &args.scenario.set)?;
 
     let target = Target::from_arg(args.output.as_deref());
@@ -206,7 +219,14 @@ pub fn execute(args: &RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyh
     let start = (sim.mode(), sim.state().to_vec());
     let (outcome, pushed) = run_with_pushes(&mut sim, &mut trace, &pushes)?;
     trace.close(&sim);
-    let trace_line = write_trace(&sim, &trace, (start.0, &start.1), (&target, file), out)?;
+    let speed = moit_core::models::group::GroupValues::of(&scenario.params).speed;
+    let trace_line = write_trace(
+        &sim,
+        &trace,
+        (start.0, &start.1, speed),
+        (&target, file),
+        out,
+    )?;
 
     let summary = Summary {
         scenario: &scenario,
@@ -289,12 +309,13 @@ fn run_with_pushes(
     Ok((outcome, pushed))
 }
 
-/// Write the trace to its target (the energy column when the model has an energy); the
+/// Write the trace to its target (the energy column when the model has an energy; a
+/// stance's `region` and `action` columns; `start.2` is the group's speed action); the
 /// summary's line about it.
 fn write_trace(
     sim: &Simulation<Box<dyn Model>>,
     trace: &Trace,
-    start: (Mode, &[f64]),
+    start: (Mode, &[f64], f64),
     (target, file): (&Target, Option<AtomicFile>),
     out: &mut dyn Write,
 ) -> anyhow::Result<Option<String>> {
@@ -302,14 +323,25 @@ fn write_trace(
     let has_energy = model.energy(start.0, start.1).is_some();
     let energy_fn = |mode: Mode, x: &[f64]| model.energy(mode, x);
     let energy = has_energy.then_some(&energy_fn as EnergyFn<'_>);
+    // A stance's support phase and active action as columns of their own.
+    let speed = start.2;
+    let support = |m: Mode| support_and_action(&model.mode_name(m), speed).0.to_string();
+    let action = |m: Mode| support_and_action(&model.mode_name(m), speed).1.to_string();
+    let stance_labels: [(&str, &dyn Fn(Mode) -> String); 2] =
+        [("region", &support), ("action", &action)];
+    let labels: &[(&str, &dyn Fn(Mode) -> String)] = if model.as_stance().is_some() {
+        &stance_labels
+    } else {
+        &[]
+    };
     Ok(match (target, file) {
         (Target::File(_), Some(file)) => {
             let shown = file.path().display().to_string();
-            file.commit(|w| trace.write_csv(w, energy))?;
+            file.commit(|w| trace.write_csv_labelled(w, energy, labels))?;
             Some(format!("{shown} ({} rows)", trace.rows.len()))
         }
         (Target::Stdout, _) => {
-            trace.write_csv(&mut *out, energy)?;
+            trace.write_csv_labelled(&mut *out, energy, labels)?;
             out.flush()?;
             Some(format!("stdout ({} rows)", trace.rows.len()))
         }

@@ -35,6 +35,7 @@ use crate::models::Model;
 use crate::pose::Drawing;
 use crate::scenario::Scenario;
 use crate::sim::{Outcome, Simulation};
+use crate::transition::{Primitive, Request, Switcher};
 
 /// Largest number of substeps one call to [`Character::step`] takes (a stalled frame
 /// drops the backlog instead of freezing the game).
@@ -43,7 +44,8 @@ pub const MAX_SUBSTEPS_PER_FRAME: u32 = 240;
 /// One simulated character (a walker, a wheel, a ball) for a game loop.
 pub struct Character {
     scenario: Scenario,
-    sim: Simulation<Box<dyn Model>>,
+    /// The running primitive: the scenario's model, or the stance a walker stopped into.
+    switcher: Switcher,
     substep: f64,
     backlog: f64,
     substeps: u64,
@@ -66,7 +68,7 @@ impl Character {
         let sim = Simulation::new_at(model, t0, scenario.initial_mode, &scenario.initial, options)?;
         Ok(Self {
             scenario: scenario.clone(),
-            sim,
+            switcher: Switcher::with_simulation(scenario, sim)?,
             substep,
             backlog: 0.0,
             substeps: 0,
@@ -76,27 +78,24 @@ impl Character {
     /// Advance by a frame of `dt` seconds in whole substeps; returns the outcome if the
     /// character's run has ended (a fall, a rest).
     pub fn step(&mut self, dt: f64) -> Option<&Outcome> {
-        if self.sim.outcome().is_none() && dt.is_finite() && dt > 0.0 {
+        if self.switcher.outcome().is_none() && dt.is_finite() && dt > 0.0 {
             self.backlog += dt;
             let n = ((self.backlog / self.substep) as u64).min(MAX_SUBSTEPS_PER_FRAME as u64);
             if n > 0 {
                 // Targets on the substep grid: t = k · substep, no drift over long games.
                 let target = (self.substeps + n) as f64 * self.substep;
-                self.sim.run_until(target, &mut ());
+                self.switcher.run_until(target, &mut ());
                 self.substeps += n;
                 self.backlog = (self.backlog - n as f64 * self.substep).min(self.substep);
             }
         }
-        self.sim.outcome()
+        self.switcher.outcome()
     }
 
     /// The configuration in world coordinates (Y up), written into `out` (its buffers are
     /// reused: no allocation once they have grown).
     pub fn pose_into(&self, out: &mut Drawing) {
-        let d = self
-            .sim
-            .system()
-            .draw(self.sim.mode(), self.sim.state(), self.sim.input());
+        let d = self.switcher.draw();
         out.segments.clear();
         out.segments.extend_from_slice(&d.segments);
         out.discs.clear();
@@ -116,15 +115,15 @@ impl Character {
     /// slice must have one entry per coordinate; a locked knee stays locked). Errors name
     /// the field. The same push as the app's ([`crate::models::push`]).
     pub fn push(&mut self, delta_velocity: &[f64]) -> Result<(), Error> {
-        crate::models::push(&mut self.sim, delta_velocity)
+        self.switcher.push(delta_velocity)
     }
 
     /// The velocity change of a unit push forward (see [`Model::forward_push`]): scale
     /// it and give it to [`Character::push`].
     pub fn forward_push(&self) -> Option<Vec<f64>> {
-        self.sim
-            .system()
-            .forward_push(self.sim.mode(), self.sim.state(), self.sim.input())
+        let sim = self.switcher.sim();
+        sim.system()
+            .forward_push(sim.mode(), sim.state(), sim.input())
     }
 
     /// Change a parameter live (`"speed=1.2"`, `"offset=0.05"`: a group parameter, a gain,
@@ -132,34 +131,110 @@ impl Character {
     /// current time and state; a group parameter's change maps the state by the group
     /// ([`crate::models::group::live_change`]), so a walker on its gait walks the new
     /// gait at once. The value is checked against the model's parameter table.
+    ///
+    /// While the character stands (after [`Character::stop`]) the change is kept for
+    /// the walk it starts again with.
     pub fn set_param(&mut self, assignment: &str) -> Result<(), Error> {
+        // The walker's own parameters as they are now (a go may have set its speed).
+        let current = self.switcher.walker().params.clone();
         let mut scenario = self.scenario.clone();
+        scenario.params = current.clone();
         scenario.params.set_text(assignment)?;
-        // Rebuilt on the same terrain; a group parameter's change maps the state too.
-        let sim = crate::models::group::live_change(
-            scenario.model,
-            &self.scenario.params,
-            &scenario.params,
-            scenario.terrain.as_ref(),
-            &self.sim,
-        )?;
+        if self.switcher.primitive() == Primitive::Walk {
+            // Rebuilt on the same terrain; a group parameter's change maps the state too.
+            let sim = crate::models::group::live_change(
+                scenario.model,
+                &current,
+                &scenario.params,
+                scenario.terrain.as_ref(),
+                self.switcher.sim(),
+            )?;
+            self.switcher.replace_sim(sim);
+        }
+        self.switcher.set_walker(scenario.clone());
         self.scenario = scenario;
-        self.sim = sim;
         Ok(())
+    }
+
+    /// Ask a walker to stop: at its next heel strike it stands (thesis 7.3.1; the
+    /// stance's speed action and fast convergence chosen for its speed). An error for a
+    /// model without legs. A refusal when the time comes (a hip beyond the support
+    /// region) is in [`Character::messages`], and the walk goes on.
+    ///
+    /// ```
+    /// use moit_core::game::Character;
+    /// use moit_core::scenario::Scenario;
+    /// use moit_core::transition::Primitive;
+    ///
+    /// let mut c = Character::new(&Scenario::builtin("kneed-walker-cpg").unwrap(), 1.0 / 600.0).unwrap();
+    /// c.step(1.0);
+    /// c.stop().unwrap();
+    /// for _ in 0..60 { c.step(1.0 / 60.0); }
+    /// assert_eq!(c.primitive(), Primitive::Stand);
+    /// c.walk().unwrap(); // at a mid-stance moving forward, once the wobble is fast enough
+    /// for _ in 0..600 { c.step(1.0 / 60.0); }
+    /// assert_eq!(c.primitive(), Primitive::Walk);
+    /// assert!(c.outcome().is_none());
+    /// assert!(Character::new(&Scenario::builtin("ship").unwrap(), 0.01).unwrap().stop().is_err());
+    /// ```
+    pub fn stop(&mut self) -> Result<(), Error> {
+        self.can_transition("stop")?;
+        if self.switcher.primitive() == Primitive::Walk {
+            self.switcher.request(Request::Stop, self.time());
+        } else {
+            self.switcher.cancel();
+        }
+        Ok(())
+    }
+
+    /// Ask a standing walker to walk again: at the next mid-stance moving forward it
+    /// starts on its gait (thesis 7.3.2, the scaled rule); a walker that walks keeps
+    /// walking (a stop still waiting is cancelled).
+    pub fn walk(&mut self) -> Result<(), Error> {
+        self.can_transition("walk")?;
+        if self.switcher.primitive() == Primitive::Stand {
+            self.switcher.request(Request::Go, self.time());
+        } else {
+            self.switcher.cancel();
+        }
+        Ok(())
+    }
+
+    fn can_transition(&self, what: &str) -> Result<(), Error> {
+        if self.switcher.walker().build()?.biped().is_none() {
+            return Err(Error::Invalid {
+                field: what.into(),
+                message: format!(
+                    "model '{}' has no legs: only walkers stop and walk",
+                    self.scenario.model
+                ),
+            });
+        }
+        Ok(())
+    }
+
+    /// Walking or standing.
+    pub fn primitive(&self) -> Primitive {
+        self.switcher.primitive()
+    }
+
+    /// Requests refused, and why.
+    pub fn messages(&self) -> &[String] {
+        self.switcher.messages()
     }
 
     /// Simulated time.
     pub fn time(&self) -> f64 {
-        self.sim.time()
+        self.switcher.time()
     }
 
-    /// The underlying simulation (state, mode, events so far).
+    /// The underlying simulation of the running primitive (state, mode, events so far).
     pub fn simulation(&self) -> &Simulation<Box<dyn Model>> {
-        &self.sim
+        self.switcher.sim()
     }
 
     /// The outcome, if the character's run has ended.
     pub fn outcome(&self) -> Option<&Outcome> {
-        self.sim.outcome()
+        self.switcher.outcome()
     }
 }

@@ -543,6 +543,8 @@ pub(crate) const INFO: ModelInfo = ModelInfo {
             "kneed-walker-cpg-fast",
             include_str!("../../scenarios/kneed-walker-cpg-fast.toml"),
         ),
+        ("walk-stop", include_str!("../../scenarios/walk-stop.toml")),
+        ("stance-go", include_str!("../../scenarios/stance-go.toml")),
     ],
     build: |p, _| Ok(Box::new(KneedWalkerCpg::from_params(p))),
     initial: |p, _| KneedWalkerCpg::from_params(p).default_initial(),

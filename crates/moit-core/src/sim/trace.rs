@@ -133,10 +133,25 @@ impl Trace {
     /// file reproduces the f64 values exactly.
     pub fn write_csv<W: std::io::Write>(
         &self,
-        mut w: W,
+        w: W,
         energy: Option<EnergyFn<'_>>,
     ) -> std::io::Result<()> {
-        writeln!(w, "{}", self.csv_header(energy.is_some()).join(","))?;
+        self.write_csv_labelled(w, energy, &[])
+    }
+
+    /// [`Trace::write_csv`] with columns of labels after `mode`, each a name and a
+    /// function of the mode (a stance's support phase and active action).
+    pub fn write_csv_labelled<W: std::io::Write>(
+        &self,
+        mut w: W,
+        energy: Option<EnergyFn<'_>>,
+        labels: &[(&str, &dyn Fn(Mode) -> String)],
+    ) -> std::io::Result<()> {
+        let mut header = self.csv_header(energy.is_some());
+        for (k, (name, _)) in labels.iter().enumerate() {
+            header.insert(2 + k, name.to_string());
+        }
+        writeln!(w, "{}", header.join(","))?;
         for row in &self.rows {
             let mode = self
                 .mode_names
@@ -144,6 +159,9 @@ impl Trace {
                 .map(String::as_str)
                 .unwrap_or("?");
             write!(w, "{:?},{}", row.t, mode)?;
+            for (_, f) in labels {
+                write!(w, ",{}", f(row.mode))?;
+            }
             for v in &row.x {
                 write!(w, ",{v:?}")?;
             }

@@ -146,7 +146,12 @@ impl Switcher {
     /// Start walking `walker` (a scenario of a biped: its model's [`Model::biped`]) from
     /// its initial state. The scenario's `[[transition]]`s are planned.
     pub fn new(walker: &Scenario) -> Result<Self, Error> {
-        let sim = walker.simulation()?;
+        Self::with_simulation(walker, walker.simulation()?)
+    }
+
+    /// [`Switcher::new`] with the walker's simulation made elsewhere (a game's fixed
+    /// substep, say); later primitives run with its options.
+    pub fn with_simulation(walker: &Scenario, sim: Simulation<Box<dyn Model>>) -> Result<Self, Error> {
         let mut s = Self {
             walker: walker.clone(),
             sim,
@@ -246,6 +251,17 @@ impl Switcher {
     /// primitive stays.
     pub fn replace_sim(&mut self, sim: Simulation<Box<dyn Model>>) {
         self.sim = sim;
+    }
+
+    /// A push (or pull) on the running primitive ([`crate::models::push`]).
+    pub fn push(&mut self, delta_velocity: &[f64]) -> Result<(), Error> {
+        crate::models::push(&mut self.sim, delta_velocity)
+    }
+
+    /// Drop the waiting requests.
+    pub fn cancel(&mut self) {
+        self.plan.clear();
+        self.slowed = false;
     }
 
     /// Replace the walking scenario (its parameters changed live while walking).

@@ -126,10 +126,8 @@ impl Recorder {
 pub(super) fn row_of(c: &Context<'_>, t: f64, mode: Mode, x: &[f64], event: &str) -> JourneyRow {
     let name = c.model.mode_name(mode).into_owned();
     if let (Primitive::Stand, Some(stance)) = (c.primitive, c.model.as_stance()) {
-        let (support, action) = match name.split_once('/') {
-            Some((s, a)) => (s.to_string(), if a == "speed" { "speed" } else { "energy" }),
-            None => (name.clone(), c.action),
-        };
+        let speed = if c.action == "speed" { 0.0 } else { 1.0 };
+        let (support, action) = crate::models::stance::support_and_action(&name, speed);
         let (_, front) = stance.feet(c.placement);
         let hip = stance.hip(x, c.placement);
         let (a, h) = (front.0 - hip.0, hip.1 - front.1);
@@ -137,7 +135,7 @@ pub(super) fn row_of(c: &Context<'_>, t: f64, mode: Mode, x: &[f64], event: &str
             t,
             primitive: c.primitive,
             mode: name,
-            support: if support == "ds" { "ds" } else { "ss" },
+            support,
             action,
             hip,
             hip_vx: x[1],

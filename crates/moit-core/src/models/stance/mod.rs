@@ -261,6 +261,25 @@ impl Stance {
     }
 }
 
+/// A stance mode's support phase (`ds` or `ss`) and active action (`speed`, `energy`
+/// or `none`), from its name (`ds`, `ss-front`, or under the supervisor `ds/speed`,
+/// `ss-rear/energy`); `speed` is the group's speed action, the action of a stance
+/// without a schedule when it is not 1.
+pub fn support_and_action(mode_name: &str, speed: f64) -> (&'static str, &'static str) {
+    let (phase, action) = match mode_name.split_once('/') {
+        Some((p, a)) => (p, Some(a)),
+        None => (mode_name, None),
+    };
+    let support = if phase == "ds" { "ds" } else { "ss" };
+    let action = match action {
+        Some("speed") => "speed",
+        Some(_) => "energy",
+        None if speed != 1.0 => "speed",
+        None => "none",
+    };
+    (support, action)
+}
+
 const NAMES: [&str; 2] = ["q", "q_dot"];
 
 impl HybridSystem for Stance {
