@@ -22,7 +22,9 @@
 //! `A_k = v0 (ε_e/ε_s)^(k−1) / (ε_s ω0)`.
 //!
 //! The supervisor is generic: any [`Mechanical`] plant whose rest posture is `q_k = 0`
-//! (a stance, a spring, a pendulum) gets it with no code of its own. Its modes are the
+//! (a stance, a spring, a pendulum) gets it with no code of its own. A plant mode that
+//! locates the turn itself (a guard named `turn`, as the stance's single support has to
+//! catch a fall that only grazes its edge) shares it: the supervisor switches there. Its modes are the
 //! plant's, each split in two (`<plant mode>/speed`, `<plant mode>/energy`): the name says
 //! which action is active.
 //!
@@ -72,6 +74,9 @@ pub struct FastConvergence<S> {
     /// The energy action on the inward quarters.
     pub eps_energy: f64,
     guards: Vec<Vec<GuardSpec>>,
+    /// Per plant mode, the index of the plant's own guard named "turn", if it has one:
+    /// the supervisor switches at it instead of adding its own.
+    plant_turn: Vec<Option<usize>>,
 }
 
 const TURN: GuardSpec = GuardSpec {
@@ -105,10 +110,17 @@ impl<S: Mechanical> FastConvergence<S> {
         if plant.dof() > MAX_INPUTS || plant.input_dim() > MAX_INPUTS {
             return Err(too_many_inputs("plant dof", plant.dof(), 1));
         }
+        let plant_turn: Vec<Option<usize>> = (0..plant.mode_count())
+            .map(|m| plant.guards(m).iter().position(|g| g.name == TURN.name))
+            .collect();
         let guards = (0..2 * plant.mode_count())
             .map(|mode| {
                 let mut g = plant.guards(mode / 2).to_vec();
-                g.push(if mode % 2 == 0 { TURN } else { CENTRE });
+                if mode % 2 == 1 {
+                    g.push(CENTRE);
+                } else if plant_turn[mode / 2].is_none() {
+                    g.push(TURN);
+                }
                 g
             })
             .collect();
@@ -118,6 +130,7 @@ impl<S: Mechanical> FastConvergence<S> {
             eps_speed,
             eps_energy,
             guards,
+            plant_turn,
         })
     }
 
@@ -247,7 +260,11 @@ impl<S: Mechanical> HybridSystem for FastConvergence<S> {
     ) -> Jump {
         let n = self.plant.guards(mode / 2).len();
         if index < n {
-            let quarter = mode % 2;
+            let mut quarter = mode % 2;
+            // The plant's own turn ends the outward quarter.
+            if quarter == 0 && self.plant_turn[mode / 2] == Some(index) {
+                quarter = 1;
+            }
             return match self.with_u(mode, t, x, u, |p, pm, x, u| {
                 p.reset(pm, index, t, x, u, x_plus)
             }) {

@@ -124,13 +124,18 @@ const GUARDS_DS: [GuardSpec; 2] = [
     GuardSpec::rising("front-foot"),
     GuardSpec::falling("rear-foot"),
 ];
-const GUARDS_FRONT: [GuardSpec; 2] = [
+// On one foot the turn (q̇ = 0) is a guard too: an orbit that only grazes q_s crosses
+// it for too short a time for any guard sample to see, but its turn is a clean crossing,
+// where the reset checks the support (a fall, a moment late, instead of a missed one).
+const GUARDS_FRONT: [GuardSpec; 3] = [
     GuardSpec::falling("double-support"),
     GuardSpec::rising("left-support"),
+    GuardSpec::falling("turn"),
 ];
-const GUARDS_REAR: [GuardSpec; 2] = [
+const GUARDS_REAR: [GuardSpec; 3] = [
     GuardSpec::rising("double-support"),
     GuardSpec::falling("left-support"),
+    GuardSpec::rising("turn"),
 ];
 
 /// The reason the stance ends.
@@ -320,6 +325,7 @@ impl HybridSystem for Stance {
         match (mode, index) {
             (DS, 0) | (SS_FRONT, 0) => x[0] - q_ds,
             (DS, _) | (SS_REAR, 0) => x[0] + q_ds,
+            (_, 2) => x[1],
             (SS_FRONT, _) => x[0] - q_s,
             _ => x[0] + q_s,
         }
@@ -338,6 +344,7 @@ impl HybridSystem for Stance {
             (DS, 0) => Jump::To(SS_FRONT),
             (DS, _) => Jump::To(SS_REAR),
             (_, 0) => Jump::To(DS),
+            (_, 2) if x_minus[0].abs() <= self.q_s() => Jump::To(mode),
             _ => Jump::Terminal(Termination::fall(LEFT_SUPPORT)),
         }
     }
