@@ -209,6 +209,14 @@ impl Switcher {
             hip_after: (sup.hip.0, sup.hip.1, -biped.leg_length() * q1.cos() * state[dof]),
             kinetic_energy: (0.5 * stance.m * v * v, ke_after),
             vertical_energy: 0.0,
+            feet: (
+                {
+                    let (r, f) = stance.feet(&self.placement);
+                    [r, f]
+                },
+                [sup.swing_foot, sup.stance_foot],
+            ),
+            states: (x.to_vec(), state.clone()),
             detail: format!(
                 "walker's cycle with {} velocities, speed action {eps:.4}{}",
                 match set.rule {

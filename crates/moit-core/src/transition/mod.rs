@@ -10,7 +10,8 @@
 //!         the stance state, feet fixed where they are, q = hip x − feet midpoint,
 //!         q̇ = hip ẋ (both continuous), h = hip height; the hip's vertical velocity is
 //!         dropped by the constant-height model (the kinetic energy it carried is
-//!         reported). The speed action ε_s = max(1, 1.05 v / (ω0 q_s)) unless given, and
+//!         reported). The speed action ε_s = max(1, 1.05 v / (ω0 √(q_s² − q²))) unless
+//!         given (the swing from (q, v) then stays inside q_s; q = 0 on level ground), and
 //!         the fast-convergence schedule (ε_s outward, ε_e inward) unless switched off.
 //!   go    (stance → walk) at q = 0 with q̇ > 0 (7.3.2: "the legs are moving forward at
 //!         maximum speed and the position of the hip is in the middle"), located by root
@@ -110,6 +111,11 @@ pub struct Switch {
     /// The kinetic energy of the hip's vertical velocity at a stop (J, the part the
     /// constant-height stance cannot keep).
     pub vertical_energy: f64,
+    /// The feet `[rear, front]` (world) before and after: a stop keeps them where the
+    /// walker's strike put them, a go starts the walker on the stance's front foot.
+    pub feet: ([(f64, f64); 2], [(f64, f64); 2]),
+    /// The full state of the primitive left, and of the one started.
+    pub states: (Vec<f64>, Vec<f64>),
     /// What was done, in words.
     pub detail: String,
 }

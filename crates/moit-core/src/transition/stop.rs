@@ -81,9 +81,12 @@ pub(super) fn stance_start(
             stance.q_s()
         ));
     }
+    // The swing from (q, v) under the speed action ε reaches √(q² + (v/(ε ω0))²): it
+    // stays inside q_s for ε > v / (ω0 √(q_s² − q²)) (q = 0 on level ground); 5 % more.
+    let reach = (stance.q_s().powi(2) - q * q).sqrt();
     let eps = match set.eps_speed {
         Some(e) => e,
-        None => (1.05 * v.abs() / (stance.omega0 * stance.q_s())).max(1.0),
+        None => (1.05 * v.abs() / (stance.omega0 * reach)).max(1.0),
     };
     let named = |e: crate::Error| format!("the speed action {eps:.4} it needs: {e}");
     if set.fast {
@@ -112,6 +115,7 @@ impl Switcher {
     pub(super) fn stop(&mut self, set: &StopSettings) -> Result<(), String> {
         let t = self.sim.time();
         let start = stance_start(self.sim.system().as_ref(), self.sim.mode(), self.sim.state(), set)?;
+        let walker_state = self.sim.state().to_vec();
         let model = ModelKind::Stance
             .build(&start.params)
             .map_err(|e| e.to_string())?;
@@ -145,6 +149,14 @@ impl Switcher {
                 0.5 * stance.m * start.x[1] * start.x[1],
             ),
             vertical_energy: 0.5 * stance.m * vy * vy,
+            feet: (
+                [sup.swing_foot, sup.stance_foot],
+                {
+                    let (r, f) = stance.feet(&self.placement);
+                    [r, f]
+                },
+            ),
+            states: (walker_state, start.x.to_vec()),
             detail: format!(
                 "stance d = {:.4} m, h = {:.4} m, q_s = {:.4} m, speed action {:.4}{}",
                 stance.d,

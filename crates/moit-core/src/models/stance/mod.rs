@@ -120,13 +120,18 @@ pub const SS_FRONT: Mode = 1;
 /// Mode: on the rear foot.
 pub const SS_REAR: Mode = 2;
 
-const GUARDS_DS: [GuardSpec; 2] = [
+// The turn (q̇ = 0) is a guard in every mode: an orbit that only grazes ±q_ds or ±q_s
+// crosses it for too short a time for any guard sample to see, but its turn is a clean
+// crossing, where the reset checks the support (a fall a moment late instead of a missed
+// one; with point feet ±q_ds is the edge of the support).
+const GUARDS_DS: [GuardSpec; 3] = [
     GuardSpec::rising("front-foot"),
     GuardSpec::falling("rear-foot"),
+    GuardSpec {
+        name: "turn",
+        direction: crate::hybrid::Direction::Either,
+    },
 ];
-// On one foot the turn (q̇ = 0) is a guard too: an orbit that only grazes q_s crosses
-// it for too short a time for any guard sample to see, but its turn is a clean crossing,
-// where the reset checks the support (a fall, a moment late, instead of a missed one).
 const GUARDS_FRONT: [GuardSpec; 3] = [
     GuardSpec::falling("double-support"),
     GuardSpec::rising("left-support"),
@@ -323,9 +328,9 @@ impl HybridSystem for Stance {
     fn guard(&self, mode: Mode, index: usize, _t: f64, x: &[f64], _u: &[f64]) -> f64 {
         let (q_ds, q_s) = (self.q_ds(), self.q_s());
         match (mode, index) {
+            (_, 2) => x[1],
             (DS, 0) | (SS_FRONT, 0) => x[0] - q_ds,
             (DS, _) | (SS_REAR, 0) => x[0] + q_ds,
-            (_, 2) => x[1],
             (SS_FRONT, _) => x[0] - q_s,
             _ => x[0] + q_s,
         }
@@ -340,11 +345,15 @@ impl HybridSystem for Stance {
         x_plus: &mut [f64],
     ) -> Jump {
         x_plus.copy_from_slice(x_minus);
+        let q = x_minus[0];
         match (mode, index) {
+            (_, 2) if q.abs() > self.q_s() => Jump::Terminal(Termination::fall(LEFT_SUPPORT)),
+            (DS, 2) if q > self.q_ds() => Jump::To(SS_FRONT),
+            (DS, 2) if q < -self.q_ds() => Jump::To(SS_REAR),
+            (_, 2) => Jump::To(mode),
             (DS, 0) => Jump::To(SS_FRONT),
             (DS, _) => Jump::To(SS_REAR),
             (_, 0) => Jump::To(DS),
-            (_, 2) if x_minus[0].abs() <= self.q_s() => Jump::To(mode),
             _ => Jump::Terminal(Termination::fall(LEFT_SUPPORT)),
         }
     }
