@@ -20,7 +20,13 @@
 ///   through a flip (a multiplier of -1.08); at `α_l = 0.5` (a shank twice the thigh)
 ///   the cycle followed from `α_l = 1` ends near 0.59, where the knee hyperextends just
 ///   after the heel strike.
+/// - 7.3: the `support-leg` go (the thesis's rule: the stance leg's rate from the hip's
+///   speed, the swing leg's the cycle's) walks back onto the level gait from 0.9-1.2 of
+///   the gait's hip speed, not from 0.8 as the spec expected: slower, the swing leg is
+///   too fast for the stance leg and the knee hyperextends (the level gait recovers
+///   pulls of at most +0.05 rad/s on q̇1, 6.2.1). The `scaled` rule is exact at any pace.
 const KNOWN: &[(&str, &str)] = &[
+    ("7.3", "support-leg go: start speeds"),
     ("6.2.1", "steps until the step length stays within"),
     ("6.2.2", "alpha_m = 0.3 "),
     ("6.2.2", "alpha_l = 0.5 "),

@@ -62,7 +62,13 @@ fn inside_the_ellipse_energy_is_kept_and_outside_it_falls_within_half_a_period()
     let s = stance(&[]);
     let m = model_of(&s);
     let period = 2.0 * std::f64::consts::PI / m.omega0;
-    for (q, v) in [(0.0, 0.5), (0.1, -0.6), (-0.2, 0.3), (0.27, 0.0), (0.0, 0.9)] {
+    for (q, v) in [
+        (0.0, 0.5),
+        (0.1, -0.6),
+        (-0.2, 0.3),
+        (0.27, 0.0),
+        (0.0, 0.9),
+    ] {
         assert!(m.in_basin(q, v, 1.0));
         let (o, sim) = run(&s, q, v, 50.0 * period);
         assert_eq!(o.code(), "time-up", "({q}, {v}): {o}");
@@ -72,7 +78,13 @@ fn inside_the_ellipse_energy_is_kept_and_outside_it_falls_within_half_a_period()
         // 50 whole periods: back where it started.
         assert!((sim.state()[0] - q).abs() < 1e-8 && (sim.state()[1] - v).abs() < 1e-8);
     }
-    for (q, v) in [(0.0, 0.95), (0.2, 0.7), (-0.28, -0.2), (0.0, -2.0), (0.3, 0.0)] {
+    for (q, v) in [
+        (0.0, 0.95),
+        (0.2, 0.7),
+        (-0.28, -0.2),
+        (0.0, -2.0),
+        (0.3, 0.0),
+    ] {
         assert!(!m.in_basin(q, v, 1.0));
         let (o, _) = run(&s, q, v, 10.0);
         let Outcome::Terminated { t, termination } = &o else {
@@ -97,8 +109,13 @@ fn the_basin_grid_is_the_ellipse() {
         stop: 1.2 * r,
         count: 41,
     };
-    let plan = BasinPlan::new(s, axis(0, "q", qs), axis(1, "q_dot", vs), MetricsOptions::default())
-        .unwrap();
+    let plan = BasinPlan::new(
+        s,
+        axis(0, "q", qs),
+        axis(1, "q_dot", vs),
+        MetricsOptions::default(),
+    )
+    .unwrap();
     let (mut inside, mut outside) = (0, 0);
     for i in 0..plan.len() {
         let c = plan.cell(i);
@@ -107,7 +124,14 @@ fn the_basin_grid_is_the_ellipse() {
             continue;
         }
         let stands = c.metrics.outcome == "time-up";
-        assert_eq!(stands, r < 1.0, "cell ({}, {}): r = {r}, {}", c.x, c.y, c.metrics.outcome);
+        assert_eq!(
+            stands,
+            r < 1.0,
+            "cell ({}, {}): r = {r}, {}",
+            c.x,
+            c.y,
+            c.metrics.outcome
+        );
         if stands {
             inside += 1;
         } else {
@@ -143,7 +167,10 @@ fn scaling_the_feet_scales_the_portrait() {
         assert!(worst < 1e-9, "lambda {lambda}: {worst}");
         // The basin semi-axes scale by λ: just inside stands, just outside falls.
         let edge = lambda * m.omega0 * m.q_s();
-        assert_eq!(run(&scaled, 0.0, edge * (1.0 - 1e-6), 3.0).0.code(), "time-up");
+        assert_eq!(
+            run(&scaled, 0.0, edge * (1.0 - 1e-6), 3.0).0.code(),
+            "time-up"
+        );
         assert_eq!(run(&scaled, 0.0, edge * (1.0 + 1e-6), 3.0).0.code(), "fall");
     }
     // Scaling d alone scales q_s to λd/2 + l_f, not λ q_s.
@@ -188,7 +215,10 @@ fn bad_stance_parameters_are_refused_with_the_field_and_range() {
     let mut p = ModelKind::Stance.default_params();
     for (key, value) in [("h", 0.0), ("d", -0.1), ("foot", -0.01)] {
         let e = p.set(key, value).unwrap_err().to_string();
-        assert!(e.contains(&format!("params.{key}")) && e.contains("allowed"), "{e}");
+        assert!(
+            e.contains(&format!("params.{key}")) && e.contains("allowed"),
+            "{e}"
+        );
     }
     p.set_text("region=geometric").unwrap();
     p.set("h", 1.2).unwrap();

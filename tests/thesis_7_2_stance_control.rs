@@ -56,11 +56,23 @@ fn the_speed_action_stretches_the_basin_along_the_velocity() {
     let (_, half) = run_from(&s, &x0, 0.5 * period);
     assert!((half.state()[0] + x0[0]).abs() < 1e-9, "{:?}", half.state());
     let edge_v = eps * m.omega0 * m.q_s();
-    assert_eq!(run_from(&s, &[0.0, edge_v * (1.0 - 1e-9)], 5.0).0.code(), "time-up");
-    assert_eq!(run_from(&s, &[0.0, edge_v * (1.0 + 1e-9)], 5.0).0.code(), "fall");
+    assert_eq!(
+        run_from(&s, &[0.0, edge_v * (1.0 - 1e-9)], 5.0).0.code(),
+        "time-up"
+    );
+    assert_eq!(
+        run_from(&s, &[0.0, edge_v * (1.0 + 1e-9)], 5.0).0.code(),
+        "fall"
+    );
     let edge_q = m.q_s();
-    assert_eq!(run_from(&s, &[edge_q * (1.0 - 1e-9), 0.0], 5.0).0.code(), "time-up");
-    assert_eq!(run_from(&s, &[edge_q * (1.0 + 1e-9), 0.0], 5.0).0.code(), "fall");
+    assert_eq!(
+        run_from(&s, &[edge_q * (1.0 - 1e-9), 0.0], 5.0).0.code(),
+        "time-up"
+    );
+    assert_eq!(
+        run_from(&s, &[edge_q * (1.0 + 1e-9), 0.0], 5.0).0.code(),
+        "fall"
+    );
 }
 
 /// AC-ST-5 (fig. 7.9 "wobbles endlessly"): with ε_s = 1.6 > ε_min = 1.198 the heel-strike
@@ -85,7 +97,11 @@ fn the_speed_action_keeps_the_heel_strike_standing_at_constant_amplitude() {
     for k in 0..100 {
         probe.run_until((k as f64 + 0.5) * 0.5 * period, &mut ());
         worst = worst.max((probe.state()[0].abs() - amplitude).abs());
-        assert!(probe.state()[1].abs() < 1e-8, "turn {k}: {:?}", probe.state());
+        assert!(
+            probe.state()[1].abs() < 1e-8,
+            "turn {k}: {:?}",
+            probe.state()
+        );
     }
     assert!(worst < 1e-9, "{worst}");
     let slow = scenario("stance", &["speed=1.1"]);
@@ -164,7 +180,10 @@ fn the_adjoint_scales_the_entrained_stance() {
     // conjugate): x̃(t/ε) = (q, ε q̇, z)(t).
     let eps = 1.3;
     let free = tight(scenario("stance-entrained", &["damping=0"]));
-    let fast = tight(scenario("stance-entrained", &["damping=0", "speed=1.3", "adjoint=1"]));
+    let fast = tight(scenario(
+        "stance-entrained",
+        &["damping=0", "speed=1.3", "adjoint=1"],
+    ));
     let (mut a, mut b) = (free.simulation().unwrap(), fast.simulation().unwrap());
     let mut worst: f64 = 0.0;
     for k in 1..=30 {
@@ -207,7 +226,10 @@ fn entrainment_forms_a_cycle_but_does_not_enlarge_the_support_region() {
     assert!(cycle.is_stable(), "{:?}", cycle.fixed_point.multipliers);
     let m = stance_of(&s);
     let period = cycle.period();
-    assert!((period - 2.0 * std::f64::consts::PI / m.omega0).abs() < 0.2, "{period}");
+    assert!(
+        (period - 2.0 * std::f64::consts::PI / m.omega0).abs() < 0.2,
+        "{period}"
+    );
     let z = s.initial[2..].to_vec();
     let (qs, vs) = (m.q_s(), m.omega0 * m.q_s());
     let (mut inside, mut converged) = (0, 0);
@@ -237,7 +259,10 @@ fn entrainment_forms_a_cycle_but_does_not_enlarge_the_support_region() {
     let with = largest_standing_speed(&s);
     let without = largest_standing_speed(&scenario("stance-entrained", &["h_o=0"]));
     let ratio = with / without;
-    assert!((0.9..=1.1).contains(&ratio), "with {with}, without {without}");
+    assert!(
+        (0.9..=1.1).contains(&ratio),
+        "with {with}, without {without}"
+    );
 }
 
 /// From `x`, the next crossing of the cycle's section (`q = 0` rising) by the model's
@@ -246,8 +271,15 @@ fn distance_to_cycle(s: &Scenario, x: &[f64], cycle: &[f64]) -> f64 {
     let model = s.build().unwrap();
     let spec = model.cycle_spec().unwrap();
     let mode = model.mode_at(0, x);
-    let map = PoincareMap::new(model.as_ref(), spec.section, mode, x, &spec.free, opts(100.0))
-        .unwrap();
+    let map = PoincareMap::new(
+        model.as_ref(),
+        spec.section,
+        mode,
+        x,
+        &spec.free,
+        opts(100.0),
+    )
+    .unwrap();
     let y: Vec<f64> = spec.free.iter().map(|&i| x[i]).collect();
     match map.apply(&y) {
         Ok(r) => spec
@@ -268,12 +300,19 @@ fn bending_the_knees_restores_the_support_region() {
     let h0 = (1.0f64 - 0.4727f64.powi(2) / 4.0).sqrt();
     let straight = scenario("stance", &["region=geometric", &format!("h={h0}")]);
     let m = stance_of(&straight);
-    assert!(m.q_ds() < 1e-12 && (m.q_s() - 0.05).abs() < 1e-12, "{}", m.q_s());
+    assert!(
+        m.q_ds() < 1e-12 && (m.q_s() - 0.05).abs() < 1e-12,
+        "{}",
+        m.q_s()
+    );
     let need = V0 / (m.omega0 * 0.05);
     assert!((m.least_speed_action(V0) - need).abs() < 1e-12 && need > 6.0);
     let hb = (1.0f64 - 0.4727f64.powi(2)).sqrt();
     assert!((hb - 0.8812).abs() < 1e-4);
-    let bent = stance_of(&scenario("stance", &["region=geometric", &format!("h={hb}")]));
+    let bent = stance_of(&scenario(
+        "stance",
+        &["region=geometric", &format!("h={hb}")],
+    ));
     assert!((bent.q_s() - 0.28635).abs() < 1e-9);
     assert!((bent.omega0 - 3.3365).abs() < 1e-4);
     assert!((bent.least_speed_action(V0) - 1.141).abs() < 1e-3);
@@ -281,15 +320,22 @@ fn bending_the_knees_restores_the_support_region() {
     let mut last = f64::INFINITY;
     for k in 0..=10 {
         let h = h0 - (h0 - hb) * k as f64 / 10.0;
-        let e = stance_of(&scenario("stance", &["region=geometric", &format!("h={h}")]))
-            .least_speed_action(V0);
+        let e = stance_of(&scenario(
+            "stance",
+            &["region=geometric", &format!("h={h}")],
+        ))
+        .least_speed_action(V0);
         assert!(e <= last + 1e-12, "h {h}: {e} after {last}");
         last = e;
     }
     // And it stands where the closed form says, under the speed action it needs.
     let s = scenario(
         "stance",
-        &["region=geometric", &format!("h={hb}"), &format!("speed={}", 1.05 * 1.141)],
+        &[
+            "region=geometric",
+            &format!("h={hb}"),
+            &format!("speed={}", 1.05 * 1.141),
+        ],
     );
     assert_eq!(run_from(&s, &[0.0, V0], 20.0).0.code(), "time-up");
     let _ = ModelKind::Stance;

@@ -78,11 +78,17 @@ fn the_stop_keeps_the_hip_and_the_feet() {
         sw.run_until(4.0, &mut ());
         let s = &sw.switches()[0];
         let (b, a) = (s.hip_before, s.hip_after);
-        assert!((b.0 - a.0).abs() < 1e-12 && (b.1 - a.1).abs() < 1e-12, "{b:?} {a:?}");
+        assert!(
+            (b.0 - a.0).abs() < 1e-12 && (b.1 - a.1).abs() < 1e-12,
+            "{b:?} {a:?}"
+        );
         assert_eq!(b.2, a.2);
         for k in 0..2 {
             let (p, q) = (s.feet.0[k], s.feet.1[k]);
-            assert!((p.0 - q.0).abs() < 1e-12 && (p.1 - q.1).abs() < 1e-12, "{walker} foot {k}");
+            assert!(
+                (p.0 - q.0).abs() < 1e-12 && (p.1 - q.1).abs() < 1e-12,
+                "{walker} foot {k}"
+            );
         }
         assert!(s.vertical_energy > 0.0 && s.vertical_energy < 0.1 * s.kinetic_energy.0);
     }
@@ -93,7 +99,10 @@ fn the_stop_keeps_the_hip_and_the_feet() {
     assert_eq!(g.request, Request::Go);
     for k in 0..2 {
         let (p, q) = (g.feet.0[k], g.feet.1[k]);
-        assert!((p.0 - q.0).abs() < 1e-9 && (p.1 - q.1).abs() < 1e-9, "foot {k}: {p:?} {q:?}");
+        assert!(
+            (p.0 - q.0).abs() < 1e-9 && (p.1 - q.1).abs() < 1e-9,
+            "foot {k}: {p:?} {q:?}"
+        );
     }
     assert!((g.hip_before.0 - g.hip_after.0).abs() < 1e-9);
     assert!((g.hip_before.2 - g.hip_after.2).abs() < 1e-9);
@@ -105,7 +114,10 @@ fn least_stop_action(walker: &str, foot: f64) -> (f64, f64, f64) {
     let mut geometry = (0.0, 0.0);
     for _ in 0..40 {
         let e = 0.5 * (lo + hi);
-        let mut sw = switcher(walker, &[&format!("stop@1,schedule=none,eps_speed={e},foot={foot}")]);
+        let mut sw = switcher(
+            walker,
+            &[&format!("stop@1,schedule=none,eps_speed={e},foot={foot}")],
+        );
         let o = sw.run_until(8.0, &mut ());
         let stance = *sw.sim().system().as_stance().unwrap();
         geometry = (stance.d, stance.omega0);
@@ -132,7 +144,10 @@ fn a_shorter_step_needs_a_larger_speed_action() {
         let v = sw.switches()[0].hip_after.2;
         let q0 = sw.switches()[0].states.1[0];
         let closed = (v / (w0 * (0.25 * d * d - q0 * q0).sqrt())).max(1.0);
-        assert!((eps - closed).abs() < 1e-6, "{walker}: {eps} vs {closed} (d {d})");
+        assert!(
+            (eps - closed).abs() < 1e-6,
+            "{walker}: {eps} vs {closed} (d {d})"
+        );
     }
 }
 
@@ -145,7 +160,10 @@ fn slowing_the_walker_first_lowers_the_speed_action_it_needs() {
     plain.run_until(4.0, &mut ());
     let mut slowed = switcher("kneed-walker", &["stop@2,slow_to=0.8"]);
     slowed.run_until(5.0, &mut ());
-    let (v, vs) = (plain.switches()[0].hip_after.2, slowed.switches()[0].hip_after.2);
+    let (v, vs) = (
+        plain.switches()[0].hip_after.2,
+        slowed.switches()[0].hip_after.2,
+    );
     assert!((vs - 0.8 * v).abs() < 1e-8, "{vs} vs {}", 0.8 * v);
     let st = *slowed.sim().system().as_stance().unwrap();
     let sp = *plain.sim().system().as_stance().unwrap();
@@ -180,7 +198,10 @@ fn the_scaled_go_starts_on_the_time_scaled_cycle() {
     let start = &g.states.1;
     let back = first_strike_after(&log, g.t);
     let free = [0usize, 1, 2, 3, 4, 5, 8, 9, 10, 11];
-    let gap = free.iter().map(|&i| (back[i] - start[i]).abs()).fold(0.0, f64::max);
+    let gap = free
+        .iter()
+        .map(|&i| (back[i] - start[i]).abs())
+        .fold(0.0, f64::max);
     assert!(gap < 1e-8, "{gap}");
     // The same state under another ratio of the speed actions is off the cycle.
     let mut other = Scenario::builtin("kneed-walker-cpg").unwrap();
@@ -190,7 +211,10 @@ fn the_scaled_go_starts_on_the_time_scaled_cycle() {
     let mut log = EventLog::default();
     sim.run_until(5.0, &mut log);
     let back = first_strike_after(&log, 0.0);
-    let gap = free.iter().map(|&i| (back[i] - start[i]).abs()).fold(0.0, f64::max);
+    let gap = free
+        .iter()
+        .map(|&i| (back[i] - start[i]).abs())
+        .fold(0.0, f64::max);
     assert!(gap > 1e-3, "{gap}");
 }
 
@@ -201,7 +225,11 @@ fn distances(sw: &mut Switcher, log: &EventLog, t_go: f64, reference: &[f64]) ->
     log.events
         .iter()
         .filter(|e| e.t > t_go && e.guard_name == "heel-strike")
-        .map(|e| free.iter().map(|&i| (e.x_after[i] - reference[i]).abs()).fold(0.0, f64::max))
+        .map(|e| {
+            free.iter()
+                .map(|&i| (e.x_after[i] - reference[i]).abs())
+                .fold(0.0, f64::max)
+        })
         .collect()
 }
 
@@ -286,7 +314,11 @@ fn impossible_transitions_are_refused_and_the_run_goes_on() {
     sw.request(Request::Go, 4.0);
     assert!(sw.run_until(20.0, &mut ()).is_none());
     assert_eq!(sw.primitive(), Primitive::Stand);
-    assert!(sw.messages().iter().any(|m| m.contains("steps")), "{:?}", sw.messages());
+    assert!(
+        sw.messages().iter().any(|m| m.contains("steps")),
+        "{:?}",
+        sw.messages()
+    );
     // Scenario files check their transitions.
     let e = Scenario::from_toml_str("transitions = ['stop@2']\nmodel = 'ship'\n", "x")
         .unwrap_err()
@@ -295,6 +327,15 @@ fn impossible_transitions_are_refused_and_the_run_goes_on() {
     let e = Scenario::from_toml_str("transitions = ['halt@2']\nmodel = 'kneed-walker'\n", "x")
         .unwrap_err()
         .to_string();
-    assert!(e.contains("transitions[0]") && e.contains("stop, go"), "{e}");
-    assert!(ModelKind::KneedWalker.build(&ModelKind::KneedWalker.default_params()).unwrap().biped().is_some());
+    assert!(
+        e.contains("transitions[0]") && e.contains("stop, go"),
+        "{e}"
+    );
+    assert!(
+        ModelKind::KneedWalker
+            .build(&ModelKind::KneedWalker.default_params())
+            .unwrap()
+            .biped()
+            .is_some()
+    );
 }

@@ -62,7 +62,11 @@ pub fn execute(
             p.dv.clone()
         };
         sw.push(&dv).with_context(|| format!("--push {text}"))?;
-        pushed.push(format!("t = {} s ({})", g6(sw.time()), sw.primitive().name()));
+        pushed.push(format!(
+            "t = {} s ({})",
+            g6(sw.time()),
+            sw.primitive().name()
+        ));
     }
     let outcome = sw.run(&mut ());
     let rows_line = match (&target, file) {
@@ -78,7 +82,10 @@ pub fn execute(
         _ => "not written (use -o FILE or -o -)".into(),
     };
     let mut t = Table::headless();
-    t.row(["scenario".into(), format!("{}: {}", scenario.name, scenario.title)]);
+    t.row([
+        "scenario".into(),
+        format!("{}: {}", scenario.name, scenario.title),
+    ]);
     t.row([
         "transitions".into(),
         scenario
@@ -100,7 +107,10 @@ pub fn execute(
                 g6(s.kinetic_energy.0),
                 g6(s.kinetic_energy.1),
                 if s.vertical_energy > 0.0 {
-                    format!(" (the hip's vertical motion carried {} J)", g6(s.vertical_energy))
+                    format!(
+                        " (the hip's vertical motion carried {} J)",
+                        g6(s.vertical_energy)
+                    )
                 } else {
                     String::new()
                 }
@@ -119,7 +129,12 @@ pub fn execute(
     }
     t.row([
         "outcome".into(),
-        format!("{} ({}), {}", outcome.code(), outcome, sw.primitive().name()),
+        format!(
+            "{} ({}), {}",
+            outcome.code(),
+            outcome,
+            sw.primitive().name()
+        ),
     ]);
     t.row(["trace".into(), rows_line]);
     let dest: &mut dyn Write = if target == Target::Stdout { err } else { out };

@@ -67,8 +67,8 @@ pub mod scenario;
 pub mod sim;
 pub mod supervisor;
 pub mod symmetry;
-pub mod transition;
 pub mod terrain;
+pub mod transition;
 
 /// The Lie-group actions at their old path ([`symmetry`]), kept for one release.
 pub use self::symmetry as actions;

@@ -164,7 +164,9 @@ impl ParamSpec {
                 field: format!("params.{}", self.key),
             });
         }
-        if value < self.min || value > self.max || (!self.choices.is_empty() && value.fract() != 0.0)
+        if value < self.min
+            || value > self.max
+            || (!self.choices.is_empty() && value.fract() != 0.0)
         {
             return Err(Error::OutOfRange {
                 field: format!("params.{}", self.key),
@@ -275,7 +277,11 @@ impl Params {
         let value: f64 = value.trim().parse().map_err(|_| Error::Invalid {
             field: format!("params.{key}"),
             message: if spec.choices.is_empty() {
-                format!("'{}' is not a number (allowed {})", value.trim(), spec.range_text())
+                format!(
+                    "'{}' is not a number (allowed {})",
+                    value.trim(),
+                    spec.range_text()
+                )
             } else {
                 format!("'{}' is not one of {}", value.trim(), spec.range_text())
             },

@@ -90,7 +90,12 @@ const CENTRE: GuardSpec = GuardSpec {
 
 impl<S: Mechanical> FastConvergence<S> {
     /// Supervise `plant` on `coordinate` with the two actions (each in `(0, 10]`).
-    pub fn new(plant: S, coordinate: usize, eps_speed: f64, eps_energy: f64) -> Result<Self, Error> {
+    pub fn new(
+        plant: S,
+        coordinate: usize,
+        eps_speed: f64,
+        eps_energy: f64,
+    ) -> Result<Self, Error> {
         for (field, v) in [("eps_speed", eps_speed), ("eps_energy", eps_energy)] {
             if !(v.is_finite() && v > 0.0 && v <= 10.0) {
                 return Err(Error::OutOfRange {
@@ -233,7 +238,9 @@ impl<S: Mechanical> HybridSystem for FastConvergence<S> {
         u: &[f64],
         dx: &mut [f64],
     ) {
-        self.with_u(mode, t, x, u, |p, pm, x, u| p.flow_prepared(pm, k, t, x, u, dx))
+        self.with_u(mode, t, x, u, |p, pm, x, u| {
+            p.flow_prepared(pm, k, t, x, u, dx)
+        })
     }
     fn guards(&self, mode: Mode) -> &[GuardSpec] {
         &self.guards[mode]

@@ -87,6 +87,9 @@ sections! {
     "6.4.2", "terrain of varying slopes" => s6_4_2_terrain;
     "6.5.1", "basins against the initial velocity (fig. 6.46)" => s6_5_1_basins;
     "6.5.2", "cost of transport (table 6.1)" => s6_5_2_cost_of_transport;
+    "7.1", "the stance primitive and its basin" => s7_1_stance;
+    "7.2", "speed, energy and fast convergence on the stance; its CPG; the knees" => s7_2_stance_control;
+    "7.3", "walk to stance and back" => s7_3_transitions;
     "8.2.1", "the simplest walker (Garcia et al. 1998)" => s8_2_1_simplest_walker;
 }
 

@@ -1,8 +1,8 @@
 //! The [`Model`] trait: what the fronts ask of every model, and the one push of moit.
 
+use super::ModelKind;
 use super::biped::Biped;
 use super::stance::Stance;
-use super::ModelKind;
 use crate::Error;
 use crate::analysis::CycleSpec;
 use crate::hybrid::{HybridSystem, Mechanical, Mode};

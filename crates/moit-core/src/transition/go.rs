@@ -45,7 +45,9 @@ impl Switcher {
         }
         let reference = self.reference()?;
         let model = self.plain_walker()?;
-        let biped = model.biped().ok_or("the walking model has no legs to walk on")?;
+        let biped = model
+            .biped()
+            .ok_or("the walking model has no legs to walk on")?;
         let mode = model.cycle_spec().map_or(0, |c| c.mode);
         let s = biped.support(mode, &reference);
         let q = s.hip.0 - 0.5 * (s.stance_foot.0 + s.swing_foot.0);
@@ -57,7 +59,9 @@ impl Switcher {
     pub(super) fn start_speed(&mut self, set: &GoSettings) -> Result<f64, String> {
         let reference = self.reference()?;
         let model = self.plain_walker()?;
-        let biped = model.biped().ok_or("the walking model has no legs to walk on")?;
+        let biped = model
+            .biped()
+            .ok_or("the walking model has no legs to walk on")?;
         Ok(set.pace * biped.stance_angle_and_speed(&reference).1)
     }
 
@@ -102,7 +106,8 @@ impl Switcher {
         let ratio = r2.sqrt().min(WIND_UP_RATIO);
         let eps_e = (eps_s * ratio).min(10.0);
         let set = |p: &mut crate::params::Params, k: &str, v: f64| {
-            p.set(k, v).map_err(|e| format!("winding the wobble up: {e}"))
+            p.set(k, v)
+                .map_err(|e| format!("winding the wobble up: {e}"))
         };
         set(&mut params, "speed", 1.0)?;
         set(&mut params, "schedule", 1.0)?;
@@ -206,7 +211,11 @@ impl Switcher {
             request: Request::Go,
             eps,
             hip_before: (hip_before.0, hip_before.1, v),
-            hip_after: (sup.hip.0, sup.hip.1, -biped.leg_length() * q1.cos() * state[dof]),
+            hip_after: (
+                sup.hip.0,
+                sup.hip.1,
+                -biped.leg_length() * q1.cos() * state[dof],
+            ),
             kinetic_energy: (0.5 * stance.m * v * v, ke_after),
             vertical_energy: 0.0,
             feet: (

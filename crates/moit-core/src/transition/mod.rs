@@ -157,7 +157,10 @@ impl Switcher {
 
     /// [`Switcher::new`] with the walker's simulation made elsewhere (a game's fixed
     /// substep, say); later primitives run with its options.
-    pub fn with_simulation(walker: &Scenario, sim: Simulation<Box<dyn Model>>) -> Result<Self, Error> {
+    pub fn with_simulation(
+        walker: &Scenario,
+        sim: Simulation<Box<dyn Model>>,
+    ) -> Result<Self, Error> {
         let mut s = Self {
             walker: walker.clone(),
             sim,

@@ -123,10 +123,12 @@ fn bad(field: &str, message: impl Into<String>) -> Error {
 }
 
 fn number(field: &str, text: &str, lo: f64, hi: f64) -> Result<f64, Error> {
-    let v: f64 = text
-        .trim()
-        .parse()
-        .map_err(|_| bad(field, format!("'{text}' is not a number (allowed [{lo}, {hi}])")))?;
+    let v: f64 = text.trim().parse().map_err(|_| {
+        bad(
+            field,
+            format!("'{text}' is not a number (allowed [{lo}, {hi}])"),
+        )
+    })?;
     if !(v.is_finite() && v >= lo && v <= hi) {
         return Err(Error::OutOfRange {
             field: format!("transition.{field}"),
@@ -154,7 +156,10 @@ impl Planned {
         let mut parts = text.split(',');
         let head = parts.next().unwrap_or_default();
         let (kind, at) = head.split_once('@').ok_or_else(|| {
-            bad("request", format!("'{text}': expected stop@T or go@T (T in seconds)"))
+            bad(
+                "request",
+                format!("'{text}': expected stop@T or go@T (T in seconds)"),
+            )
         })?;
         let request = match kind.trim() {
             "stop" => Request::Stop,
@@ -219,7 +224,9 @@ impl Planned {
         let stop_keys = "eps_speed, schedule, eps_energy, region, foot, slow_to";
         let go_keys = "rule, ramp, pace";
         match (self.request, key) {
-            (Request::Stop, "eps_speed") => self.stop.eps_speed = Some(number(key, value, 1.0, 10.0)?),
+            (Request::Stop, "eps_speed") => {
+                self.stop.eps_speed = Some(number(key, value, 1.0, 10.0)?)
+            }
             (Request::Stop, "schedule") => {
                 self.stop.fast = match value {
                     "fast" | "1" => true,
@@ -247,7 +254,10 @@ impl Planned {
                     "scaled" => VelocityRule::Scaled,
                     "support-leg" => VelocityRule::SupportLeg,
                     _ => {
-                        return Err(bad(key, format!("'{value}' is not one of scaled, support-leg")));
+                        return Err(bad(
+                            key,
+                            format!("'{value}' is not one of scaled, support-leg"),
+                        ));
                     }
                 }
             }

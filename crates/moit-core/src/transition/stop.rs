@@ -92,7 +92,8 @@ pub(super) fn stance_start(
     if set.fast {
         p.set("schedule", 1.0).map_err(|e| e.to_string())?;
         p.set("eps_speed", eps).map_err(named)?;
-        p.set("eps_energy", set.eps_energy).map_err(|e| e.to_string())?;
+        p.set("eps_energy", set.eps_energy)
+            .map_err(|e| e.to_string())?;
     } else {
         p.set("speed", eps).map_err(named)?;
     }
@@ -114,13 +115,20 @@ impl Switcher {
     /// Stop at the heel strike the simulation has just jumped through.
     pub(super) fn stop(&mut self, set: &StopSettings) -> Result<(), String> {
         let t = self.sim.time();
-        let start = stance_start(self.sim.system().as_ref(), self.sim.mode(), self.sim.state(), set)?;
+        let start = stance_start(
+            self.sim.system().as_ref(),
+            self.sim.mode(),
+            self.sim.state(),
+            set,
+        )?;
         let walker_state = self.sim.state().to_vec();
         let model = ModelKind::Stance
             .build(&start.params)
             .map_err(|e| e.to_string())?;
         let mode = model.mode_at(0, &start.x);
-        let stance = *model.as_stance().ok_or("the stance model is not a stance")?;
+        let stance = *model
+            .as_stance()
+            .ok_or("the stance model is not a stance")?;
         let sim = Simulation::new_at(model, t, mode, &start.x, *self.sim.options())
             .map_err(|e| e.to_string())?;
         self.push_row("stop-");
@@ -144,18 +152,12 @@ impl Switcher {
             eps: start.eps,
             hip_before: (sup.hip.0, sup.hip.1, sup.hip_velocity.0),
             hip_after: (hip_after.0, hip_after.1, start.x[1]),
-            kinetic_energy: (
-                sup.kinetic_energy,
-                0.5 * stance.m * start.x[1] * start.x[1],
-            ),
+            kinetic_energy: (sup.kinetic_energy, 0.5 * stance.m * start.x[1] * start.x[1]),
             vertical_energy: 0.5 * stance.m * vy * vy,
-            feet: (
-                [sup.swing_foot, sup.stance_foot],
-                {
-                    let (r, f) = stance.feet(&self.placement);
-                    [r, f]
-                },
-            ),
+            feet: ([sup.swing_foot, sup.stance_foot], {
+                let (r, f) = stance.feet(&self.placement);
+                [r, f]
+            }),
             states: (walker_state, start.x.to_vec()),
             detail: format!(
                 "stance d = {:.4} m, h = {:.4} m, q_s = {:.4} m, speed action {:.4}{}",

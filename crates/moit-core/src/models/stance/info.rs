@@ -81,8 +81,22 @@ const REGION: ParamSpec = ParamSpec::choice(
     &["proportional", "geometric"],
     "support region: proportional (q_ds = d/2, thesis l.2184) or geometric (both straight legs reach their feet, 7.3.1)",
 );
-const L_T: ParamSpec = ParamSpec::new("l_t", "m", 0.5, 0.01, 5.0, "thigh length (drawing, geometric rule)");
-const L_S: ParamSpec = ParamSpec::new("l_s", "m", 0.5, 0.01, 5.0, "shank length (drawing, geometric rule)");
+const L_T: ParamSpec = ParamSpec::new(
+    "l_t",
+    "m",
+    0.5,
+    0.01,
+    5.0,
+    "thigh length (drawing, geometric rule)",
+);
+const L_S: ParamSpec = ParamSpec::new(
+    "l_s",
+    "m",
+    0.5,
+    0.01,
+    5.0,
+    "shank length (drawing, geometric rule)",
+);
 const G: ParamSpec = ParamSpec::new("g", "m/s^2", 9.81, 0.1, 100.0, "gravity");
 const M: ParamSpec = ParamSpec::new(
     "m",
@@ -308,8 +322,14 @@ pub(crate) const INFO: ModelInfo = ModelInfo {
     ground: Ground::None,
     scenarios: &[
         ("stance", include_str!("../../../scenarios/stance.toml")),
-        ("stance-speed", include_str!("../../../scenarios/stance-speed.toml")),
-        ("stance-fast", include_str!("../../../scenarios/stance-fast.toml")),
+        (
+            "stance-speed",
+            include_str!("../../../scenarios/stance-speed.toml"),
+        ),
+        (
+            "stance-fast",
+            include_str!("../../../scenarios/stance-fast.toml"),
+        ),
     ],
     build: |p, _| build(p),
     initial,
@@ -321,7 +341,12 @@ pub(crate) const INFO: ModelInfo = ModelInfo {
 /// position), `h_o ↦ a s² h_o` (a force drive).
 fn adjoint_build(p: &Params, action: &Action) -> Result<Box<dyn Model>, Error> {
     let model = StanceCpg::from_params(p)?;
-    let (cpg, _) = adjoint(model.cpg(), &model.system.coupling, action, Measure::Position)?;
+    let (cpg, _) = adjoint(
+        model.cpg(),
+        &model.system.coupling,
+        action,
+        Measure::Position,
+    )?;
     Ok(Box::new(StanceCpg::new(*model.stance(), cpg)?))
 }
 

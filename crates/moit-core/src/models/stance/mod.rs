@@ -68,8 +68,8 @@ pub mod draw;
 mod info;
 
 pub use draw::Placement;
-pub use info::{STANCE_CPG_PARAMS, STANCE_PARAMS, StanceCpg, StanceCpgSystem};
 pub(crate) use info::{CPG_INFO, INFO};
+pub use info::{STANCE_CPG_PARAMS, STANCE_PARAMS, StanceCpg, StanceCpgSystem};
 
 use std::borrow::Cow;
 
