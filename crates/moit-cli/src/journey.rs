@@ -40,8 +40,31 @@ pub fn execute(
     if target != Target::None {
         sw.record(args.sample);
     }
-    let mut pushes = args
-        .push
+    let pushed = run_pushes(&mut sw, &args.push)?;
+    let outcome = sw.run(&mut ());
+    let rows_line = match (&target, file) {
+        (Target::File(_), Some(file)) => {
+            let shown = file.path().display().to_string();
+            file.commit(|w| write_rows_csv(w, sw.rows()))?;
+            format!("{shown} ({} rows)", sw.rows().len())
+        }
+        (Target::Stdout, _) => {
+            write_rows_csv(&mut *out, sw.rows())?;
+            format!("stdout ({} rows)", sw.rows().len())
+        }
+        _ => "not written (use -o FILE or -o -)".into(),
+    };
+    let text = summary(&scenario, &sw, &outcome, &pushed, rows_line);
+    let dest: &mut dyn Write = if target == Target::Stdout { err } else { out };
+    dest.write_all(text.as_bytes())?;
+    dest.flush()?;
+    Ok(())
+}
+
+/// Run to each `--push` in time order and apply it (one entry: a push forward of that
+/// size); a line per push done.
+fn run_pushes(sw: &mut Switcher, texts: &[String]) -> anyhow::Result<Vec<String>> {
+    let mut pushes = texts
         .iter()
         .map(|p| parse_push(p).map(|at| (at, p.as_str())))
         .collect::<anyhow::Result<Vec<_>>>()?;
@@ -68,19 +91,17 @@ pub fn execute(
             sw.primitive().name()
         ));
     }
-    let outcome = sw.run(&mut ());
-    let rows_line = match (&target, file) {
-        (Target::File(_), Some(file)) => {
-            let shown = file.path().display().to_string();
-            file.commit(|w| write_rows_csv(w, sw.rows()))?;
-            format!("{shown} ({} rows)", sw.rows().len())
-        }
-        (Target::Stdout, _) => {
-            write_rows_csv(&mut *out, sw.rows())?;
-            format!("stdout ({} rows)", sw.rows().len())
-        }
-        _ => "not written (use -o FILE or -o -)".into(),
-    };
+    Ok(pushed)
+}
+
+/// The summary: the switches with what each kept and dropped, the refusals, the outcome.
+fn summary(
+    scenario: &Scenario,
+    sw: &Switcher,
+    outcome: &moit_core::sim::Outcome,
+    pushed: &[String],
+    rows_line: String,
+) -> String {
     let mut t = Table::headless();
     t.row([
         "scenario".into(),
@@ -137,8 +158,5 @@ pub fn execute(
         ),
     ]);
     t.row(["trace".into(), rows_line]);
-    let dest: &mut dyn Write = if target == Target::Stdout { err } else { out };
-    dest.write_all(t.render().as_bytes())?;
-    dest.flush()?;
-    Ok(())
+    t.render()
 }

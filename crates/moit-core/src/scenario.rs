@@ -87,6 +87,35 @@ struct RawScenario {
     transitions: Vec<String>,
 }
 
+/// A scenario file's `transitions` (`moit run --transition`'s syntax), checked against
+/// the model: only a walker stops and starts.
+fn parse_transitions(
+    texts: &[String],
+    model: ModelKind,
+    system: &dyn Model,
+) -> Result<Vec<Planned>, Error> {
+    let transitions = texts
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            Planned::parse(t).map_err(|e| Error::Invalid {
+                field: format!("transitions[{i}]"),
+                message: e.to_string(),
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    if !transitions.is_empty() && system.biped().is_none() {
+        return Err(Error::Invalid {
+            field: "transitions".into(),
+            message: format!(
+                "model '{}' has no legs: only walkers stop and start",
+                model.name()
+            ),
+        });
+    }
+    Ok(transitions)
+}
+
 /// Apply a scenario file's `[action]` table: the model's group parameters only.
 fn set_actions(params: &mut Params, action: &BTreeMap<String, f64>) -> Result<(), Error> {
     for (k, v) in action {
@@ -271,26 +300,7 @@ impl Scenario {
         system.check_state(initial_mode, &initial)?;
         let sim = raw.sim.unwrap_or_default();
         sim.validate()?;
-        let transitions = raw
-            .transitions
-            .iter()
-            .enumerate()
-            .map(|(i, t)| {
-                Planned::parse(t).map_err(|e| Error::Invalid {
-                    field: format!("transitions[{i}]"),
-                    message: e.to_string(),
-                })
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        if !transitions.is_empty() && system.biped().is_none() {
-            return Err(Error::Invalid {
-                field: "transitions".into(),
-                message: format!(
-                    "model '{}' has no legs: only walkers stop and start",
-                    model.name()
-                ),
-            });
-        }
+        let transitions = parse_transitions(&raw.transitions, model, system.as_ref())?;
         Ok(Self {
             name: name.to_string(),
             title: raw.title.unwrap_or_else(|| model.title().to_string()),

@@ -61,44 +61,13 @@ pub(super) fn run() -> Result<Experiment, Error> {
     sim.run_until(0.25 * period, &mut ());
     let amplitude = sim.state()[0];
     let wobbles = run_from(&speed, &[0.0, V0], 50.0 * period)?.0.code() == "time-up";
-    // Fast convergence: the centre speeds at the "centre" events.
-    let fast = scenario("stance-fast", &[])?;
-    let mut run = Simulation::new(fast.build()?, fast.initial_mode, &fast.initial, fast.sim)?;
-    let mut log = EventLog::default();
-    run.run(&mut log);
-    let centres: Vec<f64> = log
-        .events
-        .iter()
-        .filter(|e| e.guard_name == "centre")
-        .map(|e| e.x_after[1].abs())
-        .collect();
-    let turns: Vec<f64> = log
-        .events
-        .iter()
-        .filter(|e| e.guard_name == "turn")
-        .map(|e| e.x_after[0].abs())
-        .collect();
-    let halving = centres.first().map_or(f64::NAN, |c| c / V0);
-    let after7 = turns.get(7).zip(turns.first()).map_or(f64::NAN, |(a, b)| a / b);
+    let (halving, after7) = fast_convergence()?;
     // Entrainment, and the claim that it does not enlarge the support region.
     let cpg = scenario("stance-entrained", &[])?;
     let with = largest_standing_speed(&cpg)?;
     let without = largest_standing_speed(&scenario("stance-entrained", &["h_o=0"])?)?;
     let cycle = crate::cycle::scenario_cycle(&cpg, &crate::metrics::MetricsOptions::default())
         .map_err(super::analysis_error("7.2"))?;
-    // Knee bending (geometric region): the least action against the hip height.
-    let h0 = (1.0f64 - 0.4727f64.powi(2) / 4.0).sqrt();
-    let hb = (1.0f64 - 0.4727f64.powi(2)).sqrt();
-    let mut knees = Vec::new();
-    let mut needed = Vec::new();
-    for h in [h0, 0.95, 0.92, 0.9, hb] {
-        let st = stance_of(&scenario("stance", &["region=geometric", &format!("h={h}")])?)?;
-        needed.push(st.least_speed_action(V0));
-        knees.push(format!("h {h:.4}: {:.3}", st.least_speed_action(V0)));
-    }
-    let falls = needed.windows(2).all(|w| w[1] < w[0]);
-    let straight = stance_of(&scenario("stance", &["region=geometric", &format!("h={h0}")])?)?;
-    let bent = stance_of(&scenario("stance", &["region=geometric", &format!("h={hb}")])?)?;
     let mut rows = vec![
         row("least speed action for the heel strike (0, 1.09)", eps_min, 1.198, 1e-3),
         row("  ... against v0 / (omega0 q_s)", eps_min, V0 / (m.omega0 * m.q_s()), 1e-6),
@@ -133,6 +102,61 @@ pub(super) fn run() -> Result<Experiment, Error> {
             agrees: (0.9..=1.1).contains(&(with / without)),
         },
     ];
+    rows.extend(knee_rows()?);
+    Ok(Experiment {
+        section: "7.2",
+        claim: "the speed action enlarges the stance's basin, speed and energy actions by quarters make the wobble converge fast, a CPG entrains it but does not enlarge its support, bent knees restore the support",
+        rows,
+        trace: Some((
+            "stance-fast".into(),
+            trace_of(&scenario("stance-fast", &[])?, 8.0, 0.01)?,
+            "q".into(),
+            "q_dot".into(),
+        )),
+    })
+}
+
+/// Fast convergence 1.6 / 0.8 from the heel strike: the first centre speed over `v0`
+/// and the 8th turn's amplitude over the first.
+fn fast_convergence() -> Result<(f64, f64), Error> {
+    // Fast convergence: the centre speeds at the "centre" events.
+    let fast = scenario("stance-fast", &[])?;
+    let mut run = Simulation::new(fast.build()?, fast.initial_mode, &fast.initial, fast.sim)?;
+    let mut log = EventLog::default();
+    run.run(&mut log);
+    let centres: Vec<f64> = log
+        .events
+        .iter()
+        .filter(|e| e.guard_name == "centre")
+        .map(|e| e.x_after[1].abs())
+        .collect();
+    let turns: Vec<f64> = log
+        .events
+        .iter()
+        .filter(|e| e.guard_name == "turn")
+        .map(|e| e.x_after[0].abs())
+        .collect();
+    let halving = centres.first().map_or(f64::NAN, |c| c / V0);
+    let after7 = turns.get(7).zip(turns.first()).map_or(f64::NAN, |(a, b)| a / b);
+    Ok((halving, after7))
+}
+
+/// Knee bending (the geometric region): the least action against the hip height.
+fn knee_rows() -> Result<Vec<Comparison>, Error> {
+    let mut rows = Vec::new();
+    // Knee bending (geometric region): the least action against the hip height.
+    let h0 = (1.0f64 - 0.4727f64.powi(2) / 4.0).sqrt();
+    let hb = (1.0f64 - 0.4727f64.powi(2)).sqrt();
+    let mut knees = Vec::new();
+    let mut needed = Vec::new();
+    for h in [h0, 0.95, 0.92, 0.9, hb] {
+        let st = stance_of(&scenario("stance", &["region=geometric", &format!("h={h}")])?)?;
+        needed.push(st.least_speed_action(V0));
+        knees.push(format!("h {h:.4}: {:.3}", st.least_speed_action(V0)));
+    }
+    let falls = needed.windows(2).all(|w| w[1] < w[0]);
+    let straight = stance_of(&scenario("stance", &["region=geometric", &format!("h={h0}")])?)?;
+    let bent = stance_of(&scenario("stance", &["region=geometric", &format!("h={hb}")])?)?;
     rows.push(Comparison {
         quantity: "knees straight (geometric region, h = h0): q_s".into(),
         moit: format!("{:.4} m", straight.q_s()),
@@ -151,15 +175,5 @@ pub(super) fn run() -> Result<Experiment, Error> {
         reference: "falls as the hip lowers".into(),
         agrees: falls,
     });
-    Ok(Experiment {
-        section: "7.2",
-        claim: "the speed action enlarges the stance's basin, speed and energy actions by quarters make the wobble converge fast, a CPG entrains it but does not enlarge its support, bent knees restore the support",
-        rows,
-        trace: Some((
-            "stance-fast".into(),
-            trace_of(&fast, 8.0, 0.01)?,
-            "q".into(),
-            "q_dot".into(),
-        )),
-    })
+    Ok(rows)
 }

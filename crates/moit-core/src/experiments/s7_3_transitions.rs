@@ -46,34 +46,7 @@ fn support_leg_recovers(pace: f64) -> Result<bool, Error> {
 
 /// Thesis 7.3: the transitions, computed.
 pub(super) fn run() -> Result<Experiment, Error> {
-    let mut rows = Vec::new();
-    // AC-WS-1: a stop with no action falls, with the automatic one it stands.
-    for walker in ["kneed-walker-cpg", "kneed-walker"] {
-        let mut bare = switcher(walker, &["stop@2,eps_speed=1,schedule=none"])?;
-        let fell = bare.run_until(12.0, &mut ())
-            .is_some_and(|o| o.code() == "fall");
-        let mut sw = switcher(walker, &["stop@2"])?;
-        sw.run_until(20.0, &mut ());
-        let s = sw.switches()[0].clone();
-        let stance = *sw.sim().system().as_stance().expect("standing");
-        let wobble = sw.sim().state()[0].abs() / stance.q_s();
-        rows.push(Comparison {
-            quantity: format!("{walker}: stop, no action / speed action {:.3} + fast convergence", s.eps),
-            moit: format!("falls: {fell}; stands: {}, wobble {wobble:.1e} q_s", sw.outcome().is_none()),
-            reference: "falls / stands (fig. 7.11)".into(),
-            agrees: fell && sw.outcome().is_none() && sw.primitive() == Primitive::Stand,
-        });
-        let jump = (s.hip_before.0 - s.hip_after.0)
-            .abs()
-            .max((s.hip_before.1 - s.hip_after.1).abs())
-            .max((s.hip_before.2 - s.hip_after.2).abs());
-        rows.push(Comparison {
-            quantity: format!("{walker}: the stop's jump in hip position and speed (m, m/s)"),
-            moit: format!("{jump:.1e}; the hip's vertical motion dropped: {:.4} J of {:.4} J", s.vertical_energy, s.kinetic_energy.0),
-            reference: "continuous (< 1e-12)".into(),
-            agrees: jump < 1e-12,
-        });
-    }
+    let mut rows = stop_rows()?;
     // AC-WS-2: the least action a stop needs, against the step (point feet).
     let mut per_step = Vec::new();
     for walker in ["kneed-walker-cpg", "kneed-walker-cpg-slope", "kneed-walker"] {
@@ -127,6 +100,52 @@ pub(super) fn run() -> Result<Experiment, Error> {
         reference: "[0.8, 1.2] v* (spec AC-SW-2)".into(),
         agrees: ok.len() == paces.len(),
     });
+    rows.extend(ramp_and_round_trip_rows()?);
+    Ok(Experiment {
+        section: "7.3",
+        claim: "a walker stops into the stance at a heel strike with a speed action, and walks again from mid-stance onto its (time-scaled) cycle",
+        rows,
+        trace: None,
+    })
+}
+
+/// AC-WS-1 and AC-WS-3: a stop with no action falls, with the automatic one it stands;
+/// the hip is continuous.
+fn stop_rows() -> Result<Vec<Comparison>, Error> {
+    let mut rows = Vec::new();
+    // AC-WS-1: a stop with no action falls, with the automatic one it stands.
+    for walker in ["kneed-walker-cpg", "kneed-walker"] {
+        let mut bare = switcher(walker, &["stop@2,eps_speed=1,schedule=none"])?;
+        let fell = bare.run_until(12.0, &mut ())
+            .is_some_and(|o| o.code() == "fall");
+        let mut sw = switcher(walker, &["stop@2"])?;
+        sw.run_until(20.0, &mut ());
+        let s = sw.switches()[0].clone();
+        let stance = *sw.sim().system().as_stance().expect("standing");
+        let wobble = sw.sim().state()[0].abs() / stance.q_s();
+        rows.push(Comparison {
+            quantity: format!("{walker}: stop, no action / speed action {:.3} + fast convergence", s.eps),
+            moit: format!("falls: {fell}; stands: {}, wobble {wobble:.1e} q_s", sw.outcome().is_none()),
+            reference: "falls / stands (fig. 7.11)".into(),
+            agrees: fell && sw.outcome().is_none() && sw.primitive() == Primitive::Stand,
+        });
+        let jump = (s.hip_before.0 - s.hip_after.0)
+            .abs()
+            .max((s.hip_before.1 - s.hip_after.1).abs())
+            .max((s.hip_before.2 - s.hip_after.2).abs());
+        rows.push(Comparison {
+            quantity: format!("{walker}: the stop's jump in hip position and speed (m, m/s)"),
+            moit: format!("{jump:.1e}; the hip's vertical motion dropped: {:.4} J of {:.4} J", s.vertical_energy, s.kinetic_energy.0),
+            reference: "continuous (< 1e-12)".into(),
+            agrees: jump < 1e-12,
+        });
+    }
+    Ok(rows)
+}
+
+/// AC-SW-3 and AC-SW-4.
+fn ramp_and_round_trip_rows() -> Result<Vec<Comparison>, Error> {
+    let mut rows = Vec::new();
     // AC-SW-3 and AC-SW-4: the ramp, and the round trip on both gaits.
     let mut sw = switcher("kneed-walker-cpg", &["stop@2", "go@6,pace=0.6,ramp=0.02"])?;
     let mut log = EventLog::default();
@@ -156,10 +175,5 @@ pub(super) fn run() -> Result<Experiment, Error> {
             agrees: o.is_none() && steps >= 30,
         });
     }
-    Ok(Experiment {
-        section: "7.3",
-        claim: "a walker stops into the stance at a heel strike with a speed action, and walks again from mid-stance onto its (time-scaled) cycle",
-        rows,
-        trace: None,
-    })
+    Ok(rows)
 }

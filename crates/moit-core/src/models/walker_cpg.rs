@@ -409,14 +409,12 @@ impl EntrainedCycle {
     }
 }
 
-/// The thesis's mass distribution ratio `α_m = m_h / m_s` (6.2.2; the same as
-/// [`KneedWalker::mass_ratio`]).
+/// The thesis's mass distribution ratio `α_m = m_h / m_s` ([`KneedWalker::mass_ratio`]).
 pub fn mass_ratio(w: &KneedWalker) -> f64 {
     w.mass_ratio()
 }
 
-/// The thesis's leg length ratio `α_l = l_t / l_s` (6.2.2; the same as
-/// [`KneedWalker::length_ratio`]).
+/// The thesis's leg length ratio `α_l = l_t / l_s` ([`KneedWalker::length_ratio`]).
 pub fn length_ratio(w: &KneedWalker) -> f64 {
     w.length_ratio()
 }
@@ -570,7 +568,6 @@ fn cycle() -> Option<CycleSpec> {
 
 impl Model for KneedWalkerCpg {
     is_mechanical!();
-    /// The walker's legs; the CPG's state rides along in the reference state.
     fn biped(&self) -> Option<&dyn super::Biped> {
         Some(self.walker())
     }

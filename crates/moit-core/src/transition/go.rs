@@ -126,20 +126,15 @@ impl Switcher {
         Ok(())
     }
 
-    /// Start walking from the stance state `x` at time `t` (mid-stance, moving forward).
-    pub(super) fn go(&mut self, set: &GoSettings, t: f64, x: &[f64]) -> Result<(), String> {
-        let stance = *self
-            .sim
-            .system()
-            .as_stance()
-            .ok_or("not standing: there is no stance to start from")?;
-        let v = x[1];
-        if v <= 0.0 {
-            return Err("the hip is not moving forward".into());
-        }
+    /// The walker's state just after a strike on its cycle, started from a stance hip
+    /// speed `v` on the stance's front foot, and the walker's speed action (the rule's).
+    fn walker_start(
+        &mut self,
+        stance: &crate::models::Stance,
+        set: &GoSettings,
+        v: f64,
+    ) -> Result<(Vec<f64>, f64), String> {
         let reference = self.reference()?;
-        let mut params = self.walker.params.clone();
-        let base_speed = 1.0;
         let plain = self.plain_walker()?;
         let biped = plain
             .biped()
@@ -156,23 +151,34 @@ impl Switcher {
         let (_, front) = stance.feet(&self.placement);
         let x_foot = front.0 / self.placement.tilt.cos();
         let dof = 3;
-        let (state, eps) = match set.rule {
+        Ok(match set.rule {
             VelocityRule::Scaled => {
                 let eps = v / v_star;
-                let y = biped.post_strike(
-                    &reference,
-                    eps * reference[dof],
-                    eps * reference[dof + 1],
-                    x_foot,
-                );
-                (y, eps)
+                let (r1, r2) = (eps * reference[dof], eps * reference[dof + 1]);
+                (biped.post_strike(&reference, r1, r2, x_foot), eps)
             }
             VelocityRule::SupportLeg => {
                 let q1_dot = -v / (biped.leg_length() * q1.cos());
                 let y = biped.post_strike(&reference, q1_dot, reference[dof + 1], x_foot);
-                (y, base_speed)
+                (y, 1.0)
             }
-        };
+        })
+    }
+
+    /// Start walking from the stance state `x` at time `t` (where the gait's hip is just
+    /// after a strike, moving forward).
+    pub(super) fn go(&mut self, set: &GoSettings, t: f64, x: &[f64]) -> Result<(), String> {
+        let stance = *self
+            .sim
+            .system()
+            .as_stance()
+            .ok_or("not standing: there is no stance to start from")?;
+        let v = x[1];
+        if v <= 0.0 {
+            return Err("the hip is not moving forward".into());
+        }
+        let (state, eps) = self.walker_start(&stance, set, v)?;
+        let mut params = self.walker.params.clone();
         if params.try_get("speed").is_ok() {
             params.set("speed", eps).map_err(|e| {
                 format!("the hip's speed {v:.4} m/s asks the walker's speed action {eps:.4}: {e}")
@@ -185,58 +191,46 @@ impl Switcher {
             .map_err(|e| e.to_string())?;
         let mode = model.cycle_spec().map_or(0, |c| c.mode);
         model.check_state(mode, &state).map_err(|e| e.to_string())?;
-        let sup = biped.support(mode, &state);
+        let sup = model
+            .biped()
+            .ok_or("the walking model has no legs to walk on")?
+            .support(mode, &state);
         let sim = Simulation::new_at(model, t, mode, &state, *self.sim.options())
             .map_err(|e| e.to_string())?;
         let hip_before = stance.hip(x, &self.placement);
-        // The rows before the switch: the stance at the located centre.
+        // The row before the switch: the stance at the located crossing.
         let before = self.row_at(t, self.sim.mode(), x, "go-");
         if let Some(r) = &mut self.rows {
             r.rows.push(before);
         }
+        let feet_before = stance.feet(&self.placement);
         self.sim = sim;
         self.walker.params = params;
         self.stance_params = None;
         self.primitive = Primitive::Walk;
         self.action = if eps != 1.0 { "speed" } else { "none" };
         self.ramp = set.ramp.filter(|_| eps != 1.0);
-        // The walker's kinetic energy with the scaled velocities (its own support).
-        let ke_after = self
-            .sim
-            .system()
-            .biped()
-            .map_or(f64::NAN, |b| b.support(mode, &state).kinetic_energy);
+        let rule = match set.rule {
+            VelocityRule::Scaled => "scaled",
+            VelocityRule::SupportLeg => "support-leg",
+        };
+        let ramp = self
+            .ramp
+            .map_or(String::new(), |r| format!(", ramped to 1 by {r} per step"));
         self.switches.push(Switch {
             t,
             request: Request::Go,
             eps,
             hip_before: (hip_before.0, hip_before.1, v),
-            hip_after: (
-                sup.hip.0,
-                sup.hip.1,
-                -biped.leg_length() * q1.cos() * state[dof],
-            ),
-            kinetic_energy: (0.5 * stance.m * v * v, ke_after),
+            hip_after: (sup.hip.0, sup.hip.1, sup.hip_velocity.0),
+            kinetic_energy: (0.5 * stance.m * v * v, sup.kinetic_energy),
             vertical_energy: 0.0,
             feet: (
-                {
-                    let (r, f) = stance.feet(&self.placement);
-                    [r, f]
-                },
+                [feet_before.0, feet_before.1],
                 [sup.swing_foot, sup.stance_foot],
             ),
-            states: (x.to_vec(), state.clone()),
-            detail: format!(
-                "walker's cycle with {} velocities, speed action {eps:.4}{}",
-                match set.rule {
-                    VelocityRule::Scaled => "scaled",
-                    VelocityRule::SupportLeg => "support-leg",
-                },
-                match self.ramp {
-                    Some(r) => format!(", ramped to 1 by {r} per step"),
-                    None => String::new(),
-                }
-            ),
+            states: (x.to_vec(), state),
+            detail: format!("walker's cycle with {rule} velocities, speed action {eps:.4}{ramp}"),
         });
         self.push_row("go+");
         Ok(())

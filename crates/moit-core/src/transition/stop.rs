@@ -57,23 +57,7 @@ pub(super) fn stance_start(
             hb.min(h0)
         }
     };
-    let mut p = ModelKind::Stance.default_params();
-    let region = match set.region {
-        Region::Proportional => 0.0,
-        Region::Geometric => 1.0,
-    };
-    for (k, val) in [
-        ("h", h),
-        ("d", d),
-        ("foot", set.foot),
-        ("region", region),
-        ("l_t", sup.thigh),
-        ("l_s", sup.shank),
-        ("g", sup.g),
-        ("m", sup.mass),
-    ] {
-        p.set(k, val).map_err(|e| e.to_string())?;
-    }
+    let mut p = stance_params(&sup, d, h, set)?;
     let stance = Stance::from_params(&p).map_err(|e| e.to_string())?;
     if q.abs() >= stance.q_s() {
         return Err(format!(
@@ -109,6 +93,34 @@ pub(super) fn stance_start(
         eps,
         support: sup,
     })
+}
+
+/// The stance's parameters for feet `d` apart, the hip at `h`, the walker's legs, mass
+/// and gravity, and the stop's settings.
+fn stance_params(
+    sup: &crate::models::Support,
+    d: f64,
+    h: f64,
+    set: &StopSettings,
+) -> Result<crate::params::Params, String> {
+    let mut p = ModelKind::Stance.default_params();
+    let region = match set.region {
+        Region::Proportional => 0.0,
+        Region::Geometric => 1.0,
+    };
+    for (k, val) in [
+        ("h", h),
+        ("d", d),
+        ("foot", set.foot),
+        ("region", region),
+        ("l_t", sup.thigh),
+        ("l_s", sup.shank),
+        ("g", sup.g),
+        ("m", sup.mass),
+    ] {
+        p.set(k, val).map_err(|e| e.to_string())?;
+    }
+    Ok(p)
 }
 
 impl Switcher {
