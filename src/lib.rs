@@ -55,5 +55,9 @@ pub struct PerformanceDoc;
 pub struct ScenariosDoc;
 
 #[cfg(doctest)]
+#[doc = include_str!("../docs/stance.md")]
+pub struct StanceDoc;
+
+#[cfg(doctest)]
 #[doc = include_str!("../docs/verification.md")]
 pub struct VerificationDoc;

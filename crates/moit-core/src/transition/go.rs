@@ -38,7 +38,7 @@ impl Switcher {
     }
 
     /// Where a go fires: the gait's hip just after a strike, from the feet's midpoint
-    /// (horizontal, m): 0 on level ground, behind the midpoint on a slope.
+    /// (horizontal, m): 0 on level ground, ahead of the midpoint on a downhill slope.
     pub fn go_q(&mut self) -> Result<f64, String> {
         if let Some(q) = self.go_q {
             return Ok(q);

@@ -311,7 +311,7 @@ impl Switcher {
                     .front()
                     .is_some_and(|p| p.request == Request::Go && self.sim.time() >= p.after);
             // Where the walker's gait has its hip just after a strike, from the feet's
-            // midpoint (0 on level ground; behind it on a slope).
+            // midpoint (0 on level ground; ahead of it on a downhill slope).
             let levels = if go_armed {
                 vec![self.go_q().unwrap_or(0.0), 0.0]
             } else {
