@@ -6,6 +6,7 @@
 //! (../shared/SPEC-CH5-7-8.md §2.4, AC-ST-3 and AC-ST-5..9).
 
 use moit::analysis::PoincareMap;
+use moit::experiments::largest_standing_speed;
 use moit::integrate::Method;
 use moit::models::{Model, ModelKind, Stance};
 use moit::scenario::Scenario;
@@ -198,23 +199,6 @@ fn the_adjoint_scales_the_entrained_stance() {
     assert!(worst < 1e-8, "{worst}");
 }
 
-/// The largest centre speed `(0, v)` that stands for 20 s.
-fn largest_standing_speed(s: &Scenario) -> f64 {
-    let (mut lo, mut hi) = (0.0, 3.0);
-    for _ in 0..40 {
-        let v = 0.5 * (lo + hi);
-        let mut x = s.initial.clone();
-        x[0] = 0.0;
-        x[1] = v;
-        if run_from(s, &x, 20.0).0.code() == "time-up" {
-            lo = v;
-        } else {
-            hi = v;
-        }
-    }
-    lo
-}
-
 /// AC-ST-8 (7.2.1): with the CPG a limit cycle forms and at least 95 % of a 20 × 20 grid
 /// inside the support ellipse converges to it within 20 periods (1e-6); and entrainment
 /// "does not boost the stability": the largest centre speed that does not fall, with the
@@ -256,8 +240,8 @@ fn entrainment_forms_a_cycle_but_does_not_enlarge_the_support_region() {
     }
     let share = converged as f64 / inside as f64;
     assert!(share >= 0.95, "{converged} of {inside}");
-    let with = largest_standing_speed(&s);
-    let without = largest_standing_speed(&scenario("stance-entrained", &["h_o=0"]));
+    let with = largest_standing_speed(&s).unwrap();
+    let without = largest_standing_speed(&scenario("stance-entrained", &["h_o=0"])).unwrap();
     let ratio = with / without;
     assert!(
         (0.9..=1.1).contains(&ratio),

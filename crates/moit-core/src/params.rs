@@ -132,6 +132,12 @@ impl ParamSpec {
         self
     }
 
+    /// The same parameter with another default (a coupled model's CPG, tuned for it).
+    pub const fn with_default(mut self, default: f64) -> Self {
+        self.default = default;
+        self
+    }
+
     /// The same parameter in `group`.
     pub const fn in_group(mut self, group: ParamGroup) -> Self {
         self.group = group;

@@ -200,18 +200,7 @@ impl<S: Mechanical> FastConvergence<S> {
 }
 
 impl<S: Mechanical> HybridSystem for FastConvergence<S> {
-    fn dim(&self) -> usize {
-        self.plant.dim()
-    }
-    fn input_dim(&self) -> usize {
-        self.plant.input_dim()
-    }
-    fn state_name(&self, i: usize) -> Cow<'static, str> {
-        self.plant.state_name(i)
-    }
-    fn input_name(&self, i: usize) -> Cow<'static, str> {
-        self.plant.input_name(i)
-    }
+    crate::hybrid::delegate_hybrid_methods!(|s| s.plant => dim, input_dim, state_name, input_name);
     fn mode_count(&self) -> usize {
         2 * self.plant.mode_count()
     }

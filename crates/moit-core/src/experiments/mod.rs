@@ -57,6 +57,7 @@ use crate::sim::{EventLog, Simulation, Trace};
 mod basin;
 
 pub use basin::{stance_rate_basin, velocity_basin, velocity_basin_of};
+pub use s7_2_stance_control::largest_standing_speed;
 
 /// One line per thesis section: `"id", "title" => file;`. Declares the file's module and
 /// adds its `run` to [`REGISTRY`], in this order.

@@ -17,8 +17,9 @@ fn scenario(name: &str, sets: &[&str]) -> Result<Scenario, Error> {
     Ok(s)
 }
 
-/// The largest start speed `(0, v)` that stands for 20 s, by bisection.
-fn largest_standing_speed(s: &Scenario) -> Result<f64, Error> {
+/// The largest start speed `(0, v)` (the rest of the state the scenario's) that stands
+/// for 20 s, by bisection to 3e-9 m/s: the edge of a stance's support along `q̇`.
+pub fn largest_standing_speed(s: &Scenario) -> Result<f64, Error> {
     let (mut lo, mut hi) = (0.0, 3.0);
     for _ in 0..30 {
         let v = 0.5 * (lo + hi);

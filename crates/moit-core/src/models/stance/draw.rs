@@ -66,8 +66,8 @@ impl Stance {
     }
 
     /// The drawing placed in the world: the ground, the feet (their length `2 foot`), the
-    /// legs with their knees (the leg the mass stands over in single support drawn as the
-    /// stance leg), the mass; the focus is the hip.
+    /// legs with their knees (both standing: neither swings; in single support the one
+    /// the mass is not over as a helper line), the mass; the focus is the hip.
     pub fn draw_placed(&self, x: &[f64], place: &Placement) -> Drawing {
         let mut d = Drawing::default();
         let (rear, front) = self.feet(place);
@@ -88,13 +88,10 @@ impl Stance {
                 Role::Accent,
             );
         }
-        let on_front = x[0] > self.q_ds();
+        let q_ds = self.q_ds();
         for (foot, is_front) in [(rear, false), (front, true)] {
-            let role = if is_front == on_front {
-                Role::Stance
-            } else {
-                Role::Swing
-            };
+            let unloaded = (is_front && x[0] < -q_ds) || (!is_front && x[0] > q_ds);
+            let role = if unloaded { Role::Accent } else { Role::Stance };
             let k = knee(hip, foot, self.l_t, self.l_s);
             d.line(p(hip), p(k), role);
             d.line(p(k), p(foot), role);

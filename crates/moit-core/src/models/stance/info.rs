@@ -166,29 +166,14 @@ pub const STANCE_CPG_PARAMS: &[ParamSpec] = &[
     L_S,
     G,
     M,
-    ParamSpec {
-        default: CPG_DAMPING,
-        ..DAMPING
-    },
+    DAMPING.with_default(CPG_DAMPING),
     MATSUOKA_C1,
     MATSUOKA_C2,
     MATSUOKA_C3,
-    ParamSpec {
-        default: TAU1,
-        ..MATSUOKA_TAU1
-    },
-    ParamSpec {
-        default: 2.0 * TAU1,
-        ..MATSUOKA_TAU2
-    },
-    ParamSpec {
-        default: H_I,
-        ..MATSUOKA_H_I
-    },
-    ParamSpec {
-        default: H_O,
-        ..MATSUOKA_H_O
-    },
+    MATSUOKA_TAU1.with_default(TAU1),
+    MATSUOKA_TAU2.with_default(2.0 * TAU1),
+    MATSUOKA_H_I.with_default(H_I),
+    MATSUOKA_H_O.with_default(H_O),
 ];
 
 /// The coupled system of [`StanceCpg`].
