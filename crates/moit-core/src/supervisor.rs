@@ -151,7 +151,7 @@ impl<S: Mechanical> FastConvergence<S> {
 
     /// The plant's mode and the quarter of a supervised mode.
     pub fn split(mode: Mode) -> (Mode, Quarter) {
-        let quarter = if mode % 2 == 0 {
+        let quarter = if mode.is_multiple_of(2) {
             Quarter::Outward
         } else {
             Quarter::Inward

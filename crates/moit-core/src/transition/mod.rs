@@ -91,6 +91,9 @@ impl Primitive {
     }
 }
 
+/// The feet `[rear, front]` in the world (m).
+pub type Feet = [(f64, f64); 2];
+
 /// A transition performed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Switch {
@@ -113,7 +116,7 @@ pub struct Switch {
     pub vertical_energy: f64,
     /// The feet `[rear, front]` (world) before and after: a stop keeps them where the
     /// walker's strike put them, a go starts the walker on the stance's front foot.
-    pub feet: ([(f64, f64); 2], [(f64, f64); 2]),
+    pub feet: (Feet, Feet),
     /// The full state of the primitive left, and of the one started.
     pub states: (Vec<f64>, Vec<f64>),
     /// What was done, in words.
@@ -209,6 +212,26 @@ impl Switcher {
     /// Plan `planned` after the requests already waiting.
     pub fn plan(&mut self, planned: Planned) {
         self.plan.push_back(planned);
+    }
+
+    /// Ask for `planned` (a request with its settings), replacing what was waiting.
+    pub fn request_planned(&mut self, planned: Planned) {
+        self.plan.clear();
+        self.plan.push_back(planned);
+    }
+
+    /// The stance's parameters while standing (its speed and energy actions change at a
+    /// wind-up); `None` while walking.
+    pub fn stance_params(&self) -> Option<&crate::params::Params> {
+        self.stance_params.as_ref()
+    }
+
+    /// The rows kept since the last call (see [`Switcher::record`]), for a front that
+    /// keeps a bounded history of its own.
+    pub fn take_rows(&mut self) -> Vec<JourneyRow> {
+        self.rows
+            .as_mut()
+            .map_or_else(Vec::new, |r| std::mem::take(&mut r.rows))
     }
 
     /// The requests waiting, the next first.
@@ -332,8 +355,11 @@ impl Switcher {
                 r.raw.retain(|raw| raw.t <= *tc);
             }
             self.flush_rows();
+            // A crossing found in the step that reaches `t` counts too: a front that runs
+            // in short ticks ends almost every step there.
+            let reached = matches!(result, StepResult::Reached(_));
             match result {
-                StepResult::Reached(_) => return None,
+                StepResult::Reached(_) | StepResult::Step(_) => {}
                 StepResult::Finished(o) => {
                     self.push_row("end");
                     return Some(o);
@@ -341,10 +367,12 @@ impl Switcher {
                 StepResult::Event {
                     guard, mode_before, ..
                 } => self.after_event(mode_before, guard),
-                StepResult::Step(_) => {}
             }
             if let Some((tc, level, xc)) = found {
                 self.at_crossing(tc, level, &xc);
+            }
+            if reached && self.sim.time() >= t {
+                return None;
             }
         }
     }

@@ -58,10 +58,14 @@
 //! s.set_initial("q_dot", 1.09).unwrap();
 //! let out = s.simulation().unwrap().run(&mut ());
 //! assert_eq!(out.code(), "fall");
-//! // ... and with the speed action 1.6 it wobbles endlessly (fig. 7.9).
+//! // ... and with the speed action 1.6 it wobbles endlessly (fig. 7.9). The scenario's
+//! // initial state is the unactioned reference's, mapped by the action (q̇ ↦ 1.6 q̇).
 //! s.set("speed=1.6").unwrap();
-//! let out = s.simulation().unwrap().run(&mut ());
-//! assert_eq!(out.code(), "time-up");
+//! s.set_initial("q_dot", 1.09 / 1.6).unwrap();
+//! let sim = s.simulation().unwrap();
+//! assert!((sim.state()[1] - 1.09).abs() < 1e-12);
+//! let mut sim = sim;
+//! assert_eq!(sim.run(&mut ()).code(), "time-up");
 //! ```
 
 pub mod draw;
