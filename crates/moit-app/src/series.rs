@@ -17,6 +17,8 @@ pub const MAX_PLOT_POINTS: usize = 1500;
 pub struct Sample {
     /// Time.
     pub t: f64,
+    /// Mode (the stance's support phase and, under its schedule, the quarter's action).
+    pub mode: Mode,
     /// State.
     pub x: Vec<f64>,
     /// Input vector (empty for models without inputs).
@@ -54,6 +56,7 @@ pub fn samples_of(trace: Trace) -> Vec<Sample> {
         }
         samples.push(Sample {
             t: row.t,
+            mode: row.mode,
             x: row.x,
             u: Vec::new(),
             piece,

@@ -37,6 +37,7 @@ impl Observer for Recorder<'_> {
             self.samples,
             Sample {
                 t: e.t,
+                mode: e.mode_before,
                 x: e.x_before.to_vec(),
                 u: self.u.to_vec(),
                 piece: *self.piece,
@@ -44,11 +45,12 @@ impl Observer for Recorder<'_> {
             HISTORY,
         );
         *self.piece += 1;
-        if e.mode_after.is_some() {
+        if let Some(mode) = e.mode_after {
             push_bounded(
                 self.samples,
                 Sample {
                     t: e.t,
+                    mode,
                     x: e.x_after.to_vec(),
                     u: self.u.to_vec(),
                     piece: *self.piece,
@@ -127,11 +129,13 @@ impl AppState {
 
     fn tick(&mut self) {
         let t_max = self.scenario.sim.t_max;
-        let mut target = self.sim.time() + TICK;
+        let sim = self.run.sim();
+        let mut target = sim.time() + TICK;
         if self.stop_at_t_max {
             target = target.min(t_max);
         }
-        let u = self.sim.input().to_vec();
+        let u = sim.input().to_vec();
+        let events_before_tick = sim.events();
         let mut recorder = Recorder {
             samples: &mut self.samples,
             events: &mut self.events,
@@ -140,10 +144,17 @@ impl AppState {
             u: &u,
             new_events: 0,
         };
-        let ended = self.sim.run_until(target, &mut recorder);
+        let ended = self.run.run_until(target, &mut recorder);
         let new_events = recorder.new_events;
         if self.trace.rows.len() > TRACE_ROWS {
             self.trace.rows.drain(..TRACE_ROWS / 2);
+        }
+        if self.after_switches(events_before_tick, new_events) {
+            // The plots started again: the stance's feet (or the walker's stance foot).
+            let sim = self.run.sim();
+            if let Some(foot) = self.stance_foot(sim.mode(), sim.state()) {
+                self.add_footprint(foot);
+            }
         }
         let first_new = self.events.len().saturating_sub(new_events);
         for k in first_new..self.events.len() {
@@ -159,8 +170,8 @@ impl AppState {
         self.record_sample();
         self.outcome = match ended {
             Some(outcome) => Some(outcome),
-            None if self.stop_at_t_max && self.sim.time() >= t_max => {
-                Some(Outcome::TimeUp { t: self.sim.time() })
+            None if self.stop_at_t_max && self.time() >= t_max => {
+                Some(Outcome::TimeUp { t: self.time() })
             }
             None => None,
         };
@@ -168,9 +179,13 @@ impl AppState {
 
     /// After a jump through the cycle's section: how far the state is from the cycle.
     fn check_section(&mut self, mode_before: Mode, guard: usize, after: &[f64]) {
+        // The cycle is the walker's: a standing walker's stance has another layout.
         let CycleStatus::Ready(cycle) = self.cycle.status() else {
             return;
         };
+        if self.run.standing() {
+            return;
+        }
         if let Section::Event { mode, guard: g } = cycle.spec.section
             && mode == mode_before
             && g == guard

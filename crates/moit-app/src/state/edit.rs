@@ -9,6 +9,7 @@ use moit_core::terrain::{Segment, Terrain};
 
 use super::history::push_bounded;
 use super::open::simulation_for;
+use super::run::Run;
 use super::{AppState, EVENT_HISTORY, EventMark};
 
 impl AppState {
@@ -24,7 +25,8 @@ impl AppState {
 
     /// Set several parameters in one change (live if every one is live), as
     /// [`AppState::set_param`] does one; the first bad value is the error and nothing
-    /// changes.
+    /// changes. A walker that stands keeps standing: a live change then only changes the
+    /// walker it walks off as again.
     pub fn set_params(&mut self, changes: &[(&str, f64)]) -> Result<(), String> {
         let mut scenario = self.scenario.clone();
         let specs = scenario.params.specs();
@@ -44,59 +46,83 @@ impl AppState {
             .map_err(|e| e.to_string())
             .and_then(|()| {
                 if restarts {
-                    return simulation_for(&mut scenario).map(|sim| (sim, true));
+                    return simulation_for(&mut scenario).map(Change::Restart);
+                }
+                if self.run.standing() && self.outcome.is_none() {
+                    return Ok(Change::Standing);
                 }
                 // Live: the running state under the new model (mapped by the change of
                 // group element); if the state does not suit it, restart instead.
-                let live = live_change(
-                    scenario.model,
-                    &self.scenario.params,
-                    &scenario.params,
-                    scenario.terrain.as_ref(),
-                    &self.sim,
-                )
-                .map_err(|e| e.to_string());
-                match live {
-                    Ok(sim) if self.outcome.is_none() => Ok((sim, false)),
-                    _ => simulation_for(&mut scenario).map(|sim| (sim, true)),
+                match self.live_sim(&scenario) {
+                    Ok(sim) if self.outcome.is_none() => Ok(Change::Live(sim)),
+                    _ => simulation_for(&mut scenario).map(Change::Restart),
                 }
             });
         self.adopt(scenario, result)
     }
 
-    /// Take a changed scenario and its simulation (`restarted`: a new run; else the run
-    /// goes on under the new model), or keep everything and show the error.
-    fn adopt(
-        &mut self,
-        scenario: Scenario,
-        result: Result<(Simulation<Box<dyn Model>>, bool), String>,
-    ) -> Result<(), String> {
-        match result {
-            Ok((sim, restarted)) => {
-                self.scenario = scenario;
-                if restarted {
-                    self.sim = sim;
-                    self.restarted();
-                } else {
-                    self.go_on_with(sim);
-                }
-                self.error = None;
-                self.request_cycles();
-                Ok(())
-            }
+    /// The running simulation rebuilt for `scenario`'s parameters (the core's
+    /// `live_change`, from the parameters the walker runs with under a switcher: a walk
+    /// may have set its speed action).
+    fn live_sim(&self, scenario: &Scenario) -> Result<Simulation<Box<dyn Model>>, String> {
+        let from = match self.run.switcher() {
+            Some(s) => &s.walker().params,
+            None => &self.scenario.params,
+        };
+        live_change(
+            scenario.model,
+            from,
+            &scenario.params,
+            scenario.terrain.as_ref(),
+            self.run.sim(),
+        )
+        .map_err(|e| e.to_string())
+    }
+
+    /// Take a changed scenario and what it asks of the run, or keep everything and show
+    /// the error.
+    fn adopt(&mut self, scenario: Scenario, result: Result<Change, String>) -> Result<(), String> {
+        let change = match result {
+            Ok(change) => change,
             Err(message) => {
                 self.error = Some(message.clone());
-                Err(message)
+                return Err(message);
+            }
+        };
+        self.scenario = scenario;
+        match change {
+            Change::Restart(sim) => self.start(sim),
+            Change::Live(sim) => {
+                if let Some(s) = self.run.switcher_mut() {
+                    s.set_walker(self.scenario.clone());
+                }
+                self.go_on_with(sim);
+            }
+            Change::Standing => {
+                if let Some(s) = self.run.switcher_mut() {
+                    s.set_walker(self.scenario.clone());
+                }
+                self.notice = Some("standing: the change applies when it walks again".into());
             }
         }
+        self.error = None;
+        self.request_cycles();
+        Ok(())
+    }
+
+    /// Start a new run from `sim` (under a switcher for a walker), the history afresh.
+    pub(super) fn start(&mut self, sim: Simulation<Box<dyn Model>>) {
+        self.run = Run::new(&self.scenario, sim);
+        self.restarted();
     }
 
     /// Carry on with `sim`, the rebuilt simulation of a live change.
     fn go_on_with(&mut self, sim: Simulation<Box<dyn Model>>) {
-        let clock_moved = sim.time() != self.sim.time();
-        let state_moved = sim.state() != self.sim.state();
-        self.events_before += self.sim.events();
-        self.sim = sim;
+        let old = self.run.sim();
+        let clock_moved = sim.time() != old.time();
+        let state_moved = sim.state() != old.state();
+        self.events_before += old.events();
+        self.run.replace(sim);
         if clock_moved {
             // A time shift moved the clock, maybe backwards: the plots and the trace
             // assume a clock that only goes forward, so they start again here.
@@ -123,17 +149,14 @@ impl AppState {
             .and_then(|t| scenario.set_terrain(Some(t)))
             .map_err(|e| e.to_string())
             .and_then(|()| simulation_for(&mut scenario))
-            .map(|sim| (sim, true));
+            .map(Change::Restart);
         self.adopt(scenario, result)
     }
 
     /// Restart the run from the scenario's initial state.
     pub fn reset(&mut self) {
         match simulation_for(&mut self.scenario) {
-            Ok(sim) => {
-                self.sim = sim;
-                self.restarted();
-            }
+            Ok(sim) => self.start(sim),
             Err(message) => self.error = Some(message),
         }
     }
@@ -143,6 +166,9 @@ impl AppState {
         self.accumulator = 0.0;
         self.restarts += 1;
         self.events_before = 0;
+        self.journey.clear();
+        self.switches_seen = 0;
+        self.messages_seen = 0;
         self.clear_history();
     }
 
@@ -167,26 +193,33 @@ impl AppState {
         if self.outcome.is_some() {
             return Err(format!("cannot {word}: the run has ended (reset first)"));
         }
-        let mode = self.sim.mode();
+        let sim = self.run.sim();
+        let mode = sim.mode();
         let forward = self
             .model()
-            .forward_push(mode, self.sim.state(), self.sim.input())
+            .forward_push(mode, sim.state(), sim.input())
             .ok_or_else(|| {
                 format!(
                     "cannot {word}: model '{}' has no velocity coordinates",
                     self.model_kind()
                 )
             })?;
-        let before = self.sim.state().to_vec();
+        let before = sim.state().to_vec();
         let scale = direction.signum() * self.push_size;
         let dv: Vec<f64> = forward.iter().map(|f| f * scale).collect();
-        moit_core::models::push(&mut self.sim, &dv).map_err(|e| format!("cannot {word}: {e}"))?;
-        let x = self.sim.state().to_vec();
-        let dof = dv.len();
+        // The core's push (`Model::pushed`), then the state set on the run.
+        let x = self
+            .model()
+            .pushed(mode, &before, &dv)
+            .map_err(|e| format!("cannot {word}: {e}"))?;
+        self.run
+            .set_state(mode, &x)
+            .map_err(|e| format!("cannot {word}: {e}"))?;
+        let (dof, t) = (dv.len(), self.time());
         push_bounded(
             &mut self.events,
             EventMark {
-                t: self.sim.time(),
+                t,
                 guard: word,
                 guard_index: usize::MAX,
                 mode_before: mode,
@@ -202,7 +235,7 @@ impl AppState {
             "{word}: {} {:+.3} at t = {:.3} s",
             self.state_name(dof),
             dv[0],
-            self.sim.time()
+            t
         ))
     }
 
@@ -210,8 +243,33 @@ impl AppState {
     /// pushes it backward (a walker's stance angle grows backwards); see
     /// `Model::forward_push`.
     pub fn forward_sign(&self) -> f64 {
+        let sim = self.run.sim();
         self.model()
-            .forward_push(self.sim.mode(), self.sim.state(), self.sim.input())
+            .forward_push(sim.mode(), sim.state(), sim.input())
             .map_or(1.0, |f| f[0])
     }
+
+    /// Whether a push or pull applies now: the model has velocities, the run goes on, and
+    /// a walker is not standing (see [`AppState::push_blocked`]).
+    pub fn can_push(&self) -> bool {
+        self.model().dof().is_some() && self.outcome.is_none() && self.push_blocked().is_none()
+    }
+
+    /// Why a push cannot apply while the model otherwise takes one: a stopped walker's
+    /// stance is the switcher's own.
+    pub fn push_blocked(&self) -> Option<&'static str> {
+        self.run
+            .standing()
+            .then_some("standing: the stance takes no push (press Walk first)")
+    }
+}
+
+/// What a parameter change does to the run.
+enum Change {
+    /// A new run from this simulation.
+    Restart(Simulation<Box<dyn Model>>),
+    /// The run goes on under this simulation.
+    Live(Simulation<Box<dyn Model>>),
+    /// A walker stands: only the walker it walks off as changes.
+    Standing,
 }

@@ -30,11 +30,12 @@ impl AppState {
 
     fn write_trace(&self, path: &str) -> std::io::Result<()> {
         let mut trace = self.trace.clone();
-        trace.close(&self.sim);
+        let sim = self.run.sim();
+        trace.close(sim);
         let file = std::io::BufWriter::new(std::fs::File::create(path)?);
         let model = self.model();
         let energy = |m: Mode, x: &[f64]| model.energy(m, x);
-        let has_energy = model.energy(self.sim.mode(), self.sim.state()).is_some();
+        let has_energy = model.energy(sim.mode(), sim.state()).is_some();
         trace.write_csv(file, has_energy.then_some(&energy as _))
     }
 

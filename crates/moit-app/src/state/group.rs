@@ -147,6 +147,7 @@ impl AppState {
             .iter()
             .map(|s| Sample {
                 t: action.apply_time(s.t),
+                mode: s.mode,
                 x: map(&s.x),
                 u: s.u.clone(),
                 piece: s.piece,

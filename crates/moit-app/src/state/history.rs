@@ -18,23 +18,31 @@ pub(super) fn push_bounded<T>(ring: &mut VecDeque<T>, item: T, cap: usize) {
 
 impl AppState {
     pub(super) fn clear_history(&mut self) {
-        self.samples.clear();
-        self.events.clear();
+        self.clear_plots();
         self.trail.clear();
         self.footprints.clear();
-        self.trace = Trace::sampled(&self.sim, TRACE_DT);
-        self.section_distance = None;
-        self.piece = 0;
         self.record_sample();
-        if let Some(foot) = self.stance_foot(self.sim.mode(), self.sim.state()) {
+        let sim = self.run.sim();
+        if let Some(foot) = self.stance_foot(sim.mode(), sim.state()) {
             self.add_footprint(foot);
         }
+    }
+
+    /// Forget what assumes the running model's state layout (the samples, the event
+    /// marks, the trace): at a restart, and when a walker stops or walks again. The
+    /// trail and the foot prints are in the world and carry on.
+    pub(super) fn clear_plots(&mut self) {
+        self.samples.clear();
+        self.events.clear();
+        self.trace = Trace::sampled(self.run.sim(), TRACE_DT);
+        self.section_distance = None;
+        self.piece += 1;
     }
 
     /// The lowest end of the stance primitives of the drawing of `(mode, x)` (the
     /// stance foot, the spoke in contact).
     pub(super) fn stance_foot(&self, mode: Mode, x: &[f64]) -> Option<[f32; 2]> {
-        let d = self.model().draw(mode, x, self.sim.input());
+        let d = self.run.draw_state(mode, x);
         d.segments
             .iter()
             .filter(|s| s.role == Role::Stance)
@@ -56,12 +64,14 @@ impl AppState {
     }
 
     pub(super) fn record_sample(&mut self) {
+        let sim = self.run.sim();
         push_bounded(
             &mut self.samples,
             Sample {
-                t: self.sim.time(),
-                x: self.sim.state().to_vec(),
-                u: self.sim.input().to_vec(),
+                t: sim.time(),
+                mode: sim.mode(),
+                x: sim.state().to_vec(),
+                u: sim.input().to_vec(),
                 piece: self.piece,
             },
             HISTORY,

@@ -8,10 +8,13 @@
 //! time per call, so a slow model never blocks the UI; the backlog is then dropped.
 //!
 //! The state is one [`AppState`]; its methods live by concern in the files of this
-//! module: `open` (opening scenarios and models), `edit` (parameters, terrain, reset,
-//! push), `group` (the group actions and the predicted cycle), `driver` (the fixed
-//! timestep), `history` (samples, events, trail, foot prints), `readout` (what the UI
-//! displays), `files` (save and export) and [`settings`] (what persists between runs).
+//! module: `open` (opening scenarios and models), `run` (the simulation, or a walker's
+//! [`Switcher`](moit_core::transition::Switcher) that stops and walks again), `edit`
+//! (parameters, terrain, reset, push), `group` (the group actions and the predicted
+//! cycle), `transitions` (the Stop and Walk requests, the journey), `stance` (the
+//! stance's support bands and basin), `driver` (the fixed timestep), `history`
+//! (samples, events, trail, foot prints), `readout` (what the UI displays), `files`
+//! (save and export) and [`settings`] (what persists between runs).
 //!
 //! ```
 //! use moit_app::state::{AppState, TICK};
@@ -33,6 +36,9 @@ mod group;
 mod history;
 mod open;
 mod readout;
+mod run;
+mod stance;
+mod transitions;
 
 use std::collections::VecDeque;
 use std::time::Duration;
@@ -41,10 +47,13 @@ use moit_core::models::{Model, ModelKind};
 use moit_core::pose::Drawing;
 use moit_core::scenario::{BUILTIN, Scenario};
 use moit_core::sim::{Outcome, Simulation, Trace};
+use moit_core::transition::{JourneyRow, Switcher, VelocityRule};
 
 use crate::cycle::CycleJobs;
 pub use crate::series::{EventMark, Sample};
 pub use group::{Prediction, reference_scenario};
+use run::Run;
+pub use stance::{StanceAction, StanceView};
 
 /// Simulated seconds per tick of the fixed timestep.
 pub const TICK: f64 = 1.0 / 120.0;
@@ -60,6 +69,8 @@ pub const HISTORY: usize = 3000;
 pub const EVENT_HISTORY: usize = 400;
 /// Points kept in the trail.
 pub const TRAIL: usize = 480;
+/// Journey rows kept for the support-leg plot (about a minute).
+pub const JOURNEY: usize = 4000;
 /// Playback speed range (simulated seconds per real second).
 pub const SPEED_RANGE: std::ops::RangeInclusive<f64> = 0.05..=8.0;
 /// Size range of a push or pull (added to the first velocity coordinate, its unit).
@@ -106,7 +117,8 @@ pub struct AppState {
     scenario: Scenario,
     /// What the scenario was opened from (a built-in name or a path), for the settings.
     source: String,
-    sim: Simulation<Box<dyn Model>>,
+    /// The simulation, or a walker's switcher (see `run`).
+    run: Run,
     /// Playback speed (simulated seconds per real second), within [`SPEED_RANGE`].
     pub speed: f64,
     /// End the run at the scenario's `sim.t_max`.
@@ -118,6 +130,11 @@ pub struct AppState {
     pub series_channel: Option<usize>,
     /// Size of a push or pull, within [`PUSH_RANGE`].
     pub push_size: f64,
+    /// Whether a stop runs the stance's fast-convergence schedule (else the speed
+    /// action alone: the stance sways on).
+    pub stop_fast: bool,
+    /// How a walk sets the walker's velocities from the stance's.
+    pub go_rule: VelocityRule,
     paused: bool,
     outcome: Option<Outcome>,
     error: Option<String>,
@@ -145,6 +162,11 @@ pub struct AppState {
     section_distance: Option<f64>,
     /// Ticks taken by the last call to `advance`.
     last_ticks: usize,
+    /// The support leg's journey across switches (walkers), oldest first.
+    journey: VecDeque<JourneyRow>,
+    /// The switcher's switches and messages already taken note of.
+    switches_seen: usize,
+    messages_seen: usize,
 }
 
 impl AppState {
@@ -158,9 +180,9 @@ impl AppState {
         &self.source
     }
 
-    /// The model being simulated.
+    /// The model being simulated (for a walker that stopped, its stance).
     pub fn model(&self) -> &dyn Model {
-        self.sim.system().as_ref()
+        self.run.sim().system().as_ref()
     }
 
     /// Which model.
@@ -168,19 +190,34 @@ impl AppState {
         self.scenario.model
     }
 
-    /// The simulation.
+    /// The running simulation (a walker's, or its stance's while it stands).
     pub fn sim(&self) -> &Simulation<Box<dyn Model>> {
-        &self.sim
+        self.run.sim()
+    }
+
+    /// The walker's switcher (models whose `biped()` is some), for its primitive, its
+    /// switches and its messages.
+    pub fn switcher(&self) -> Option<&Switcher> {
+        self.run.switcher()
     }
 
     /// Simulated time.
     pub fn time(&self) -> f64 {
-        self.sim.time()
+        self.sim().time()
     }
 
     /// Total energy now, for models that have one.
     pub fn energy(&self) -> Option<f64> {
-        self.model().energy(self.sim.mode(), self.sim.state())
+        self.model().energy(self.sim().mode(), self.sim().state())
+    }
+
+    /// The energy's unit: the stance's is per unit mass.
+    pub fn energy_unit(&self) -> &'static str {
+        if self.model().as_stance().is_some() {
+            "J/kg"
+        } else {
+            "J"
+        }
     }
 
     /// Whether the user paused the run.
@@ -211,7 +248,7 @@ impl AppState {
 
     /// Events so far in this run (across live parameter changes).
     pub fn event_count(&self) -> usize {
-        self.events_before + self.sim.events()
+        self.events_before + self.sim().events()
     }
 
     /// The last error, for display.
@@ -249,9 +286,9 @@ impl AppState {
         self.dropped_backlog
     }
 
-    /// The model's drawing at the current state (world coordinates, Y up).
+    /// The model's drawing at the current state (world coordinates, Y up; a stopped
+    /// walker's stance stands at its feet).
     pub fn drawing(&self) -> Drawing {
-        self.model()
-            .draw(self.sim.mode(), self.sim.state(), self.sim.input())
+        self.run.draw()
     }
 }

@@ -6,7 +6,9 @@ use std::collections::VecDeque;
 use moit_core::models::{Model, ModelKind};
 use moit_core::scenario::{BUILTIN, Scenario};
 use moit_core::sim::{Simulation, Trace};
+use moit_core::transition::VelocityRule;
 
+use super::run::Run;
 use super::{AppState, DEFAULT_PUSH, DEFAULT_SCENARIOS, TRACE_DT};
 use crate::cycle::CycleJobs;
 
@@ -82,15 +84,18 @@ impl AppState {
 
     fn with(scenario: Scenario, source: String, sim: Simulation<Box<dyn Model>>) -> Self {
         let trace = Trace::sampled(&sim, TRACE_DT);
+        let run = Run::new(&scenario, sim);
         let mut state = Self {
             scenario,
             source,
-            sim,
+            run,
             speed: 1.0,
             stop_at_t_max: true,
             phase_pair: 0,
             series_channel: None,
             push_size: DEFAULT_PUSH,
+            stop_fast: true,
+            go_rule: VelocityRule::Scaled,
             paused: false,
             outcome: None,
             error: None,
@@ -111,6 +116,9 @@ impl AppState {
             reference_shared: true,
             section_distance: None,
             last_ticks: 0,
+            journey: VecDeque::new(),
+            switches_seen: 0,
+            messages_seen: 0,
         };
         state.clear_history();
         state.request_cycles();
@@ -161,11 +169,10 @@ impl AppState {
     fn install(&mut self, scenario: Scenario, source: String, sim: Simulation<Box<dyn Model>>) {
         self.scenario = scenario;
         self.source = source;
-        self.sim = sim;
         self.phase_pair = 0;
         self.series_channel = None;
         self.notice = None;
-        self.restarted();
+        self.start(sim);
         self.request_cycles();
     }
 }

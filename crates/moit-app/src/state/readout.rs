@@ -116,7 +116,7 @@ impl AppState {
     /// `Model::cpg_output`: the ball's paddle, the walker's hip torque).
     fn cpg_output_name(&self) -> Option<&'static str> {
         self.model()
-            .cpg_output(self.sim.state())
+            .cpg_output(self.sim().state())
             .map(|(name, _)| name)
     }
 
