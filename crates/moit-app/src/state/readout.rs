@@ -4,6 +4,7 @@
 use super::{AppState, CONVERGED_TOL, Sample};
 use crate::cycle::{CycleStatus, LimitCycle};
 use moit_core::models::Motion;
+use moit_core::transition::{Primitive, Request};
 
 impl AppState {
     /// One line for the status display: the outcome once the run has ended (`fell: ...`
@@ -18,13 +19,25 @@ impl AppState {
         }
     }
 
-    /// `converged (|Δ| = …)`, `walking (|Δ| = … from the limit cycle)` or just the verb.
+    /// `converged (|Δ| = …)`, `walking (|Δ| = … from the limit cycle)` or just the verb;
+    /// a stopped walker is `standing (<mode>)`, and a request waiting says so.
     fn motion_text(&self) -> String {
+        if self.primitive() == Primitive::Stand {
+            let mode = self.model().mode_name(self.sim().mode());
+            return match self.waiting() {
+                Some(Request::Go) => format!("standing ({mode}), winding up to walk"),
+                _ => format!("standing ({mode})"),
+            };
+        }
         let verb = self.model_kind().info().motion.verb();
-        match self.section_distance {
+        let text = match self.section_distance {
             Some(d) if d < CONVERGED_TOL => format!("converged to the limit cycle (|Δ| = {d:.1e})"),
             Some(d) => format!("{verb} (|Δ| = {d:.1e} from the limit cycle)"),
             None => verb.to_string(),
+        };
+        match self.waiting() {
+            Some(Request::Stop) => format!("{text}, stopping at the next heel strike"),
+            _ => text,
         }
     }
 

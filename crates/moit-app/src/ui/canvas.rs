@@ -286,20 +286,24 @@ fn head_up(painter: &Painter, rect: Rect, state: &AppState, ppm: f32) {
         font.clone(),
         text_color,
     );
+    // A walker says whether it walks or stands (and what it waits for) while running.
+    let primitive = state
+        .can_switch()
+        .then(|| super::stop_walk::primitive_text(state));
     let status = match state.status() {
-        RunStatus::Running => None,
-        RunStatus::Paused => Some("paused".to_string()),
-        RunStatus::Ended => Some(state.status_text()),
+        RunStatus::Running => primitive.map(|p| (p, Color32::from_gray(200))),
+        RunStatus::Paused => Some(("paused".to_string(), NOW_COLOR)),
+        RunStatus::Ended => Some((state.status_text(), NOW_COLOR)),
     };
-    if let Some(status) = status {
+    if let Some((status, color)) = status {
         let galley = painter.layout(
             status,
             FontId::proportional(17.0),
-            NOW_COLOR,
+            color,
             (rect.width() - 40.0).max(40.0),
         );
         let pos = rect.center_bottom() - vec2(0.5 * galley.size().x, galley.size().y + 28.0);
-        painter.galley(pos, galley, NOW_COLOR);
+        painter.galley(pos, galley, color);
     }
     painter.text(
         rect.right_bottom() - vec2(10.0, 8.0),

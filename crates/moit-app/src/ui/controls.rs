@@ -1,26 +1,28 @@
-//! The side panel: the scenario's title and messages, the model and scenario pickers,
-//! the terrain editor, the group actions, the other parameter sliders, playback, push
-//! and pull, and the status.
+//! The side panel: the scenario's title and messages, the model and scenario pickers
+//! (with a stance's toggles), the terrain editor, the group actions, the other parameter
+//! sliders, playback, push and pull, a walker's Stop and Walk, and the status.
 
 use eframe::egui::{self, ComboBox, RichText, Slider};
 use moit_core::models::ModelKind;
 use moit_core::scenario::BUILTIN;
 
 use super::palette::ERROR_COLOR;
-use super::{group_panel, params, status, terrain_editor};
-use crate::state::{AppState, PUSH_RANGE, RunStatus, SPEED_RANGE, TICK};
+use super::{group_panel, params, status, stop_walk, terrain_editor};
+use crate::state::{AppState, PUSH_RANGE, SPEED_RANGE, TICK};
 
 /// The side panel, section by section.
 pub(super) fn controls(ui: &mut egui::Ui, state: &mut AppState) {
     header(ui, state);
     ui.separator();
     pickers(ui, state);
+    stop_walk::stance_toggles(ui, state);
     terrain_editor::terrain_editor(ui, state);
     group_panel::group_panel(ui, state);
     params::param_sliders(ui, state);
     ui.separator();
     playback(ui, state);
     push_and_pull(ui, state);
+    stop_walk::stop_walk(ui, state);
     ui.separator();
     status::status(ui, state);
 }
@@ -121,7 +123,10 @@ fn playback(ui: &mut egui::Ui, state: &mut AppState) {
 
 /// The push and pull buttons and the push size.
 fn push_and_pull(ui: &mut egui::Ui, state: &mut AppState) {
-    let can_push = state.model().dof().is_some() && state.status() != RunStatus::Ended;
+    let can_push = state.can_push();
+    let why_not = state
+        .push_blocked()
+        .unwrap_or("the run has ended or has no velocities");
     let v_name = state
         .model()
         .dof()
@@ -130,13 +135,15 @@ fn push_and_pull(ui: &mut egui::Ui, state: &mut AppState) {
     ui.horizontal(|ui| {
         let push = ui
             .add_enabled(can_push, egui::Button::new("Push"))
-            .on_hover_text(format!("add the push size to {v_name}, forward (P)"));
+            .on_hover_text(format!("add the push size to {v_name}, forward (P)"))
+            .on_disabled_hover_text(why_not);
         if push.clicked() {
             let _ = state.push(1.0);
         }
         let pull = ui
             .add_enabled(can_push, egui::Button::new("Pull"))
-            .on_hover_text("the same, backward (L)");
+            .on_hover_text("the same, backward (L)")
+            .on_disabled_hover_text(why_not);
         if pull.clicked() {
             let _ = state.push(-1.0);
         }

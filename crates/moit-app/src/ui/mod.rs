@@ -1,8 +1,9 @@
 //! The UI: the files bar on top, the side panel of controls, the model's drawing in the
 //! centre, the plots on the right. One file per panel or widget: [`files_bar`],
-//! [`controls`] (with [`group_panel`], [`params`], [`terrain_editor`] and [`status`]), [`canvas`], and the
-//! plots' [`phase_portrait`] and [`time_series`] (with [`cycle_info`], and the lines of
-//! [`plot_lines`] and [`coverage`]). The logic they call is in [`crate::state`].
+//! [`controls`] (with [`group_panel`], [`params`], [`stop_walk`], [`terrain_editor`] and
+//! [`status`]), [`canvas`], and the plots' [`phase_portrait`] (with a stance's
+//! [`stance_plot`]), [`support_leg`] and [`time_series`] (with [`cycle_info`], and the
+//! lines of [`plot_lines`] and [`coverage`]). The logic they call is in [`crate::state`].
 
 use std::path::PathBuf;
 use std::sync::mpsc::{self, Receiver, Sender};
@@ -21,7 +22,10 @@ mod palette;
 mod params;
 mod phase_portrait;
 mod plot_lines;
+mod stance_plot;
 mod status;
+mod stop_walk;
+mod support_leg;
 mod terrain_editor;
 mod time_series;
 
@@ -96,9 +100,18 @@ pub(crate) fn show(
     }
 }
 
-/// The right panel: the phase portrait above the time series.
+/// The right panel: the phase portrait above the time series, and between them a
+/// walker's support-leg plot once it was asked to stop.
 fn plots(ui: &mut egui::Ui, state: &mut AppState, view: &mut ViewState) {
-    view.phase_rect = Some(phase_portrait::phase_portrait(ui, state));
+    let available = ui.available_height();
+    let support = support_leg::wanted(state);
+    let (phase, leg) = if support { (0.42, 0.3) } else { (0.55, 0.0) };
+    let height = |share: f32| ((available - 60.0) * share).max(120.0);
+    view.phase_rect = Some(phase_portrait::phase_portrait(ui, state, height(phase)));
+    if support {
+        ui.add_space(6.0);
+        support_leg::support_leg(ui, state, height(leg));
+    }
     ui.add_space(6.0);
     time_series::time_series(ui, state);
 }

@@ -21,3 +21,10 @@ pub(super) const EVENT_COLORS: [Color32; 5] = [
 pub(super) const PUSH_COLOR: Color32 = Color32::from_rgb(255, 90, 90);
 /// Age bands of the fading trajectory (oldest faintest).
 pub(super) const FADE_BANDS: usize = 8;
+/// The stance's speed action (the schedule's outward quarters) and energy action (its
+/// inward quarters).
+pub(super) const SPEED_COLOR: Color32 = Color32::from_rgb(255, 170, 60);
+pub(super) const ENERGY_COLOR: Color32 = Color32::from_rgb(120, 230, 140);
+/// The support leg's journey: walking and standing.
+pub(super) const WALK_COLOR: Color32 = Color32::from_rgb(110, 180, 255);
+pub(super) const STAND_COLOR: Color32 = Color32::from_rgb(255, 170, 60);

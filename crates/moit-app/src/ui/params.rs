@@ -3,7 +3,7 @@
 //! the terrain's; the group actions have their own panel, [`super::group_panel`]), so a
 //! new model's sliders need no edit here.
 
-use eframe::egui::{self, RichText, Slider};
+use eframe::egui::{self, ComboBox, RichText, Slider};
 use moit_core::params::{ParamGroup, ParamSpec};
 
 use crate::state::AppState;
@@ -39,7 +39,12 @@ pub(super) fn param_sliders(ui: &mut egui::Ui, state: &mut AppState) {
             let Ok(value) = state.scenario().params.try_get(spec.key) else {
                 continue;
             };
-            if let Some(value) = slider(ui, spec, value) {
+            let moved = if spec.choices.is_empty() {
+                slider(ui, spec, value)
+            } else {
+                choice(ui, spec, value)
+            };
+            if let Some(value) = moved {
                 change = Some((spec.key, value));
             }
         }
@@ -48,6 +53,46 @@ pub(super) fn param_sliders(ui: &mut egui::Ui, state: &mut AppState) {
         // The error (if any) is kept in the state and shown above.
         let _ = state.set_param(key, value);
     }
+}
+
+/// The hover text of a parameter: its doc, range and default, and whether it applies
+/// live.
+fn hover_text(spec: &ParamSpec) -> String {
+    let default = spec
+        .choice_name(spec.default)
+        .map_or_else(|| spec.default.to_string(), str::to_string);
+    format!(
+        "{}\nrange {}, default {default}; {}",
+        spec.doc,
+        spec.range_text(),
+        if spec.restarts {
+            "changing it restarts the run"
+        } else {
+            "applies live, the run goes on"
+        }
+    )
+}
+
+/// A choice parameter (`ParamSpec::choices`: `region = proportional | geometric`) as a
+/// combo box of its names; the new value (the name's index) when another was picked.
+pub(super) fn choice(ui: &mut egui::Ui, spec: &ParamSpec, value: f64) -> Option<f64> {
+    let current = spec.choice_name(value).unwrap_or("?");
+    let mut picked = value;
+    ui.horizontal(|ui| {
+        ComboBox::from_label(spec.key)
+            .selected_text(current)
+            .show_ui(ui, |ui| {
+                for (i, name) in spec.choices.iter().enumerate() {
+                    ui.selectable_value(&mut picked, i as f64, *name);
+                }
+            })
+            .response
+            .on_hover_text(hover_text(spec));
+        if !spec.restarts {
+            ui.weak("live");
+        }
+    });
+    (picked != value).then_some(picked)
 }
 
 /// One parameter's slider (logarithmic over a range of 100 or more), with its doc, range
@@ -62,17 +107,7 @@ pub(super) fn slider(ui: &mut egui::Ui, spec: &ParamSpec, mut value: f64) -> Opt
                     .text(param_label(spec.key, spec.unit))
                     .logarithmic(log),
             )
-            .on_hover_text(format!(
-                "{}\nrange {}, default {}; {}",
-                spec.doc,
-                spec.range_text(),
-                spec.default,
-                if spec.restarts {
-                    "changing it restarts the run"
-                } else {
-                    "applies live, the run goes on"
-                }
-            ));
+            .on_hover_text(hover_text(spec));
         if !spec.restarts {
             ui.weak("live");
         }

@@ -1,29 +1,78 @@
 //! The phase portrait: the chosen `(q, q̇)` pair of the recent history, fading with age,
 //! with the limit cycle dashed, the predicted cycle `g · C_ref` dotted when a group
-//! action is set, the event markers and the current state.
+//! action is set, the event markers and the current state. A stance (a stance model, or
+//! a walker that stopped) adds its support bands and basin, and under its schedule the
+//! trajectory is coloured by the quarter's action ([`super::stance_plot`]).
 
 use eframe::egui::{self, ComboBox, Rect, RichText, Sense, vec2};
 use egui_plot::{ColorConflictHandling, Legend, Line, Plot, PlotPoints, Points};
 
 use super::cycle_info::{cycle_details, cycle_text, prediction_lines};
-use super::palette::{CYCLE_COLOR, NOW_COLOR, PREDICTED_COLOR};
+use moit_core::transition::Primitive;
+
+use super::palette::{CYCLE_COLOR, ENERGY_COLOR, NOW_COLOR, PREDICTED_COLOR, SPEED_COLOR};
 use super::plot_lines::{event_points, faded_lines, plot_frame, x_axis};
-use crate::series::{PlotLine, pieces};
-use crate::state::{AppState, Prediction};
+use super::stance_plot::{FALL_MARGIN, action_lines, basins, support_bands};
+use crate::series::{PlotLine, Sample, pieces};
+use crate::state::{AppState, Prediction, StanceAction, StanceView};
 
 /// The heading with the pair picker, the limit cycle's summary and the plot; returns
 /// where the plot was drawn (for the PNG export).
-pub(super) fn phase_portrait(ui: &mut egui::Ui, state: &mut AppState) -> Rect {
+pub(super) fn phase_portrait(ui: &mut egui::Ui, state: &mut AppState, height: f32) -> Rect {
     // The pair of this frame, before the picker may change it (the next frame shows it).
     let indices = state.phase_indices();
     heading(ui, state);
     cycle_label(ui, state);
     // At the identity the prediction is the measured cycle itself: nothing to compare.
-    let prediction = (!state.actions_at_identity())
+    let prediction = (!state.actions_at_identity() && !standing(state))
         .then(|| state.prediction())
         .flatten();
     prediction_lines(ui, state, prediction.as_ref());
-    plot(ui, state, indices, prediction.as_ref())
+    let stance = state.stance_view().filter(|_| indices == (0, 1));
+    if let Some(view) = &stance {
+        stance_label(ui, view);
+    }
+    plot(
+        ui,
+        state,
+        indices,
+        prediction.as_ref(),
+        stance.as_ref(),
+        height,
+    )
+}
+
+/// Whether a walker stopped: its limit cycle and prediction are of the walker's layout.
+fn standing(state: &AppState) -> bool {
+    state.primitive() == Primitive::Stand
+}
+
+/// The stance's numbers and the action now, in one line.
+fn stance_label(ui: &mut egui::Ui, view: &StanceView) {
+    let action = match view.action {
+        StanceAction::Speed if view.schedule => {
+            format!("speed action ε_s = {:.3} (outward quarter)", view.eps)
+        }
+        StanceAction::Speed => format!("speed action ε = {:.3}", view.eps),
+        StanceAction::Energy => match view.eps_energy {
+            Some(e) => format!("energy action ε_e = {e:.3} (inward quarter)"),
+            None => "energy action (inward quarter)".into(),
+        },
+        StanceAction::None => "no action".into(),
+    };
+    let color = match view.action {
+        StanceAction::Speed => SPEED_COLOR,
+        StanceAction::Energy => ENERGY_COLOR,
+        StanceAction::None => egui::Color32::GRAY,
+    };
+    ui.label(
+        RichText::new(format!(
+            "q_ds = {:.4} m, q_s = {:.4} m; now: {action}",
+            view.q_ds, view.q_s
+        ))
+        .small()
+        .color(color),
+    );
 }
 
 /// "Phase portrait", and a picker when the model has more than one phase pair.
@@ -68,22 +117,32 @@ fn plot(
     state: &AppState,
     (qi, vi): (usize, usize),
     prediction: Option<&Prediction>,
+    stance: Option<&StanceView>,
+    height: f32,
 ) -> Rect {
     let (q_name, v_name) = (state.state_name(qi), state.state_name(vi));
-    let height = ((ui.available_height() - 60.0) * 0.55).max(120.0);
     let get = |x: &[f64], i: usize| x.get(i).copied();
     let pair = |x: &[f64]| Some([get(x, qi)?, get(x, vi)?]);
     let n = state.samples().len();
-    let phase = pieces(state.samples().iter(), |s| pair(&s.x));
+    let by_action = stance.is_some_and(|v| v.schedule);
+    let phase = (!by_action).then(|| pieces(state.samples().iter(), |s| pair(&s.x)));
     let orbit = state
         .limit_cycle()
+        .filter(|_| !standing(state))
         .map(|c| pieces(c.orbit.iter(), |s| pair(&s.x)));
     let predicted = prediction.map(|p| pieces(p.orbit.iter(), |s| pair(&s.x)));
     let now_phase = pair(state.sim().state());
     let phase_size = vec2(ui.available_width(), height);
-    let response = Plot::new("phase")
-        .show_background(false)
-        .height(height)
+    let model = state.model();
+    let action =
+        |s: &Sample| StanceAction::of_mode(&model.mode_name(s.mode)).unwrap_or(StanceAction::None);
+    let mut phase_plot = Plot::new("phase").show_background(false).height(height);
+    if let Some(v) = stance {
+        // The fall regions beyond ±q_s in view.
+        let reach = FALL_MARGIN * v.q_s;
+        phase_plot = phase_plot.include_x(-reach).include_x(reach);
+    }
+    let response = phase_plot
         .custom_x_axes(vec![x_axis(q_name.clone())])
         .y_axis_label(v_name)
         .legend(
@@ -92,7 +151,14 @@ fn plot(
                 .color_conflict_handling(ColorConflictHandling::PickLast),
         )
         .show(ui, |plot| {
-            faded_lines(plot, phase, n, "phase", phase_size);
+            if let Some(view) = stance {
+                support_bands(plot, view);
+                basins(plot, view);
+            }
+            match phase {
+                Some(phase) => faded_lines(plot, phase, n, "phase", phase_size),
+                None => action_lines(plot, state.samples().iter(), pair, action),
+            }
             if let Some(orbit) = orbit {
                 let style = egui_plot::LineStyle::dashed_loose();
                 cycle_lines(plot, orbit, "limit cycle", CYCLE_COLOR, style);

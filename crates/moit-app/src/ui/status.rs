@@ -27,7 +27,7 @@ fn readout(ui: &mut egui::Ui, state: &AppState) {
         ui.end_row();
         ui.label("Energy");
         match state.energy() {
-            Some(e) => ui.monospace(format!("{e:.6} J")),
+            Some(e) => ui.monospace(format!("{e:.6} {}", state.energy_unit())),
             None => ui.weak("n/a"),
         };
         ui.end_row();
