@@ -1027,3 +1027,241 @@ fn app_group_panel_labels_approximations_and_has_the_adjoint_switch() {
     h.step();
     assert!(!h.state().state.group_action_is_exact());
 }
+
+/// Step the harness until `done` holds of the state, or fail after `frames` frames.
+fn step_until(
+    h: &mut Harness<'_, MoitApp>,
+    frames: usize,
+    what: &str,
+    done: impl Fn(&AppState) -> bool,
+) {
+    for _ in 0..frames {
+        if done(&h.state().state) {
+            return;
+        }
+        h.step();
+    }
+    let s = &h.state().state;
+    panic!(
+        "not {what} after {frames} frames (t = {}, status {}, messages {:?})",
+        s.time(),
+        s.status_text(),
+        s.transition_messages()
+    );
+}
+
+fn disabled(h: &Harness<'_, MoitApp>, label: &str) -> bool {
+    h.get_by_label(label).accesskit_node().is_disabled()
+}
+
+#[test]
+fn app_walker_stops_with_the_button_and_walks_again() {
+    use moit_core::transition::{Primitive, Request};
+    let mut h = harness(MoitApp::from_scenario("kneed-walker-cpg"));
+    h.state_mut().state.speed = 4.0;
+    h.state_mut().state.stop_at_t_max = false;
+    h.run_steps(10);
+    assert!(h.state().state.can_switch());
+    assert!(!disabled(&h, "Stop"));
+    assert!(disabled(&h, "Walk"), "walk only while standing");
+    let walker_dim = h.state().state.sim().state().len();
+    h.get_by_label("Stop").click();
+    step_until(&mut h, 5, "asked to stop", |s| {
+        s.waiting() == Some(Request::Stop)
+    });
+    // Asked to stop: the support-leg plot appears.
+    h.step();
+    h.get_by_label("Support leg");
+    step_until(&mut h, 300, "standing", |s| {
+        s.primitive() == Primitive::Stand
+    });
+    h.run_steps(30);
+    {
+        let s = &h.state().state;
+        assert!(s.outcome().is_none(), "{:?}", s.outcome());
+        assert_eq!(s.switches().len(), 1);
+        assert_eq!(s.switches()[0].request, Request::Stop);
+        // The stance's layout; the plots that assume one started again at the switch.
+        assert_eq!(s.sim().state().len(), 2);
+        assert!(s.samples().iter().all(|x| x.x.len() == 2));
+        assert!(s.stance_view().is_some(), "the stance's portrait");
+        assert!(
+            s.status_text().starts_with("standing"),
+            "{}",
+            s.status_text()
+        );
+        // The journey has both primitives and the switch, in one layout.
+        let j = s.journey();
+        assert!(j.iter().any(|r| r.primitive == Primitive::Walk));
+        assert!(j.iter().any(|r| r.event == "stop+"));
+        // No push on the stance: the button is off and a key press only says why.
+        assert!(!s.can_push());
+    }
+    assert!(disabled(&h, "Push"));
+    assert!(disabled(&h, "Stop"));
+    h.key_press(egui::Key::P);
+    h.step();
+    let error = h.state().state.error().unwrap_or_default().to_string();
+    assert!(error.contains("standing"), "{error}");
+    assert!(!disabled(&h, "Walk"));
+    h.get_by_label("Walk").click();
+    h.step();
+    step_until(&mut h, 1500, "walking again", |s| {
+        s.primitive() == Primitive::Walk && s.switches().len() == 2
+    });
+    h.run_steps(60);
+    let s = &h.state().state;
+    assert!(s.outcome().is_none(), "{:?}", s.outcome());
+    assert_eq!(s.primitive(), Primitive::Walk);
+    assert!(
+        s.transition_messages().is_empty(),
+        "{:?}",
+        s.transition_messages()
+    );
+    assert_eq!(s.sim().state().len(), walker_dim);
+    assert!(s.journey().iter().any(|r| r.event == "go+"));
+    // Walking again, a push works (the walker's model rebuilt under the switcher).
+    let dof = s.model().dof().unwrap();
+    let v0 = s.sim().state()[dof];
+    h.state_mut().state.set_paused(true);
+    h.state_mut().state.push(1.0).unwrap();
+    let s = &h.state().state;
+    assert!((s.sim().state()[dof] - v0 + s.push_size).abs() < 1e-12);
+}
+
+#[test]
+fn app_walk_stop_scenario_stands_exports_its_journey_and_keeps_counting() {
+    use moit_core::transition::Primitive;
+    let mut state = AppState::open("walk-stop");
+    assert!(state.error().is_none(), "{:?}", state.error());
+    run(&mut state, 150);
+    assert_eq!(state.primitive(), Primitive::Walk, "the stop waits for 3 s");
+    let events_walking = state.event_count();
+    run(&mut state, 150);
+    assert_eq!(state.primitive(), Primitive::Stand);
+    assert!(
+        state.event_count() >= events_walking,
+        "the count carries on"
+    );
+    assert!(state.switches()[0].t >= 3.0);
+    // A live change while standing keeps the stance and says when it applies.
+    let t = state.time();
+    state.set_param("h_o", 0.45).unwrap();
+    assert_eq!(state.primitive(), Primitive::Stand);
+    assert_eq!(state.time(), t);
+    assert!(state.notice().unwrap_or_default().contains("walks again"));
+    assert_eq!(state.switcher().unwrap().walker().params.get("h_o"), 0.45);
+    // The export: the stance's trace, and the journey beside it.
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("t.csv").to_string_lossy().into_owned();
+    state.export_csv(&csv).unwrap();
+    let journey = std::fs::read_to_string(AppState::journey_path(&csv)).unwrap();
+    assert!(journey.starts_with("t,primitive,"), "{journey:.80}");
+    assert!(journey.contains(",stand,") && journey.contains(",walk,"));
+    let trace = std::fs::read_to_string(&csv).unwrap();
+    assert!(
+        trace.lines().next().unwrap().contains("q_dot"),
+        "the stance's columns"
+    );
+}
+
+#[test]
+fn app_stance_portrait_has_the_bands_the_basin_and_the_quarters() {
+    use moit_app::state::StanceAction;
+    let mut h = harness(MoitApp::from_scenario("stance-fast"));
+    h.run_steps(2);
+    let view = h.state().state.stance_view().expect("a stance");
+    // d = 0.4727, foot = 0.05: q_ds = d/2, q_s = d/2 + foot (thesis 7.1).
+    assert!((view.q_ds - 0.23635).abs() < 1e-12);
+    assert!((view.q_s - 0.28635).abs() < 1e-12);
+    assert!(view.schedule);
+    assert_eq!((view.eps, view.eps_energy), (1.6, Some(0.8)));
+    // The drawn ellipse is the core's basin boundary: inside just within, outside beyond.
+    let stance = *h.state().state.model().as_stance().unwrap();
+    for p in view.basin(view.eps, 40) {
+        assert!(stance.in_basin(0.999 * p[0], 0.999 * p[1], view.eps));
+        assert!(!stance.in_basin(1.001 * p[0], 1.001 * p[1], view.eps));
+    }
+    h.get_by_label_contains("q_s = 0.2863 m");
+    // The active action alternates by quarters (the supervisor's modes).
+    let mut seen = Vec::new();
+    for _ in 0..90 {
+        h.step();
+        let a = h.state().state.stance_view().unwrap().action;
+        if seen.last() != Some(&a) {
+            seen.push(a);
+        }
+    }
+    assert!(
+        seen.starts_with(&[StanceAction::Speed, StanceAction::Energy]),
+        "{seen:?}"
+    );
+    h.get_by_label_contains("now: ");
+    // The energy is per unit mass.
+    h.get_by_label_contains(" J/kg");
+}
+
+#[test]
+fn app_choice_parameters_are_combo_boxes_and_the_stance_toggles_work() {
+    use moit_core::models::group::SPEED;
+    let mut h = harness(MoitApp::from_scenario("stance"));
+    h.run_steps(2);
+    // `region` and `schedule` are choices: combo boxes, not sliders.
+    assert!(h.query_by_role_and_label(Role::Slider, "region").is_none());
+    h.get_by_role_and_label(Role::ComboBox, "region");
+    h.get_by_label("schedule").click();
+    h.run_steps(2);
+    h.get_by_label("fast").click();
+    h.run_steps(2);
+    let s = &h.state().state;
+    assert!(s.error().is_none(), "{:?}", s.error());
+    assert_eq!(s.scenario().params.get("schedule"), 1.0);
+    let mode = s.model().mode_name(s.sim().mode()).into_owned();
+    assert!(mode.contains('/'), "the supervisor's mode: {mode}");
+    assert!(
+        disabled(&h, "speed action"),
+        "the schedule applies eps_speed itself"
+    );
+
+    // Fast convergence off, then the speed action on: speed = eps_speed.
+    h.get_by_label("fast convergence").click();
+    h.run_steps(2);
+    assert_eq!(h.state().state.scenario().params.get("schedule"), 0.0);
+    h.get_by_label("speed action").click();
+    h.run_steps(2);
+    let s = &h.state().state;
+    assert_eq!(s.scenario().params.get(SPEED), 1.6);
+    assert_eq!(s.stance_view().unwrap().eps, 1.6);
+    // Fast convergence on again puts the group's speed back to 1 (the schedule's rule).
+    h.get_by_label("fast convergence").click();
+    h.run_steps(2);
+    let s = &h.state().state;
+    assert!(s.error().is_none(), "{:?}", s.error());
+    assert_eq!(s.scenario().params.get(SPEED), 1.0);
+
+    // CPG: the entrained stance, and back.
+    h.get_by_label("CPG entrainment").click();
+    h.run_steps(2);
+    assert_eq!(h.state().state.model_kind(), ModelKind::StanceCpg);
+    assert!(disabled(&h, "fast convergence"));
+    h.get_by_label("CPG entrainment").click();
+    h.run_steps(2);
+    assert_eq!(h.state().state.model_kind(), ModelKind::Stance);
+}
+
+#[test]
+fn app_stop_off_a_walker_is_refused_with_the_reason_and_the_run_goes_on() {
+    let mut state = AppState::open("rimless-wheel");
+    assert!(!state.can_switch());
+    let err = state.request_stop().unwrap_err();
+    assert!(err.contains("no legs"), "{err}");
+    assert_eq!(state.error(), Some(err.as_str()));
+    run(&mut state, 10);
+    assert_eq!(state.status(), RunStatus::Running);
+    // A walker can stop but not walk while it walks.
+    let mut walker = AppState::open("kneed-walker");
+    let err = walker.request_walk().unwrap_err();
+    assert!(err.contains("only while standing"), "{err}");
+    walker.request_stop().unwrap();
+    assert!(walker.request_stop().unwrap_err().contains("waiting"));
+}

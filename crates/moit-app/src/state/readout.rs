@@ -22,11 +22,16 @@ impl AppState {
     /// `converged (|Δ| = …)`, `walking (|Δ| = … from the limit cycle)` or just the verb;
     /// a stopped walker is `standing (<mode>)`, and a request waiting says so.
     fn motion_text(&self) -> String {
+        let due = |r: Request| {
+            self.waiting_since()
+                .is_some_and(|(w, after)| w == r && after <= self.time())
+        };
         if self.primitive() == Primitive::Stand {
             let mode = self.model().mode_name(self.sim().mode());
-            return match self.waiting() {
-                Some(Request::Go) => format!("standing ({mode}), winding up to walk"),
-                _ => format!("standing ({mode})"),
+            return if due(Request::Go) {
+                format!("standing ({mode}), winding up to walk")
+            } else {
+                format!("standing ({mode})")
             };
         }
         let verb = self.model_kind().info().motion.verb();
@@ -35,9 +40,10 @@ impl AppState {
             Some(d) => format!("{verb} (|Δ| = {d:.1e} from the limit cycle)"),
             None => verb.to_string(),
         };
-        match self.waiting() {
-            Some(Request::Stop) => format!("{text}, stopping at the next heel strike"),
-            _ => text,
+        if due(Request::Stop) {
+            format!("{text}, stopping at the next heel strike")
+        } else {
+            text
         }
     }
 

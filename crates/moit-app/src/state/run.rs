@@ -19,10 +19,11 @@ use moit_core::transition::{JourneyRow, Primitive, Switcher};
 /// resolution; the rows at every jump and switch come as well).
 pub(super) const JOURNEY_DT: f64 = 1.0 / 60.0;
 
-/// The running simulation, plain or under a [`Switcher`].
+/// The running simulation, plain or under a [`Switcher`] (each boxed: a simulation is
+/// large, and a switcher holds one).
 pub(crate) enum Run {
     /// A model that cannot stop and walk again (or whose switcher could not start).
-    Plain(Simulation<Box<dyn Model>>),
+    Plain(Box<Simulation<Box<dyn Model>>>),
     /// A walker that can: its simulation, or its stance's while standing.
     Switched(Box<Switcher>),
 }
@@ -32,7 +33,7 @@ impl Run {
     /// switcher when the model is a biped (the scenario's planned transitions with it).
     pub(crate) fn new(scenario: &Scenario, sim: Simulation<Box<dyn Model>>) -> Self {
         if sim.system().biped().is_none() {
-            return Run::Plain(sim);
+            return Run::Plain(Box::new(sim));
         }
         match Switcher::new(scenario) {
             Ok(mut switcher) => {
@@ -42,7 +43,7 @@ impl Run {
                 switcher.record(Some(JOURNEY_DT));
                 Run::Switched(Box::new(switcher))
             }
-            Err(_) => Run::Plain(sim),
+            Err(_) => Run::Plain(Box::new(sim)),
         }
     }
 
@@ -92,7 +93,7 @@ impl Run {
     /// switcher keeps its primitive and its plan.
     pub(crate) fn replace(&mut self, sim: Simulation<Box<dyn Model>>) {
         match self {
-            Run::Plain(old) => *old = sim,
+            Run::Plain(old) => **old = sim,
             Run::Switched(s) => s.replace_sim(sim),
         }
     }

@@ -65,6 +65,9 @@ pub struct StanceView {
     pub eps_energy: Option<f64>,
     /// The action now.
     pub action: StanceAction,
+    /// A stopped walker's stance was wound up for a walk: its actions are the
+    /// switcher's, no longer the stop's `eps`.
+    pub wound_up: bool,
 }
 
 impl StanceView {
@@ -88,7 +91,8 @@ impl AppState {
         let stance = model.as_stance()?;
         let mode_name = model.mode_name(self.sim().mode());
         let scheduled = StanceAction::of_mode(&mode_name);
-        let (eps, eps_energy) = if self.primitive() == Primitive::Stand {
+        let standing = self.primitive() == Primitive::Stand;
+        let (eps, eps_energy) = if standing {
             // A stopped walker: the speed action its stop chose (the switch says it).
             let eps = self
                 .switches()
@@ -120,6 +124,13 @@ impl AppState {
             schedule: scheduled.is_some(),
             eps_energy,
             action,
+            wound_up: standing
+                && self
+                    .journey()
+                    .iter()
+                    .rev()
+                    .take_while(|r| !r.event.starts_with("stop"))
+                    .any(|r| r.event == "wind-up"),
         })
     }
 }

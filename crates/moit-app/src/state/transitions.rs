@@ -23,9 +23,15 @@ impl AppState {
 
     /// The request waiting for its event (the next heel strike, the next mid-stance).
     pub fn waiting(&self) -> Option<Request> {
+        self.waiting_since().map(|(request, _)| request)
+    }
+
+    /// The request waiting and the time from which it fires at its next event (a
+    /// scenario's `stop@3` waits for 3 s before it waits for a heel strike).
+    pub fn waiting_since(&self) -> Option<(Request, f64)> {
         self.run
             .switcher()
-            .and_then(|s| s.waiting().next().map(|p| p.request))
+            .and_then(|s| s.waiting().next().map(|p| (p.request, p.after)))
     }
 
     /// The transitions performed since the run started.

@@ -1,6 +1,6 @@
 //! The side panel: the scenario's title and messages, the model and scenario pickers
-//! (with a stance's toggles), the terrain editor, the group actions, the other parameter
-//! sliders, playback, push and pull, a walker's Stop and Walk, and the status.
+//! (with a stance's toggles, a walker's Stop and Walk), the terrain editor, the group
+//! actions, the other parameter sliders, playback, push and pull, and the status.
 
 use eframe::egui::{self, ComboBox, RichText, Slider};
 use moit_core::models::ModelKind;
@@ -16,13 +16,14 @@ pub(super) fn controls(ui: &mut egui::Ui, state: &mut AppState) {
     ui.separator();
     pickers(ui, state);
     stop_walk::stance_toggles(ui, state);
+    // Near the top: the walker's main interaction stays in view above its many sliders.
+    stop_walk::stop_walk(ui, state);
     terrain_editor::terrain_editor(ui, state);
     group_panel::group_panel(ui, state);
     params::param_sliders(ui, state);
     ui.separator();
     playback(ui, state);
     push_and_pull(ui, state);
-    stop_walk::stop_walk(ui, state);
     ui.separator();
     status::status(ui, state);
 }

@@ -50,6 +50,9 @@ fn standing(state: &AppState) -> bool {
 /// The stance's numbers and the action now, in one line.
 fn stance_label(ui: &mut egui::Ui, view: &StanceView) {
     let action = match view.action {
+        _ if view.wound_up => {
+            format!("{} action, winding up to walk", view.action.name())
+        }
         StanceAction::Speed if view.schedule => {
             format!("speed action ε_s = {:.3} (outward quarter)", view.eps)
         }
@@ -100,7 +103,11 @@ fn heading(ui: &mut egui::Ui, state: &mut AppState) {
 
 /// The limit cycle's one-line summary, its details on hover once it is known.
 fn cycle_label(ui: &mut egui::Ui, state: &AppState) {
-    let (text, color) = cycle_text(state);
+    let (mut text, color) = cycle_text(state);
+    if standing(state) {
+        // The portrait is the stance's; the cycle is the walker's.
+        text = format!("walking: {text}");
+    }
     let label = ui.add(
         egui::Label::new(RichText::new(text).small().color(color))
             .truncate()
@@ -145,11 +152,7 @@ fn plot(
     let response = phase_plot
         .custom_x_axes(vec![x_axis(q_name.clone())])
         .y_axis_label(v_name)
-        .legend(
-            Legend::default()
-                .position(egui_plot::Corner::RightBottom)
-                .color_conflict_handling(ColorConflictHandling::PickLast),
-        )
+        .legend(legend(stance.is_some()))
         .show(ui, |plot| {
             if let Some(view) = stance {
                 support_bands(plot, view);
@@ -167,7 +170,11 @@ fn plot(
                 let style = egui_plot::LineStyle::dotted_dense();
                 cycle_lines(plot, predicted, PREDICTED, PREDICTED_COLOR, style);
             }
-            event_points(plot, state, pair, pair);
+            if stance.is_none() {
+                // A stance's jumps are its quarters and support changes, which the
+                // colours and the bands show; their names would crowd the legend.
+                event_points(plot, state, pair, pair);
+            }
             if let Some(p) = now_phase {
                 plot.points(
                     Points::new("now", PlotPoints::new(vec![p]))
@@ -178,6 +185,19 @@ fn plot(
         });
     plot_frame(ui, &response.transform);
     response.response.rect
+}
+
+/// The legend: in the right-bottom corner; a stance's in small type at the bottom left,
+/// where the basin's ellipse leaves room (the bands' labels are at the top).
+fn legend(stance: bool) -> Legend {
+    let legend = Legend::default().color_conflict_handling(ColorConflictHandling::PickLast);
+    if stance {
+        legend
+            .position(egui_plot::Corner::LeftBottom)
+            .text_style(egui::TextStyle::Small)
+    } else {
+        legend.position(egui_plot::Corner::RightBottom)
+    }
 }
 
 /// The predicted cycle's name in the legend.

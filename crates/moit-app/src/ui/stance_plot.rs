@@ -4,7 +4,7 @@
 //! action the fast-convergence schedule applies in each quarter.
 
 use eframe::egui::{Color32, Stroke};
-use egui_plot::{Line, LineStyle, PlotPoints, PlotUi, Span};
+use egui_plot::{Line, LineStyle, PlotPoint, PlotPoints, PlotUi, Span, Text};
 
 use super::palette::{ENERGY_COLOR, ERROR_COLOR, SPEED_COLOR};
 use crate::series::{MAX_PLOT_POINTS, Sample};
@@ -17,12 +17,13 @@ const ELLIPSE_POINTS: usize = 160;
 pub(super) const FALL_MARGIN: f64 = 1.25;
 
 /// The bands: DS between the dashed lines at ±q_ds, SS shaded out to ±q_s, the fall
-/// beyond the red lines.
+/// beyond the red lines, each labelled above the basin (the spans have no names: the
+/// legend would list them, and it has to fit in a corner the ellipse leaves free).
 pub(super) fn support_bands(plot: &mut PlotUi<'_>, view: &StanceView) {
     let (q_ds, q_s) = (view.q_ds, view.q_s);
     let grey = Stroke::new(1.0, Color32::from_gray(110));
     plot.span(
-        Span::new("DS", -q_ds..=q_ds)
+        Span::new("", -q_ds..=q_ds)
             .border(grey)
             .border_style(LineStyle::dashed_dense()),
     );
@@ -31,11 +32,27 @@ pub(super) fn support_bands(plot: &mut PlotUi<'_>, view: &StanceView) {
     let ss_fill = Color32::from_rgba_unmultiplied(255, 170, 60, 22);
     // Spans of one name share an item id: the legend shows and hides both sides at once.
     for range in [(-q_s)..=(-q_ds), q_ds..=q_s] {
-        plot.span(Span::new("SS", range).fill(ss_fill).border(Stroke::NONE));
+        plot.span(Span::new("", range).fill(ss_fill).border(Stroke::NONE));
     }
     let fall = Stroke::new(1.5, ERROR_COLOR);
     for range in [f64::NEG_INFINITY..=(-q_s), q_s..=f64::INFINITY] {
-        plot.span(Span::new("fall", range).border(fall));
+        plot.span(Span::new("", range).border(fall));
+    }
+    let top = 1.12 * view.eps.max(1.0) * view.omega0 * q_s;
+    let label_color = Color32::from_gray(170);
+    let labels = [
+        (0.0, "DS"),
+        (0.5 * (q_ds + q_s), "SS"),
+        (-0.5 * (q_ds + q_s), "SS"),
+        (0.5 * (1.0 + FALL_MARGIN) * q_s, "fall"),
+        (-0.5 * (1.0 + FALL_MARGIN) * q_s, "fall"),
+    ];
+    for (q, text) in labels {
+        // With no double support (the geometric rule's straight legs) there is no DS.
+        if text == "DS" && q_ds <= 0.0 {
+            continue;
+        }
+        plot.text(Text::new("", PlotPoint::new(q, top), text).color(label_color));
     }
 }
 
@@ -45,7 +62,7 @@ pub(super) fn basins(plot: &mut PlotUi<'_>, view: &StanceView) {
     if view.eps != 1.0 {
         plot.line(
             Line::new(
-                "basin, no action",
+                "basin, ε = 1",
                 PlotPoints::new(view.basin(1.0, ELLIPSE_POINTS)),
             )
             .color(Color32::from_gray(150))
@@ -93,8 +110,8 @@ pub(super) fn action_lines<'s>(
     }
     for (k, (a, points)) in lines.into_iter().enumerate() {
         let (name, color) = match a {
-            StanceAction::Speed => ("speed action (outward quarters)", SPEED_COLOR),
-            StanceAction::Energy => ("energy action (inward quarters)", ENERGY_COLOR),
+            StanceAction::Speed => ("speed action (outward)", SPEED_COLOR),
+            StanceAction::Energy => ("energy action (inward)", ENERGY_COLOR),
             StanceAction::None => ("no action", Color32::from_gray(170)),
         };
         plot.line(

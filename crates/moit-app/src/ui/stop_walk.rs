@@ -2,25 +2,19 @@
 //! switcher performs at the next eligible event while the run goes on, and the stance's
 //! toggles (speed action, fast convergence, CPG entrainment) on a stance model.
 
-use eframe::egui::{self, RichText};
+use eframe::egui;
 use moit_core::models::ModelKind;
 use moit_core::models::group::SPEED;
 use moit_core::transition::{Primitive, Request};
 
 use crate::state::AppState;
 
-/// The Stop and Walk buttons and where the walker stands, for walkers.
+/// The Stop and Walk buttons and where the walker stands, for walkers: one row, so the
+/// sliders below keep their place.
 pub(super) fn stop_walk(ui: &mut egui::Ui, state: &mut AppState) {
     if !state.can_switch() {
         return;
     }
-    ui.separator();
-    ui.label(RichText::new("Walk and stand").strong())
-        .on_hover_text(
-            "thesis 7.3: Stop stands at the next heel strike (the stance primitive, its speed \
-         action and fast convergence); Walk walks again at the next mid-stance, after \
-         winding the wobble up to the gait's pace",
-        );
     ui.horizontal(|ui| {
         for (request, label, hover) in [
             (Request::Stop, "Stop", "stand at the next heel strike"),
@@ -43,17 +37,31 @@ pub(super) fn stop_walk(ui: &mut egui::Ui, state: &mut AppState) {
                 };
             }
         }
-        ui.label(primitive_text(state));
+        ui.label(primitive_text(state)).on_hover_text(
+            "thesis 7.3: Stop stands at the next heel strike (the stance primitive, its \
+             speed action and fast convergence); Walk walks again at the next mid-stance, \
+             after winding the wobble up to the gait's pace",
+        );
     });
 }
 
-/// `walking`, `standing`, or the request waiting for its event.
+/// `walking`, `standing`, or the request waiting for its event (or for its time, a
+/// scenario's planned one).
 pub(super) fn primitive_text(state: &AppState) -> String {
-    match (state.primitive(), state.waiting()) {
-        (Primitive::Walk, Some(Request::Stop)) => "stopping at the next heel strike".into(),
-        (Primitive::Stand, Some(Request::Go)) => "winding up to walk".into(),
-        (Primitive::Walk, _) => "walking".into(),
-        (Primitive::Stand, _) => "standing".into(),
+    let (now, waiting) = (state.primitive(), state.waiting_since());
+    let verb = match now {
+        Primitive::Walk => "walking",
+        Primitive::Stand => "standing",
+    };
+    match waiting {
+        Some((r, after)) if after > state.time() => {
+            format!("{verb}; {} planned after t = {after} s", r.name())
+        }
+        Some((Request::Stop, _)) if now == Primitive::Walk => {
+            "stopping at the next heel strike".into()
+        }
+        Some((Request::Go, _)) if now == Primitive::Stand => "winding up to walk".into(),
+        _ => verb.into(),
     }
 }
 
@@ -97,7 +105,7 @@ pub(super) fn stance_toggles(ui: &mut egui::Ui, state: &mut AppState) {
         }
         let mut on = kind == ModelKind::StanceCpg;
         if ui
-            .checkbox(&mut on, "CPG")
+            .checkbox(&mut on, "CPG entrainment")
             .on_hover_text("entrained by a Matsuoka CPG (7.2.1): the stance-entrained scenario")
             .changed()
         {
