@@ -1265,3 +1265,27 @@ fn app_stop_off_a_walker_is_refused_with_the_reason_and_the_run_goes_on() {
     walker.request_stop().unwrap();
     assert!(walker.request_stop().unwrap_err().contains("waiting"));
 }
+
+/// The Walk button goes within a few stance periods of the press, whatever the app's
+/// tick: the core's `Switcher::run_until` drops a mid-stance crossing found in the step
+/// that reaches its end time (`StepResult::Reached` returns before `at_crossing`), so
+/// with the app's 1/120 s ticks most wind-ups and goes are missed and a go takes 30 s or
+/// more. Un-ignore when the core handles the crossing before returning.
+#[test]
+#[ignore = "moit-core: Switcher::run_until drops a crossing in the step that reaches t"]
+fn app_walk_goes_within_a_few_stance_periods() {
+    use moit_core::transition::Primitive;
+    let mut state = AppState::open("kneed-walker-cpg");
+    state.stop_at_t_max = false;
+    run(&mut state, 60);
+    state.request_stop().unwrap();
+    run(&mut state, 120);
+    assert_eq!(state.primitive(), Primitive::Stand);
+    state.request_walk().unwrap();
+    let asked = state.time();
+    // The Switcher alone, stepped to the same times in 0.5 s chunks, walks 5.7 s later.
+    while state.primitive() == Primitive::Stand && state.time() < asked + 10.0 {
+        run(&mut state, 30);
+    }
+    assert_eq!(state.primitive(), Primitive::Walk, "t = {}", state.time());
+}
