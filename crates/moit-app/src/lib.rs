@@ -22,7 +22,9 @@
 //! - [`Settings`]: what persists between runs (eframe storage);
 //!
 //! The fronts compute no physics: everything drawn comes from `moit-core` (the model's
-//! `draw()`, `phase_pairs()` and `energy()`, and the simulation's events).
+//! `draw()`, `phase_pairs()` and `energy()`, and the simulation's events); a walker's Stop
+//! and Walk are the core's `transition::Switcher`, its stance's bands and basin the
+//! core's `Stance`, its support leg's journey the switcher's rows.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 

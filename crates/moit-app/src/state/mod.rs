@@ -9,11 +9,11 @@
 //!
 //! The state is one [`AppState`]; its methods live by concern in the files of this
 //! module: `open` (opening scenarios and models), `run` (the simulation, or a walker's
-//! [`Switcher`](moit_core::transition::Switcher) that stops and walks again), `edit`
-//! (parameters, terrain, reset, push), `group` (the group actions and the predicted
-//! cycle), `transitions` (the Stop and Walk requests, the journey), `stance` (the
-//! stance's support bands and basin), `driver` (the fixed timestep), `history`
-//! (samples, events, trail, foot prints), `readout` (what the UI displays), `files`
+//! [`Switcher`] that stops and walks again), `edit` (parameters, terrain, reset, push),
+//! `group` (the group actions and the predicted cycle), `transitions` (the Stop and Walk
+//! requests, the journey), `stance` (the stance's support bands and basin), `driver`
+//! (the fixed timestep), `history` (samples, events, trail, foot prints), `readout`
+//! (what the UI displays), `files`
 //! (save and export) and [`settings`] (what persists between runs).
 //!
 //! ```
@@ -47,7 +47,7 @@ use moit_core::models::{Model, ModelKind};
 use moit_core::pose::Drawing;
 use moit_core::scenario::{BUILTIN, Scenario};
 use moit_core::sim::{Outcome, Simulation, Trace};
-use moit_core::transition::{JourneyRow, Switcher, VelocityRule};
+use moit_core::transition::{JourneyRow, Switcher};
 
 use crate::cycle::CycleJobs;
 pub use crate::series::{EventMark, Sample};
@@ -130,11 +130,6 @@ pub struct AppState {
     pub series_channel: Option<usize>,
     /// Size of a push or pull, within [`PUSH_RANGE`].
     pub push_size: f64,
-    /// Whether a stop runs the stance's fast-convergence schedule (else the speed
-    /// action alone: the stance sways on).
-    pub stop_fast: bool,
-    /// How a walk sets the walker's velocities from the stance's.
-    pub go_rule: VelocityRule,
     paused: bool,
     outcome: Option<Outcome>,
     error: Option<String>,

@@ -6,7 +6,6 @@ use std::collections::VecDeque;
 use moit_core::models::{Model, ModelKind};
 use moit_core::scenario::{BUILTIN, Scenario};
 use moit_core::sim::{Simulation, Trace};
-use moit_core::transition::VelocityRule;
 
 use super::run::Run;
 use super::{AppState, DEFAULT_PUSH, DEFAULT_SCENARIOS, TRACE_DT};
@@ -94,8 +93,6 @@ impl AppState {
             phase_pair: 0,
             series_channel: None,
             push_size: DEFAULT_PUSH,
-            stop_fast: true,
-            go_rule: VelocityRule::Scaled,
             paused: false,
             outcome: None,
             error: None,

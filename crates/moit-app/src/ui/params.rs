@@ -1,7 +1,8 @@
 //! The side panel's parameter sliders, generic from the model's parameter table, in the
 //! groups each parameter declares ([`ParamGroup`]: live controls, the CPG's, the body's,
 //! the terrain's; the group actions have their own panel, [`super::group_panel`]), so a
-//! new model's sliders need no edit here.
+//! new model's sliders need no edit here. A choice (`ParamSpec::choices`: a stance's
+//! `region`, its `schedule`) is a combo box of its names instead.
 
 use eframe::egui::{self, ComboBox, RichText, Slider};
 use moit_core::params::{ParamGroup, ParamSpec};
