@@ -13,8 +13,8 @@
 //! `group` (the group actions and the predicted cycle), `transitions` (the Stop and Walk
 //! requests, the journey), `stance` (the stance's support bands and basin), `driver`
 //! (the fixed timestep), `history` (samples, events, trail, foot prints), `readout`
-//! (what the UI displays), `files`
-//! (save and export) and [`settings`] (what persists between runs).
+//! (what the UI displays), `files` (save and export) and [`settings`] (what persists
+//! between runs).
 //!
 //! ```
 //! use moit_app::state::{AppState, TICK};
