@@ -1267,12 +1267,9 @@ fn app_stop_off_a_walker_is_refused_with_the_reason_and_the_run_goes_on() {
 }
 
 /// The Walk button goes within a few stance periods of the press, whatever the app's
-/// tick: the core's `Switcher::run_until` drops a mid-stance crossing found in the step
-/// that reaches its end time (`StepResult::Reached` returns before `at_crossing`), so
-/// with the app's 1/120 s ticks most wind-ups and goes are missed and a go takes 30 s or
-/// more. Un-ignore when the core handles the crossing before returning.
+/// tick (the core's `Switcher::run_until` handles a mid-stance crossing found in the step
+/// that reaches its end time: with the app's 1/120 s ticks that is almost every step).
 #[test]
-#[ignore = "moit-core: Switcher::run_until drops a crossing in the step that reaches t"]
 fn app_walk_goes_within_a_few_stance_periods() {
     use moit_core::transition::Primitive;
     let mut state = AppState::open("kneed-walker-cpg");
