@@ -368,10 +368,12 @@ impl Switcher {
                     guard, mode_before, ..
                 } => self.after_event(mode_before, guard),
             }
+            let crossed = found.is_some();
             if let Some((tc, level, xc)) = found {
                 self.at_crossing(tc, level, &xc);
             }
-            if reached && self.sim.time() >= t {
+            // A switch or a wind-up at the crossing restarted the run there: go on to `t`.
+            if reached && !crossed {
                 return None;
             }
         }
