@@ -405,6 +405,29 @@ fn crowd(c: &mut Criterion) {
             })
         },
     );
+    // The same walkers as bare simulations (what `Character` wraps: its fixed substep,
+    // its transitions between walking and standing): what the wrapping costs.
+    let mut bare: Vec<_> = (0..n)
+        .map(|i| {
+            let c = walker(i, n, substep);
+            let sim = c.simulation();
+            let (mode, x, options) = (sim.mode(), sim.state().to_vec(), *sim.options());
+            let model = crowd_scenario().1.build().unwrap();
+            moit::sim::Simulation::new(model, mode, &x, options).unwrap()
+        })
+        .collect();
+    g.bench_function(
+        format!("1000 {name} walkers as bare Simulations, one 60 Hz frame, rk4 1/1000 s"),
+        |b| {
+            b.iter(|| {
+                for s in bare.iter_mut() {
+                    let t = s.time() + 1.0 / 60.0;
+                    s.run_until(t, &mut ());
+                }
+                black_box(bare[0].time())
+            })
+        },
+    );
     g.finish();
     let walking = walkers.iter().filter(|w| w.outcome().is_none()).count();
     eprintln!(

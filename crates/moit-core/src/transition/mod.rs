@@ -326,6 +326,11 @@ impl Switcher {
     /// Run until `t` (or the end of the run), performing the planned requests at their
     /// events; `None` while the run goes on.
     pub fn run_until<O: Observer + ?Sized>(&mut self, t: f64, obs: &mut O) -> Option<Outcome> {
+        // Nothing to watch for: the plain run (a game's crowd pays nothing for the
+        // transitions it does not ask for).
+        if self.plan.is_empty() && self.rows.is_none() && self.ramp.is_none() {
+            return self.sim.run_until(t, obs);
+        }
         loop {
             if let Some(o) = self.sim.outcome() {
                 return Some(o.clone());
