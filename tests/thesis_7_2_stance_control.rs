@@ -121,18 +121,8 @@ fn fast_convergence_halves_the_centre_speed_every_half_swing() {
     let mut sim = Simulation::new(model, s.initial_mode, &s.initial, opts(10.0)).unwrap();
     let mut log = EventLog::default();
     assert_eq!(sim.run(&mut log).code(), "time-up");
-    let centres: Vec<f64> = log
-        .events
-        .iter()
-        .filter(|e| e.guard_name == "centre")
-        .map(|e| e.x_after[1].abs())
-        .collect();
-    let turns: Vec<f64> = log
-        .events
-        .iter()
-        .filter(|e| e.guard_name == "turn")
-        .map(|e| e.x_after[0].abs())
-        .collect();
+    let centres: Vec<f64> = log.after("centre").map(|x| x[1].abs()).collect();
+    let turns: Vec<f64> = log.after("turn").map(|x| x[0].abs()).collect();
     assert!(centres.len() >= 8, "{centres:?}");
     let mut v = V0;
     for c in &centres[..8] {

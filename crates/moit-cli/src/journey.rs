@@ -9,18 +9,30 @@ use moit_core::scenario::Scenario;
 use moit_core::transition::{Planned, Switcher, write_rows_csv};
 
 use crate::output::{AtomicFile, Target, g6};
-use crate::run::{RunArgs, parse_push};
+use crate::push::{parse_push, velocity_change};
 use crate::table::Table;
+
+/// The flags of `moit run` a journey reads.
+pub struct JourneyArgs<'a> {
+    /// `--transition`s.
+    pub transitions: &'a [String],
+    /// `--push`es.
+    pub pushes: &'a [String],
+    /// `--sample DT`.
+    pub sample: Option<f64>,
+    /// `-o FILE|-`.
+    pub output: Option<&'a std::path::Path>,
+}
 
 /// Run `scenario` through a switcher with the `--transition`s (after the scenario's own
 /// `transitions`), the pushes on the way; write the rows and print the summary.
 pub fn execute(
     mut scenario: Scenario,
-    args: &RunArgs,
+    args: &JourneyArgs<'_>,
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> anyhow::Result<()> {
-    for text in &args.transition {
+    for text in args.transitions {
         let p = Planned::parse(text).with_context(|| format!("--transition {text}"))?;
         scenario.transitions.push(p);
     }
@@ -31,7 +43,7 @@ pub fn execute(
             scenario.model.name()
         );
     }
-    let target = Target::from_arg(args.output.as_deref());
+    let target = Target::from_arg(args.output);
     let file = match &target {
         Target::File(path) => Some(AtomicFile::create(path)?),
         Target::None | Target::Stdout => None,
@@ -40,7 +52,7 @@ pub fn execute(
     if target != Target::None {
         sw.record(args.sample);
     }
-    let pushed = run_pushes(&mut sw, &args.push)?;
+    let pushed = run_pushes(&mut sw, args.pushes)?;
     let outcome = sw.run(&mut ());
     let rows_line = match (&target, file) {
         (Target::File(_), Some(file)) => {
@@ -74,16 +86,7 @@ fn run_pushes(sw: &mut Switcher, texts: &[String]) -> anyhow::Result<Vec<String>
         if sw.run_until(p.t, &mut ()).is_some() {
             break;
         }
-        let dv = if p.dv.len() == 1 {
-            let f = sw
-                .sim()
-                .system()
-                .forward_push(sw.sim().mode(), sw.sim().state(), sw.sim().input())
-                .unwrap_or_default();
-            f.iter().map(|f| f * p.dv[0]).collect()
-        } else {
-            p.dv.clone()
-        };
+        let dv = velocity_change(sw.sim(), p);
         sw.push(&dv).with_context(|| format!("--push {text}"))?;
         pushed.push(format!(
             "t = {} s ({})",

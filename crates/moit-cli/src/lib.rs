@@ -36,6 +36,7 @@ pub mod list;
 pub mod merge;
 pub mod output;
 pub mod plot;
+pub mod push;
 pub mod reproduce;
 pub mod run;
 pub mod sweep;

@@ -125,18 +125,8 @@ fn fast_convergence() -> Result<(f64, f64), Error> {
     let mut run = Simulation::new(fast.build()?, fast.initial_mode, &fast.initial, fast.sim)?;
     let mut log = EventLog::default();
     run.run(&mut log);
-    let centres: Vec<f64> = log
-        .events
-        .iter()
-        .filter(|e| e.guard_name == "centre")
-        .map(|e| e.x_after[1].abs())
-        .collect();
-    let turns: Vec<f64> = log
-        .events
-        .iter()
-        .filter(|e| e.guard_name == "turn")
-        .map(|e| e.x_after[0].abs())
-        .collect();
+    let centres: Vec<f64> = log.after("centre").map(|x| x[1].abs()).collect();
+    let turns: Vec<f64> = log.after("turn").map(|x| x[0].abs()).collect();
     let halving = centres.first().map_or(f64::NAN, |c| c / V0);
     let after7 = turns.get(7).zip(turns.first()).map_or(f64::NAN, |(a, b)| a / b);
     Ok((halving, after7))

@@ -129,6 +129,16 @@ pub struct EventLog {
     pub events: Vec<EventRecord>,
 }
 
+impl EventLog {
+    /// The states just after each event of the guard named `guard`, in order.
+    pub fn after<'a>(&'a self, guard: &'a str) -> impl Iterator<Item = &'a [f64]> + 'a {
+        self.events
+            .iter()
+            .filter(move |e| e.guard_name == guard)
+            .map(|e| e.x_after.as_slice())
+    }
+}
+
 impl Observer for EventLog {
     fn uses_dense_output(&self) -> bool {
         false
