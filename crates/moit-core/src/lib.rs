@@ -47,6 +47,7 @@
 
 pub mod analysis;
 pub mod basin_plan;
+pub mod cellmap;
 pub mod compose;
 pub mod cost;
 pub mod cpg;
@@ -54,6 +55,7 @@ pub mod cycle;
 mod error;
 pub mod experiments;
 pub mod game;
+pub mod graph_plan;
 pub mod hybrid;
 pub mod integrate;
 pub mod measures;

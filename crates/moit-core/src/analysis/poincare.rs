@@ -228,6 +228,11 @@ impl<S: HybridSystem> PoincareMap<S> {
         })
     }
 
+    /// The free coordinates (state indices) the map acts on.
+    pub fn free(&self) -> &[usize] {
+        &self.free
+    }
+
     /// The system.
     pub fn system(&self) -> &S {
         &self.system

@@ -98,7 +98,10 @@ pub(crate) const INFO: ModelInfo = ModelInfo {
     dof: Some(1),
     motion: Motion::Oscillate,
     ground: Ground::None,
-    scenarios: &[("duffing", include_str!("../../scenarios/duffing.toml"))],
+    scenarios: &[
+        ("duffing", include_str!("../../scenarios/duffing.toml")),
+        ("double-well", include_str!("../../scenarios/double-well.toml")),
+    ],
     build: |p, _| Ok(Box::new(Duffing::from_params(p))),
     initial: |_, _| (0, vec![1.0, 0.0]),
     cycle: super::without_cycle,

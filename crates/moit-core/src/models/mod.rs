@@ -67,6 +67,7 @@ mod duffing;
 pub mod group;
 mod kneed_walker;
 mod model;
+mod planar;
 mod registry;
 mod rimless_wheel;
 mod ship;
@@ -85,6 +86,7 @@ pub use duffing::{DUFFING_PARAMS, Duffing};
 pub use group::{EnergySupport, Exactness, OffsetKind, OffsetSupport, Symmetries};
 pub use kneed_walker::{KNEED_WALKER_PARAMS, KneedWalker, LegMasses};
 pub use model::{Model, push};
+pub use planar::{FOUR_BASINS_PARAMS, FourBasins, RING_CYCLE_PARAMS, RingCycle};
 pub use registry::{BuildFn, Ground, InitialFn, ModelInfo, Motion, without_cycle};
 pub use rimless_wheel::{RIMLESS_WHEEL_PARAMS, RimlessWheel, WheelFate};
 pub use ship::{SHIP_PARAMS, Ship};
@@ -128,4 +130,8 @@ registry::registry! {
     Stance => stance::INFO,
     /// [`StanceCpg`], thesis 7.2.1: the stance entrained by a CPG.
     StanceCpg => stance::CPG_INFO,
+    /// [`FourBasins`], four basins for cell mapping (thesis fig 5.3 analog).
+    FourBasins => planar::FOUR_BASINS_INFO,
+    /// [`RingCycle`], a focus inside a limit cycle for cell mapping.
+    RingCycle => planar::RING_CYCLE_INFO,
 }

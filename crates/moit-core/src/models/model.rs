@@ -65,6 +65,11 @@ pub trait Model: HybridSystem + Send + Sync {
         let _ = mode;
         add_velocity(self, x, delta_velocity)
     }
+    /// Complete a state on the model's cycle section from its free coordinates, in
+    /// place: the coordinates the section fixes (a walker's swing leg just after a heel
+    /// strike follows its stance leg). Cell maps over a section call it so that every
+    /// cell starts on the section (default: nothing to complete).
+    fn complete_section(&self, _x: &mut [f64]) {}
     /// The mode a state belongs to, for models whose mode follows from the state (the
     /// stance's support phase); `mode` for the rest. Scenarios start in this mode.
     fn mode_at(&self, mode: Mode, _x: &[f64]) -> Mode {

@@ -271,6 +271,12 @@ mechanical_model!(
     kind = |_m| ModelKind::SimplestWalker,
     draw = |m, _, x, _| m.draw_at(x),
     {
+        /// Just after a strike the swing leg is at `2θ` with rate `(1 - cos 2θ) θ̇`.
+        fn complete_section(&self, x: &mut [f64]) {
+            let s = SimplestWalker::post_strike_state(x[0], x[2]);
+            x[1] = s[1];
+            x[3] = s[3];
+        }
         fn check_state(&self, _mode: Mode, x: &[f64]) -> Result<(), Error> {
             self.check_initial(x)
         }

@@ -86,6 +86,11 @@ impl Model for Symmetric<MechanicalModel> {
     fn mode_at(&self, mode: Mode, x: &[f64]) -> Mode {
         self.plant.0.mode_at(mode, x)
     }
+    // The plant's section relation: exact for the speed and energy actions (they keep
+    // positions) and the time shift; an offset moves the section with the state.
+    fn complete_section(&self, x: &mut [f64]) {
+        self.plant.0.complete_section(x)
+    }
     fn as_stance(&self) -> Option<&super::super::Stance> {
         self.plant.0.as_stance()
     }
