@@ -96,3 +96,32 @@ fn the_rimless_wheel_rests_rolls_or_lifts_off() {
 }
 
 
+
+#[test]
+fn probe_walker() {
+    use moit::cellmap::CellSystem;
+    let plan = GraphPlan::new(Scenario::builtin("simplest-walker").unwrap(), &[GraphAxis::new("theta", 0.1, 0.3, 60), GraphAxis::new("theta_dot", -0.35, -0.05, 60)], MapKind::Section).unwrap();
+    for v in [[0.20031, -0.19983], [0.2, -0.2], [0.18, -0.18]] {
+        eprintln!("{v:?}: {:?} {:?}", plan.image(&v), plan.state_at(&v));
+    }
+}
+
+#[test]
+fn probe_walker_map() {
+    let map = map_of("simplest-walker", &[GraphAxis::new("theta", 0.17, 0.23, 40), GraphAxis::new("theta_dot", -0.23, -0.17, 40)], MapKind::Section, 1);
+    eprintln!("{:?}", map.nodes);
+    let c = map.grid.cell_of(&[0.20031, -0.19983]).unwrap();
+    eprintln!("{:?}", map.cells[c]);
+    let mut g = map.cells[c].image; for _ in 0..5 { if let moit::cellmap::Target::Cell(d) = g { eprintln!("-> {d} {:?}", map.cells[d]); g = map.cells[d].image; } }
+}
+
+#[test]
+fn probe_stance() {
+    use moit::cellmap::CellSystem;
+    let mut s = Scenario::builtin("stance").unwrap();
+    let mut p = s.params.clone(); p.set("speed", 1.5).unwrap(); s.set_params(p).unwrap();
+    let plan = GraphPlan::new(s, &[GraphAxis::new("q", -0.35, 0.35, 40), GraphAxis::new("q_dot", -1.5, 1.5, 40)], MapKind::Time(1.0)).unwrap();
+    for v in [[0.0, 0.1], [0.05, 0.0]] {
+        eprintln!("{v:?}: {:?} {:?}", plan.image(&v), plan.state_at(&v));
+    }
+}

@@ -240,7 +240,7 @@ pub struct TracePlot {
 
 /// Axes over `[x0, x1] × [y0, y1]` with a caption (text, font size), the axis labels and,
 /// when `grid`, the mesh lines: what the trace plot and the heat map share.
-fn axes<'a, DB: DrawingBackend>(
+pub fn axes<'a, DB: DrawingBackend>(
     root: &'a DrawingArea<DB, Shift>,
     (caption, size): (&str, u32),
     [x, y]: [&str; 2],

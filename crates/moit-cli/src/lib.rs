@@ -14,6 +14,7 @@
 //!   moit sweep SCENARIO --vary ...    metrics over a grid (or a --list), streamed to CSV
 //!   moit merge SHARDS... -o FILE      join the shard files of a sweep
 //!   moit basin SCENARIO --x .. --y .. basin of attraction grid and heat map
+//!   moit graph SCENARIO --x .. [--y]  motion graph by cell mapping: cells, nodes, edges
 //!   moit plot TRACE.csv --x C --y C   phase portraits and time series (PNG or SVG)
 //!   moit reproduce [--out DIR]        the thesis experiments: CSVs, plots, report.md
 //! ```
@@ -30,6 +31,7 @@ pub mod basin;
 pub mod common;
 pub mod cycle;
 pub mod figure;
+pub mod graph;
 pub mod grid;
 pub mod journey;
 pub mod list;
@@ -79,6 +81,8 @@ pub const EXIT_ERROR: u8 = 2;
                   moit merge part1.csv part2.csv -o slope.csv\n  \
                   moit basin rimless-wheel --x theta=-0.3:0.08:41 --y theta_dot=0.05:3:41 \
                   -o basin.csv --png basin.png\n  \
+                  moit graph four-basins --x x=-2:2:100 --y y=-2:2:100 --map time:1 \
+                  --graph graph.json --png cells.png\n  \
                   moit plot wheel.csv --x theta --y theta_dot -o phase.png\n  \
                   moit reproduce --out reproduce\n\n\
                   Each command's flags: moit COMMAND --help."
@@ -108,6 +112,9 @@ pub enum Command {
     Merge(merge::MergeArgs),
     /// Map the basin of attraction over two keys: CSV and a heat map.
     Basin(basin::BasinArgs),
+    /// The motion graph by cell-to-cell mapping (thesis 5.2): attractors, their
+    /// domains, the edges where domains border, the smallest push across each.
+    Graph(graph::GraphArgs),
     /// Plot columns of trace CSV files (phase portraits, time series) to PNG or SVG.
     Plot(plot::PlotArgs),
     /// Re-run the thesis experiments; CSVs, plots and a Markdown report comparing moit
@@ -127,6 +134,7 @@ pub fn execute(cli: Cli, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Re
         Command::Sweep(args) => sweep::execute(&args, out),
         Command::Merge(args) => merge::execute(&args, out),
         Command::Basin(args) => basin::execute(&args, out),
+        Command::Graph(args) => graph::execute(&args, out),
         Command::Plot(args) => plot::execute(&args, out),
         Command::Reproduce(args) => reproduce::execute(&args, out),
     }

@@ -33,7 +33,7 @@
 
 use crate::Error;
 use crate::analysis::{AnalysisError, PoincareMap};
-use crate::cellmap::{CellAxis, CellGrid, CellMap, CellSystem, Image, NodeKind, Sink};
+use crate::cellmap::{CellAxis, CellGrid, CellMap, CellMapOptions, CellSystem, Image, NodeKind, Sink};
 use crate::cycle::scenario_cycle;
 use crate::hybrid::{Direction, Jump, Mode, TerminationKind};
 use crate::metrics::MetricsOptions;
@@ -200,6 +200,13 @@ impl GraphPlan {
         Ok((base, spec.mode, Some(map)))
     }
 
+    /// Evaluate every cell on this thread, build and label the map (fronts that use a
+    /// thread pool call [`crate::cellmap::evaluate`] per cell, then
+    /// [`CellMap::build`] and [`GraphPlan::label`]).
+    pub fn run(&self, options: &CellMapOptions) -> CellMap {
+        self.label(CellMap::compute(self, self.grid.clone(), options))
+    }
+
     /// The box of cells.
     pub fn grid(&self) -> &CellGrid {
         &self.grid
@@ -260,8 +267,9 @@ impl GraphPlan {
             (true, NodeKind::FixedPoint, Motion::Bounce) => "bounce".into(),
             (true, NodeKind::FixedPoint, _) => "cycle".into(),
             (true, NodeKind::Periodic(p), _) => format!("period-{p} cycle"),
+            // The passive stance is a centre: its wobbles are a family of rings.
+            (false, NodeKind::FixedPoint | NodeKind::Ring, Motion::Stand) => "stance".into(),
             (false, NodeKind::Ring, _) => "limit cycle".into(),
-            (false, NodeKind::FixedPoint, Motion::Stand) => "stance".into(),
             (false, NodeKind::FixedPoint, _) => "equilibrium".into(),
             _ => return None,
         })

@@ -329,6 +329,12 @@ impl CellMap {
         self.nodes.iter().find(|n| n.label == label)
     }
 
+    /// The edge between two nodes (either order).
+    pub fn edge_between(&self, a: usize, b: usize) -> Option<&Edge> {
+        let (lo, hi) = (a.min(b), a.max(b));
+        self.edges.iter().find(|e| e.a == lo && e.b == hi)
+    }
+
     /// The graph of the nodes and edges (a copy, to join with others or serialise).
     pub fn graph(&self) -> MotionGraph {
         MotionGraph {

@@ -227,6 +227,45 @@ fn refine<S: CellSystem + ?Sized>(
     Ending::Kind(NodeKind::Ring, x)
 }
 
+/// Each set's representative cell: its periodic cell nearest the centroid of its
+/// periodic cells (ties: the lowest id), so that a family of rings (a centre) is
+/// iterated from a small inner ring, not from the outermost one near a border.
+fn representatives(grid: &CellGrid, groups: &Groups, roots: &[u32]) -> Vec<u32> {
+    let n = grid.len();
+    let count = groups.members.len();
+    let dim = grid.dim();
+    let mut sum = vec![0.0; count * dim];
+    let mut cells = vec![0usize; count];
+    for g in 0..count {
+        let r = roots[g] as usize;
+        for &c in groups.members[g].iter().filter(|&&c| (c as usize) < n) {
+            for (k, v) in grid.centre(c as usize).into_iter().enumerate() {
+                sum[r * dim + k] += v;
+            }
+            cells[r] += 1;
+        }
+    }
+    let mut best = vec![(f64::INFINITY, u32::MAX); count];
+    for g in 0..count {
+        let r = roots[g] as usize;
+        for &c in groups.members[g].iter().filter(|&&c| (c as usize) < n) {
+            let d: f64 = grid
+                .centre(c as usize)
+                .iter()
+                .enumerate()
+                .map(|(k, v)| {
+                    let w = grid.axes()[k].width();
+                    ((v - sum[r * dim + k] / cells[r] as f64) / w).powi(2)
+                })
+                .sum();
+            if (d, c) < best[r] {
+                best[r] = (d, c);
+            }
+        }
+    }
+    best.into_iter().map(|(_, c)| c).collect()
+}
+
 /// Merge the groups that are one attractor and make a node of each set.
 /// Returns the node of each group (`NONE` for a group in no node), the nodes (with
 /// `cells` still 0), and whether each group was an unstable fixed point merged away
@@ -254,12 +293,7 @@ pub(crate) fn label<S: CellSystem + ?Sized>(
     // 2. Iterate each set's representative; merge it into where it ends.
     let is_sink_group = |g: usize| groups.members[g].iter().any(|&c| c as usize >= n);
     let roots0: Vec<u32> = (0..count as u32).map(|g| uf.find(g)).collect();
-    let mut lowest = vec![u32::MAX; count];
-    for g in 0..count {
-        let r = uf.find(g as u32) as usize;
-        let low = groups.members[g].iter().copied().min().unwrap_or(u32::MAX);
-        lowest[r] = lowest[r].min(low);
-    }
+    let lowest = representatives(grid, groups, &roots0);
     let mut own: Vec<Option<(NodeKind, Vec<f64>, bool)>> = vec![None; count];
     let mut unstable = vec![false; count];
     let mut moves = Vec::new();
@@ -391,6 +425,13 @@ fn make_nodes<S: CellSystem + ?Sized>(
             }
             (None, Some(&g)) => {
                 let (k, x, _) = own[g].clone().unwrap_or((NodeKind::Ring, Vec::new(), true));
+                // The cell holding a fixed point is its attractor's cell even when the
+                // centres spiral round it (complex multipliers give a ring of cells).
+                if let (NodeKind::FixedPoint, Some(c)) = (k, grid.cell_of(&x))
+                    && let Err(at) = attractor_cells.binary_search(&c)
+                {
+                    attractor_cells.insert(at, c);
+                }
                 (k, Some(x))
             }
             (None, None) => (NodeKind::Ring, None),

@@ -81,6 +81,7 @@ sections! {
     "3.4", "a CPG holds the ball's apex" => s3_4_ball_cpg;
     "4.3", "energy scaling of the bouncing ball" => s4_3_ball_energy_scaling;
     "5.1.3", "height control by the adjoint-transformed CPG" => s5_1_3_ball_height_control;
+    "5.2", "the motion graph by cell mapping; transitions between primitives" => s5_2_motion_graph;
     "6.1", "passive walking with knees" => s6_1_kneed_walker;
     "6.2.1", "entrainment: level ground, pushes and pulls" => s6_2_1_entrainment;
     "6.2.2", "retargeting to other bodies and slopes" => s6_2_2_retargeting;
