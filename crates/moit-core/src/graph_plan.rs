@@ -33,7 +33,9 @@
 
 use crate::Error;
 use crate::analysis::{AnalysisError, PoincareMap};
-use crate::cellmap::{CellAxis, CellGrid, CellMap, CellMapOptions, CellSystem, Image, NodeKind, Sink};
+use crate::cellmap::{
+    CellAxis, CellGrid, CellMap, CellMapOptions, CellSystem, Image, NodeKind, Sink,
+};
 use crate::cycle::scenario_cycle;
 use crate::hybrid::{Direction, Jump, Mode, TerminationKind};
 use crate::metrics::MetricsOptions;
@@ -103,6 +105,9 @@ impl GraphAxis {
     }
 }
 
+/// The Poincaré map of a scenario's model.
+type SectionMap = PoincareMap<Box<dyn Model>>;
+
 /// A scenario's cell map, ready to run: the grid, the map, how nodes are named.
 pub struct GraphPlan {
     scenario: Scenario,
@@ -128,10 +133,13 @@ impl GraphPlan {
         let mut indices = Vec::new();
         let mut cell_axes = Vec::new();
         for a in axes {
-            let i = names.iter().position(|n| *n == a.key).ok_or_else(|| Error::UnknownKey {
-                field: format!("axis {}", a.key),
-                allowed: names.join(", "),
-            })?;
+            let i = names
+                .iter()
+                .position(|n| *n == a.key)
+                .ok_or_else(|| Error::UnknownKey {
+                    field: format!("axis {}", a.key),
+                    allowed: names.join(", "),
+                })?;
             if indices.contains(&i) {
                 return Err(Error::Invalid {
                     field: format!("axis {}", a.key),
@@ -167,7 +175,7 @@ impl GraphPlan {
         scenario: &Scenario,
         indices: &[usize],
         names: &[String],
-    ) -> Result<(Vec<f64>, Mode, Option<PoincareMap<Box<dyn Model>>>), Error> {
+    ) -> Result<(Vec<f64>, Mode, Option<SectionMap>), Error> {
         let model = scenario.build()?;
         let spec = model.cycle_spec().ok_or_else(|| Error::Invalid {
             field: "--map".into(),
@@ -192,11 +200,18 @@ impl GraphPlan {
         let base = scenario_cycle(scenario, &MetricsOptions::default())
             .map(|c| c.state)
             .unwrap_or_else(|_| scenario.initial.clone());
-        let map = PoincareMap::new(model, spec.section, spec.mode, &base, &spec.free, scenario.sim)
-            .map_err(|e| Error::Invalid {
-                field: "--map section".into(),
-                message: e.to_string(),
-            })?;
+        let map = PoincareMap::new(
+            model,
+            spec.section,
+            spec.mode,
+            &base,
+            &spec.free,
+            scenario.sim,
+        )
+        .map_err(|e| Error::Invalid {
+            field: "--map section".into(),
+            message: e.to_string(),
+        })?;
         Ok((base, spec.mode, Some(map)))
     }
 

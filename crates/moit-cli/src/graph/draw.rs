@@ -30,7 +30,10 @@ pub fn node_color(map: &CellMap, node: usize) -> RGBColor {
         NodeKind::Outside => RGBColor(200, 200, 200),
         NodeKind::Error => RGBColor(30, 30, 30),
         _ => {
-            let attractors = map.nodes[..node].iter().filter(|n| n.kind.is_attractor()).count();
+            let attractors = map.nodes[..node]
+                .iter()
+                .filter(|n| n.kind.is_attractor())
+                .count();
             DOMAINS[attractors % DOMAINS.len()]
         }
     }
@@ -51,7 +54,14 @@ impl Figure for Picture<'_> {
             Some(a) => (a.lo, a.hi, a.key.as_str()),
             None => (0.0, 1.0, ""),
         };
-        let mut chart = figure::axes(root, (&self.title, 22), [&ax[0].key, ykey], (x0, x1), (y0, y1), false)?;
+        let mut chart = figure::axes(
+            root,
+            (&self.title, 22),
+            [&ax[0].key, ykey],
+            (x0, x1),
+            (y0, y1),
+            false,
+        )?;
         let periodic_red = RGBColor(210, 20, 20);
         chart
             .draw_series((0..grid.len()).map(|c| {
@@ -63,7 +73,11 @@ impl Figure for Picture<'_> {
                     None => (1.0, 0.0),
                 };
                 let base = node_color(self.map, cell.node as usize);
-                let color = if self.map.nodes[cell.node as usize].attractor_cells.binary_search(&c).is_ok() {
+                let color = if self.map.nodes[cell.node as usize]
+                    .attractor_cells
+                    .binary_search(&c)
+                    .is_ok()
+                {
                     periodic_red
                 } else if cell.boundary {
                     RGBColor(base.0 / 2, base.1 / 2, base.2 / 2)
@@ -79,7 +93,9 @@ impl Figure for Picture<'_> {
                 .draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())
                 .map_err(plot_error)?
                 .label(format!("{} ({} cells)", n.label, n.cells))
-                .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 12, y + 6)], color.filled()));
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 6), (x + 12, y + 6)], color.filled())
+                });
         }
         chart
             .configure_series_labels()
@@ -95,9 +111,16 @@ impl Figure for Picture<'_> {
 /// Draw the map into `path` (PNG or SVG).
 pub fn save(path: &Path, scenario: &str, map: &CellMap) -> anyhow::Result<()> {
     if map.grid.dim() > 2 {
-        anyhow::bail!("--png: a cell map of {} axes cannot be drawn (1 or 2)", map.grid.dim());
+        anyhow::bail!(
+            "--png: a cell map of {} axes cannot be drawn (1 or 2)",
+            map.grid.dim()
+        );
     }
     let title = format!("motion graph cells: {scenario} (attractor cells red)");
-    let size = if map.grid.dim() == 1 { (900, 300) } else { (900, 800) };
+    let size = if map.grid.dim() == 1 {
+        (900, 300)
+    } else {
+        (900, 800)
+    };
     figure::save(path, "--png", size, &Picture { map, title })
 }

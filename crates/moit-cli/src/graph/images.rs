@@ -45,7 +45,13 @@ fn parse_target(grid: &CellGrid, text: &str) -> Option<u32> {
 
 /// Read the rows of `path` (none if it does not exist), checking its signature, and cut
 /// off a partial last line.
-pub fn read(path: &Path, grid: &CellGrid, samples: usize, signature: &str, rows: &mut Rows) -> anyhow::Result<()> {
+pub fn read(
+    path: &Path,
+    grid: &CellGrid,
+    samples: usize,
+    signature: &str,
+    rows: &mut Rows,
+) -> anyhow::Result<()> {
     let shown = path.display();
     let Ok(text) = std::fs::read_to_string(path) else {
         return Ok(());
@@ -56,8 +62,12 @@ pub fn read(path: &Path, grid: &CellGrid, samples: usize, signature: &str, rows:
     };
     if complete.len() < text.len() {
         // A row cut short by an interruption: drop it, it is computed again.
-        let f = OpenOptions::new().write(true).open(path).with_context(|| format!("--images {shown}: cannot open"))?;
-        f.set_len(complete.len() as u64).with_context(|| format!("--images {shown}: cannot truncate"))?;
+        let f = OpenOptions::new()
+            .write(true)
+            .open(path)
+            .with_context(|| format!("--images {shown}: cannot open"))?;
+        f.set_len(complete.len() as u64)
+            .with_context(|| format!("--images {shown}: cannot truncate"))?;
     }
     let mut lines = complete.lines();
     match lines.next() {
@@ -69,7 +79,12 @@ pub fn read(path: &Path, grid: &CellGrid, samples: usize, signature: &str, rows:
         ),
     }
     for (k, line) in lines.enumerate().skip(1) {
-        let bad = || anyhow::anyhow!("--images {shown}: line {}: not `cell,targets`: {line}", k + 2);
+        let bad = || {
+            anyhow::anyhow!(
+                "--images {shown}: line {}: not `cell,targets`: {line}",
+                k + 2
+            )
+        };
         let (cell, targets) = line.split_once(',').ok_or_else(bad)?;
         let cell: usize = cell.parse().map_err(|_| bad())?;
         let ids: Option<Vec<u32>> = targets.split(' ').map(|t| parse_target(grid, t)).collect();
@@ -96,7 +111,9 @@ impl Appender {
     /// Open (creating it with its header when new or empty).
     pub fn open(path: &Path, signature: &str) -> anyhow::Result<Self> {
         let shown = path.display();
-        let empty = std::fs::metadata(path).map(|m| m.len() == 0).unwrap_or(true);
+        let empty = std::fs::metadata(path)
+            .map(|m| m.len() == 0)
+            .unwrap_or(true);
         let mut file = OpenOptions::new()
             .create(true)
             .append(true)
@@ -106,7 +123,10 @@ impl Appender {
             file.write_all(format!("{MAGIC}{signature}\ncell,targets\n").as_bytes())
                 .with_context(|| format!("--images {shown}: write failed"))?;
         }
-        Ok(Self { file, path: path.to_path_buf() })
+        Ok(Self {
+            file,
+            path: path.to_path_buf(),
+        })
     }
 
     /// Append one cell's row (one write: an interruption loses at most this row).

@@ -88,14 +88,22 @@ pub struct GraphArgs {
 /// The axes of the flags.
 fn axes(args: &GraphArgs) -> anyhow::Result<Vec<GraphAxis>> {
     let mut out: Vec<GraphAxis> = Vec::new();
-    for (flag, text) in [("--x", Some(&args.x)), ("--y", args.y.as_ref()), ("--z", args.z.as_ref())] {
+    for (flag, text) in [
+        ("--x", Some(&args.x)),
+        ("--y", args.y.as_ref()),
+        ("--z", args.z.as_ref()),
+    ] {
         let Some(text) = text else { continue };
         let r = grid::parse_range(flag, text)?;
         if r.count < 2 {
             bail!("{flag} {text}: N = {} cells: need at least 2", r.count);
         }
-        if !(r.stop > r.start) {
-            bail!("{flag} {text}: the box [{}, {}] has zero or negative width: need A < B", r.start, r.stop);
+        if r.stop.partial_cmp(&r.start) != Some(std::cmp::Ordering::Greater) {
+            bail!(
+                "{flag} {text}: the box [{}, {}] has zero or negative width: need A < B",
+                r.start,
+                r.stop
+            );
         }
         if out.iter().any(|a| a.key == r.key) {
             bail!("{flag} {text}: the key {} is already an axis", r.key);
@@ -110,7 +118,10 @@ fn axes(args: &GraphArgs) -> anyhow::Result<Vec<GraphAxis>> {
 
 /// What the images file's signature says: the same scenario, grid, map and samples.
 fn signature(args: &GraphArgs, axes: &[GraphAxis]) -> String {
-    let axes: Vec<String> = axes.iter().map(|a| format!("{}={}:{}:{}", a.key, a.lo, a.hi, a.n)).collect();
+    let axes: Vec<String> = axes
+        .iter()
+        .map(|a| format!("{}={}:{}:{}", a.key, a.lo, a.hi, a.n))
+        .collect();
     format!(
         "scenario={} sets=[{}] axes=[{}] map={} samples={}",
         args.scenario.scenario,
@@ -139,8 +150,12 @@ pub fn execute(args: &GraphArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         }
     }
     let name = scenario.name.clone();
-    let plan = GraphPlan::new(scenario, &axes, map_kind).map_err(|e| anyhow::anyhow!(flag_of(&e.to_string())))?;
-    let options = CellMapOptions { samples: args.samples, ..CellMapOptions::default() };
+    let plan = GraphPlan::new(scenario, &axes, map_kind)
+        .map_err(|e| anyhow::anyhow!(flag_of(&e.to_string())))?;
+    let options = CellMapOptions {
+        samples: args.samples,
+        ..CellMapOptions::default()
+    };
     let grid = plan.grid().clone();
     let per_cell = options.samples_per_cell(&grid);
     // Outputs are created before the work so that an unwritable one fails at once.
@@ -156,7 +171,15 @@ pub fn execute(args: &GraphArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         .collect();
     let resumed = rows.len();
     let threads = args.threads.count()?;
-    evaluate_into(&plan, &options, &todo, threads, args.images.last(), &signature, &mut rows)?;
+    evaluate_into(
+        &plan,
+        &options,
+        &todo,
+        threads,
+        args.images.last(),
+        &signature,
+        &mut rows,
+    )?;
     if let Some(s) = shard {
         writeln!(
             out,
@@ -165,7 +188,10 @@ pub fn execute(args: &GraphArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             s.n,
             todo.len(),
             resumed,
-            args.images.last().map(|p| p.display().to_string()).unwrap_or_default()
+            args.images
+                .last()
+                .map(|p| p.display().to_string())
+                .unwrap_or_default()
         )?;
         return Ok(());
     }
@@ -200,7 +226,9 @@ fn evaluate_into(
         .num_threads(threads)
         .build()
         .context("cannot start the worker threads")?;
-    let mut appender = images.map(|p| images::Appender::open(p, signature)).transpose()?;
+    let mut appender = images
+        .map(|p| images::Appender::open(p, signature))
+        .transpose()?;
     let bar = ProgressBar::with_draw_target(Some(todo.len() as u64), ProgressDrawTarget::stderr());
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} cells  {per_sec}  ETA {eta}")
@@ -277,7 +305,12 @@ fn write_cells(w: &mut dyn Write, map: &CellMap) -> std::io::Result<()> {
     let mut header: Vec<String> = vec!["cell".into()];
     header.extend(dims[..grid.dim()].iter().map(|d| d.to_string()));
     header.extend(grid.axes().iter().map(|a| a.key.clone()));
-    header.extend(["image", "group", "kind", "steps", "node", "label", "boundary"].map(String::from));
+    header.extend(
+        [
+            "image", "group", "kind", "steps", "node", "label", "boundary",
+        ]
+        .map(String::from),
+    );
     w.write_all(csv_line(&header).as_bytes())?;
     for (c, cell) in map.cells.iter().enumerate() {
         let coords = grid.coords(c);
@@ -300,7 +333,12 @@ fn write_cells(w: &mut dyn Write, map: &CellMap) -> std::io::Result<()> {
 }
 
 /// Nodes, their domains and the edges, one line each.
-fn summary(out: &mut dyn Write, map: &CellMap, computed: usize, resumed: usize) -> anyhow::Result<()> {
+fn summary(
+    out: &mut dyn Write,
+    map: &CellMap,
+    computed: usize,
+    resumed: usize,
+) -> anyhow::Result<()> {
     writeln!(
         out,
         "{} cells ({computed} evaluated, {resumed} resumed), {} nodes, {} edges",
@@ -312,7 +350,12 @@ fn summary(out: &mut dyn Write, map: &CellMap, computed: usize, resumed: usize) 
         let state = n
             .state
             .as_ref()
-            .map(|s| s.iter().map(|v| format!("{v:.5}")).collect::<Vec<_>>().join(", "))
+            .map(|s| {
+                s.iter()
+                    .map(|v| format!("{v:.5}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            })
             .unwrap_or_default();
         writeln!(
             out,

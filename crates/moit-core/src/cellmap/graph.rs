@@ -116,7 +116,11 @@ pub(crate) fn min_push(map: &CellMap, from: usize, to: usize) -> Option<Vec<f64>
         (Some(x), NodeKind::FixedPoint | NodeKind::Rest) if x.len() == axes.len() => {
             vec![x.clone()]
         }
-        _ => node.attractor_cells.iter().map(|&c| grid.centre(c)).collect(),
+        _ => node
+            .attractor_cells
+            .iter()
+            .map(|&c| grid.centre(c))
+            .collect(),
     };
     let span: usize = velocity.iter().map(|&k| axes[k].n).product();
     let mut best: Option<(f64, Vec<f64>)> = None;
@@ -198,6 +202,12 @@ impl MotionGraph {
         if from >= self.nodes.len() || to >= self.nodes.len() {
             return None;
         }
+        if from == to {
+            return Some(vec![from]);
+        }
+        if !self.nodes[from].kind.is_attractor() {
+            return None;
+        }
         let mut before = vec![usize::MAX; self.nodes.len()];
         before[from] = from;
         let mut queue = VecDeque::from([from]);
@@ -205,7 +215,7 @@ impl MotionGraph {
             if n == to {
                 break;
             }
-            if n != from && !self.nodes[n].kind.is_attractor() {
+            if !self.nodes[n].kind.is_attractor() {
                 continue;
             }
             for m in self.neighbours(n) {
@@ -261,7 +271,11 @@ impl MotionGraph {
     pub fn to_dot(&self) -> String {
         let mut s = String::from("graph motion {\n  node [fontname=\"Helvetica\"];\n");
         for n in &self.nodes {
-            let shape = if n.kind.is_attractor() { "ellipse" } else { "box" };
+            let shape = if n.kind.is_attractor() {
+                "ellipse"
+            } else {
+                "box"
+            };
             let _ = writeln!(
                 s,
                 "  n{} [label=\"{}\\n{} ({} cells)\", shape={shape}];",
@@ -282,7 +296,13 @@ impl MotionGraph {
             if let Some(p) = e.min_push {
                 label.push(format!("push {p:.3}"));
             }
-            let _ = writeln!(s, "  n{} -- n{} [label=\"{}\"];", e.a, e.b, label.join(", "));
+            let _ = writeln!(
+                s,
+                "  n{} -- n{} [label=\"{}\"];",
+                e.a,
+                e.b,
+                label.join(", ")
+            );
         }
         s.push_str("}\n");
         s

@@ -88,7 +88,9 @@ impl CellGrid {
         let mut total: usize = 1;
         for a in &axes {
             if !a.lo.is_finite() || !a.hi.is_finite() {
-                return Err(Error::NotFinite { field: format!("axis {}", a.key) });
+                return Err(Error::NotFinite {
+                    field: format!("axis {}", a.key),
+                });
             }
             if a.hi <= a.lo {
                 return Err(Error::Invalid {

@@ -78,7 +78,13 @@ pub enum Sink {
 
 impl Sink {
     /// Every sink, in id order.
-    pub const ALL: [Sink; 5] = [Sink::Fall, Sink::Escape, Sink::Rest, Sink::Outside, Sink::Error];
+    pub const ALL: [Sink; 5] = [
+        Sink::Fall,
+        Sink::Escape,
+        Sink::Rest,
+        Sink::Outside,
+        Sink::Error,
+    ];
 
     /// Its name in files: `fall`, `escape`, `rest`, `outside`, `error`.
     pub fn name(self) -> &'static str {

@@ -236,8 +236,8 @@ fn representatives(grid: &CellGrid, groups: &Groups, roots: &[u32]) -> Vec<u32> 
     let dim = grid.dim();
     let mut sum = vec![0.0; count * dim];
     let mut cells = vec![0usize; count];
-    for g in 0..count {
-        let r = roots[g] as usize;
+    for (g, &root) in roots.iter().enumerate() {
+        let r = root as usize;
         for &c in groups.members[g].iter().filter(|&&c| (c as usize) < n) {
             for (k, v) in grid.centre(c as usize).into_iter().enumerate() {
                 sum[r * dim + k] += v;
@@ -246,8 +246,8 @@ fn representatives(grid: &CellGrid, groups: &Groups, roots: &[u32]) -> Vec<u32> 
         }
     }
     let mut best = vec![(f64::INFINITY, u32::MAX); count];
-    for g in 0..count {
-        let r = roots[g] as usize;
+    for (g, &root) in roots.iter().enumerate() {
+        let r = root as usize;
         for &c in groups.members[g].iter().filter(|&&c| (c as usize) < n) {
             let d: f64 = grid
                 .centre(c as usize)
@@ -301,7 +301,8 @@ pub(crate) fn label<S: CellSystem + ?Sized>(
         if uf.find(g as u32) as usize != g || is_sink_group(g) || lowest[g] as usize >= n {
             continue;
         }
-        let sink_group = |s: Sink| groups.of[n + Sink::ALL.iter().position(|k| *k == s).unwrap_or(0)];
+        let sink_group =
+            |s: Sink| groups.of[n + Sink::ALL.iter().position(|k| *k == s).unwrap_or(0)];
         match refine(system, grid, options, grid.centre(lowest[g] as usize)) {
             Ending::Sink(s) => moves.push((g as u32, sink_group(s))),
             Ending::Unstable(away) => {
@@ -350,9 +351,7 @@ pub(crate) fn label<S: CellSystem + ?Sized>(
     }
     let (node_of_group, nodes) = make_nodes(system, grid, groups, &mut uf, &own);
     // Every group of an unstable set was merged away with it.
-    let unstable: Vec<bool> = (0..count)
-        .map(|g| unstable[roots0[g] as usize])
-        .collect();
+    let unstable: Vec<bool> = (0..count).map(|g| unstable[roots0[g] as usize]).collect();
     (node_of_group, nodes, unstable)
 }
 
@@ -473,7 +472,12 @@ pub(crate) fn finish(nodes: Vec<Node>, cell_node: &mut [u32]) -> (Vec<Node>, Vec
     }
     // Sinks after the attractors, in sink order.
     let mut order: Vec<usize> = (0..kept.len()).collect();
-    order.sort_by_key(|&i| (!kept[i].kind.is_attractor() || kept[i].kind == NodeKind::Rest, i));
+    order.sort_by_key(|&i| {
+        (
+            !kept[i].kind.is_attractor() || kept[i].kind == NodeKind::Rest,
+            i,
+        )
+    });
     let mut back = vec![0u32; kept.len()];
     for (new, &old) in order.iter().enumerate() {
         back[old] = new as u32;

@@ -100,7 +100,10 @@ pub(crate) const INFO: ModelInfo = ModelInfo {
     ground: Ground::None,
     scenarios: &[
         ("duffing", include_str!("../../scenarios/duffing.toml")),
-        ("double-well", include_str!("../../scenarios/double-well.toml")),
+        (
+            "double-well",
+            include_str!("../../scenarios/double-well.toml"),
+        ),
     ],
     build: |p, _| Ok(Box::new(Duffing::from_params(p))),
     initial: |_, _| (0, vec![1.0, 0.0]),

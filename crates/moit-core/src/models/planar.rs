@@ -54,9 +54,23 @@ impl HybridSystem for FourBasins {
 
 /// Parameter table of [`RingCycle`].
 pub const RING_CYCLE_PARAMS: &[ParamSpec] = &[
-    ParamSpec::new("mu", "1/s", -0.5, -2.0, 2.0, "linear radial rate (< 0: the origin is stable)"),
+    ParamSpec::new(
+        "mu",
+        "1/s",
+        -0.5,
+        -2.0,
+        2.0,
+        "linear radial rate (< 0: the origin is stable)",
+    ),
     ParamSpec::new("c3", "1/s", 2.0, 0.0, 10.0, "cubic radial rate"),
-    ParamSpec::new("c5", "1/s", 1.0, 0.01, 10.0, "quintic radial rate (> 0: bounded)"),
+    ParamSpec::new(
+        "c5",
+        "1/s",
+        1.0,
+        0.01,
+        10.0,
+        "quintic radial rate (> 0: bounded)",
+    ),
     ParamSpec::new("omega", "rad/s", 1.0, -10.0, 10.0, "angular rate"),
 ];
 
@@ -118,7 +132,10 @@ pub(crate) const FOUR_BASINS_INFO: ModelInfo = ModelInfo {
     dof: None,
     motion: Motion::Oscillate,
     ground: Ground::None,
-    scenarios: &[("four-basins", include_str!("../../scenarios/four-basins.toml"))],
+    scenarios: &[(
+        "four-basins",
+        include_str!("../../scenarios/four-basins.toml"),
+    )],
     build: |p, _| Ok(Box::new(FourBasins { a: p.get("a") })),
     initial: |_, _| (0, vec![0.3, -0.2]),
     cycle: super::without_cycle,
@@ -133,7 +150,10 @@ pub(crate) const RING_CYCLE_INFO: ModelInfo = ModelInfo {
     dof: None,
     motion: Motion::Oscillate,
     ground: Ground::None,
-    scenarios: &[("ring-cycle", include_str!("../../scenarios/ring-cycle.toml"))],
+    scenarios: &[(
+        "ring-cycle",
+        include_str!("../../scenarios/ring-cycle.toml"),
+    )],
     build: |p, _| {
         Ok(Box::new(RingCycle {
             mu: p.get("mu"),
@@ -171,7 +191,12 @@ mod tests {
 
     #[test]
     fn the_ring_radii_are_the_closed_form() {
-        let r = RingCycle { mu: -0.5, c3: 2.0, c5: 1.0, omega: 1.0 };
+        let r = RingCycle {
+            mu: -0.5,
+            c3: 2.0,
+            c5: 1.0,
+            omega: 1.0,
+        };
         let (u, s) = r.radii().unwrap();
         assert!((u - (1.0 - 0.5f64.sqrt()).sqrt()).abs() < 1e-12);
         assert!((s - (1.0 + 0.5f64.sqrt()).sqrt()).abs() < 1e-12);

@@ -1,4 +1,4 @@
-//! Cell-to-cell mapping on the reference portraits (SPEC-CH5-7-8 AC-MG-1..3): the four
+//! Thesis 5.2: cell-to-cell mapping on the reference portraits (SPEC-CH5-7-8 AC-MG-1..3): the four
 //! basins, the damped double well, the focus inside a limit cycle.
 
 use moit::cellmap::{CellMap, CellMapOptions, NodeKind};
@@ -7,16 +7,21 @@ use moit::scenario::Scenario;
 
 fn map_of(name: &str, axes: &[GraphAxis], map: MapKind, samples: usize) -> CellMap {
     let plan = GraphPlan::new(Scenario::builtin(name).unwrap(), axes, map).unwrap();
-    let options = CellMapOptions { samples, ..CellMapOptions::default() };
+    let options = CellMapOptions {
+        samples,
+        ..CellMapOptions::default()
+    };
     plan.label(CellMap::compute(&plan, plan.grid().clone(), &options))
 }
 
 #[test]
 fn four_basins_are_the_quadrants_joined_in_a_four_cycle() {
     for n in [100, 101] {
-        let axes = [GraphAxis::new("x", -2.0, 2.0, n), GraphAxis::new("y", -2.0, 2.0, n)];
+        let axes = [
+            GraphAxis::new("x", -2.0, 2.0, n),
+            GraphAxis::new("y", -2.0, 2.0, n),
+        ];
         let map = map_of("four-basins", &axes, MapKind::Time(1.0), 1);
-        eprintln!("n={n}: {:?}", map.nodes.iter().map(|k| (&k.label, k.cells, &k.state)).collect::<Vec<_>>());
         assert_eq!(map.nodes.len(), 4, "n = {n}");
         for node in &map.nodes {
             assert_eq!(node.kind, NodeKind::FixedPoint);
@@ -33,8 +38,12 @@ fn four_basins_are_the_quadrants_joined_in_a_four_cycle() {
         }
         assert_eq!(map.edges.len(), 4);
         for e in &map.edges {
-            let (a, b) = (map.nodes[e.a].state.clone().unwrap(), map.nodes[e.b].state.clone().unwrap());
-            let differ = (a[0].signum() != b[0].signum()) as u8 + (a[1].signum() != b[1].signum()) as u8;
+            let (a, b) = (
+                map.nodes[e.a].state.clone().unwrap(),
+                map.nodes[e.b].state.clone().unwrap(),
+            );
+            let differ =
+                (a[0].signum() != b[0].signum()) as u8 + (a[1].signum() != b[1].signum()) as u8;
             assert_eq!(differ, 1, "no diagonal edges");
         }
     }
@@ -43,10 +52,11 @@ fn four_basins_are_the_quadrants_joined_in_a_four_cycle() {
 #[test]
 fn the_damped_double_well_has_two_equal_spiral_basins() {
     let n = 200;
-    let axes = [GraphAxis::new("q", -2.0, 2.0, n), GraphAxis::new("q_dot", -2.0, 2.0, n)];
+    let axes = [
+        GraphAxis::new("q", -2.0, 2.0, n),
+        GraphAxis::new("q_dot", -2.0, 2.0, n),
+    ];
     let map = map_of("double-well", &axes, MapKind::Time(0.5), 1);
-    eprintln!("{:?}", map.nodes.iter().map(|k| (&k.label, k.cells, &k.state)).collect::<Vec<_>>());
-    eprintln!("{:?}", map.edges);
     assert_eq!(map.nodes.len(), 2);
     assert_eq!(map.edges.len(), 1);
     let (a, b) = (map.nodes[0].cells as f64, map.nodes[1].cells as f64);
@@ -56,9 +66,11 @@ fn the_damped_double_well_has_two_equal_spiral_basins() {
 #[test]
 fn the_focus_domain_is_the_disc_inside_the_unstable_cycle() {
     for n in [100, 101] {
-        let axes = [GraphAxis::new("x", -2.0, 2.0, n), GraphAxis::new("y", -2.0, 2.0, n)];
+        let axes = [
+            GraphAxis::new("x", -2.0, 2.0, n),
+            GraphAxis::new("y", -2.0, 2.0, n),
+        ];
         let map = map_of("ring-cycle", &axes, MapKind::Time(1.0), 1);
-        eprintln!("{:?}", map.nodes.iter().map(|k| (&k.label, k.cells, &k.state, k.cell_period)).collect::<Vec<_>>());
         assert_eq!(map.nodes.len(), 2, "n = {n}");
         let focus = map.node_named("equilibrium").unwrap();
         let cycle = map.node_named("limit cycle").unwrap();
@@ -66,7 +78,6 @@ fn the_focus_domain_is_the_disc_inside_the_unstable_cycle() {
         let area = focus.cells as f64 * w * w;
         let ru2 = 1.0 - 0.5f64.sqrt();
         let exact = std::f64::consts::PI * ru2;
-        eprintln!("area {area} vs {exact}");
         assert!((area - exact).abs() / exact < 0.05);
         assert!(cycle.cell_period > 1);
         assert_eq!(map.edges.len(), 1);
@@ -86,42 +97,64 @@ fn the_rimless_wheel_rests_rolls_or_lifts_off() {
     let liftoff = (g * (3.0 * (gamma + alpha).cos() - 2.0 * (gamma - alpha).cos())).sqrt();
     let roll = &map.nodes[0];
     let rest_edge = map.edges.iter().find(|e| e.a == 0 && e.b == 1).unwrap();
-    assert!((rest_edge.min_push_back.unwrap() - min).abs() <= w, "{rest_edge:?}");
+    assert!(
+        (rest_edge.min_push_back.unwrap() - min).abs() <= w,
+        "{rest_edge:?}"
+    );
     assert!(((map.nodes[1].cells as f64) * w - min).abs() <= w);
     assert!(((map.nodes[2].cells as f64) * w - (3.5 - liftoff)).abs() <= w);
     let star = roll.state.as_ref().unwrap()[0];
-    assert!((star - 1.0955).abs() < 1e-3 && roll.attractor_cells.iter().any(|&c| map.grid.axes()[0].index_of(star) == Some(c)));
+    assert!(
+        (star - 1.0955).abs() < 1e-3
+            && roll
+                .attractor_cells
+                .iter()
+                .any(|&c| map.grid.axes()[0].index_of(star) == Some(c))
+    );
     assert!(map.edges.iter().any(|e| (e.a, e.b) == (0, 2)));
-    assert!(!map.edges.iter().any(|e| (e.a, e.b) == (1, 2)), "rest and escape do not border");
+    assert!(
+        !map.edges.iter().any(|e| (e.a, e.b) == (1, 2)),
+        "rest and escape do not border"
+    );
 }
 
-
-
 #[test]
-fn probe_walker() {
-    use moit::cellmap::CellSystem;
-    let plan = GraphPlan::new(Scenario::builtin("simplest-walker").unwrap(), &[GraphAxis::new("theta", 0.1, 0.3, 60), GraphAxis::new("theta_dot", -0.35, -0.05, 60)], MapKind::Section).unwrap();
-    for v in [[0.20031, -0.19983], [0.2, -0.2], [0.18, -0.18]] {
-        eprintln!("{v:?}: {:?} {:?}", plan.image(&v), plan.state_at(&v));
+fn the_generalised_mapping_splits_the_border_cells() {
+    // x' = x - x^3 on [-2, 2] at T = 1 with 4 samples per cell: 2 attractors; the border
+    // at 0 is a cell edge at an even count, so no cell is split; at an odd count the
+    // middle cell is split half and half.
+    for (n, split) in [(40, 0), (41, 1)] {
+        let axes = [
+            GraphAxis::new("x", -2.0, 2.0, n),
+            GraphAxis::new("y", 0.5, 1.5, 2),
+        ];
+        let map = map_of("four-basins", &axes, MapKind::Time(1.0), 4);
+        let attractors = map.nodes.iter().filter(|k| k.kind.is_attractor()).count();
+        assert_eq!(attractors, 2, "n = {n}");
+        let boundary = map.cells.iter().filter(|c| c.boundary).count();
+        assert_eq!(boundary, 2 * split, "n = {n}");
+        if split == 1 {
+            let e = &map.edges[0];
+            assert_eq!(e.boundary_cells, 2);
+            assert!((e.tipping.unwrap() - 0.5).abs() < 1e-9, "{e:?}");
+        }
     }
 }
 
 #[test]
-fn probe_walker_map() {
-    let map = map_of("simplest-walker", &[GraphAxis::new("theta", 0.17, 0.23, 40), GraphAxis::new("theta_dot", -0.23, -0.17, 40)], MapKind::Section, 1);
-    eprintln!("{:?}", map.nodes);
-    let c = map.grid.cell_of(&[0.20031, -0.19983]).unwrap();
-    eprintln!("{:?}", map.cells[c]);
-    let mut g = map.cells[c].image; for _ in 0..5 { if let moit::cellmap::Target::Cell(d) = g { eprintln!("-> {d} {:?}", map.cells[d]); g = map.cells[d].image; } }
-}
-
-#[test]
-fn probe_stance() {
-    use moit::cellmap::CellSystem;
-    let mut s = Scenario::builtin("stance").unwrap();
-    let mut p = s.params.clone(); p.set("speed", 1.5).unwrap(); s.set_params(p).unwrap();
-    let plan = GraphPlan::new(s, &[GraphAxis::new("q", -0.35, 0.35, 40), GraphAxis::new("q_dot", -1.5, 1.5, 40)], MapKind::Time(1.0)).unwrap();
-    for v in [[0.0, 0.1], [0.05, 0.0]] {
-        eprintln!("{v:?}: {:?} {:?}", plan.image(&v), plan.state_at(&v));
-    }
+fn paths_follow_the_edges_and_stop_at_terminal_nodes() {
+    let axes = [GraphAxis::new("theta_dot", 0.0, 3.5, 70)];
+    let graph = map_of("rimless-wheel", &axes, MapKind::Section, 1).graph();
+    let (roll, rest, escape) = (
+        graph.node("roll").unwrap(),
+        graph.node("rest").unwrap(),
+        graph.node("escape").unwrap(),
+    );
+    assert_eq!(graph.path(rest, escape), Some(vec![rest, roll, escape]));
+    assert_eq!(
+        graph.path(escape, rest),
+        None,
+        "nothing leaves a terminal node"
+    );
+    assert!(graph.to_dot().contains("n0 -- n1"));
 }
