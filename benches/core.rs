@@ -251,8 +251,64 @@ fn registry(c: &mut Criterion) {
     g.finish();
 }
 
+/// The motion graph of the simplest walker's post-strike map on a 200 x 200 grid: the
+/// build (Hsu's unravelling, merging and labelling, edges) from the 40,000 cells' images,
+/// and one cell's image beside one `moit basin` cell at the same point.
+fn cellmap(c: &mut Criterion) {
+    use moit::basin_plan::{Axis, BasinPlan, Target};
+    use moit::cellmap::{self, CellMap, CellMapOptions};
+    use moit::graph_plan::{GraphAxis, GraphPlan, MapKind};
+    use moit::metrics::MetricsOptions;
+    use moit::scenario::Scenario;
+
+    let walker = Scenario::builtin("simplest-walker").unwrap();
+    let axes = [
+        GraphAxis::new("theta", 0.17, 0.23, 200),
+        GraphAxis::new("theta_dot", -0.23, -0.17, 200),
+    ];
+    let plan = GraphPlan::new(walker.clone(), &axes, MapKind::Section).unwrap();
+    let options = CellMapOptions::default();
+    let grid = plan.grid().clone();
+    let images: Vec<u32> = (0..grid.len())
+        .flat_map(|k| cellmap::evaluate(&plan, &grid, &options, k))
+        .collect();
+    let mut g = c.benchmark_group("cellmap");
+    g.sample_size(10);
+    g.bench_function("build 200x200 simplest-walker", |b| {
+        b.iter(|| {
+            black_box(
+                CellMap::build(&plan, grid.clone(), &options, &images)
+                    .nodes
+                    .len(),
+            )
+        })
+    });
+    let cell = grid.cell_of(&[0.195, -0.205]).unwrap();
+    g.bench_function("image of one cell", |b| {
+        b.iter(|| black_box(cellmap::evaluate(&plan, &grid, &options, cell)))
+    });
+    let axis = |i: usize, key: &str, lo: f64, hi: f64| Axis {
+        target: Target::State(i, key.into()),
+        start: lo,
+        stop: hi,
+        count: 200,
+    };
+    let basin = BasinPlan::new(
+        walker,
+        axis(0, "theta", 0.17, 0.23),
+        axis(2, "theta_dot", -0.23, -0.17),
+        MetricsOptions::default(),
+    )
+    .unwrap();
+    g.bench_function("basin cell at the same point", |b| {
+        b.iter(|| black_box(basin.cell(cell)))
+    });
+    g.finish();
+}
+
 criterion_group!(
     benches,
+    cellmap,
     rhs,
     integrate,
     events,

@@ -369,15 +369,12 @@ fn summary(
     }
     for e in &map.edges {
         let push = |p: Option<f64>| p.map_or("-".to_string(), |v| format!("{v:.4}"));
+        let (a, b) = (&map.nodes[e.a].label, &map.nodes[e.b].label);
         writeln!(
             out,
-            "  edge {} -- {}: {} shared faces, min_push {} -> {}, {} <- {}",
-            map.nodes[e.a].label,
-            map.nodes[e.b].label,
+            "  edge {a} -- {b}: {} shared faces, min_push {a} -> {b} {}, {b} -> {a} {}",
             e.shared_faces,
-            map.nodes[e.b].label,
             push(e.min_push),
-            map.nodes[e.a].label,
             push(e.min_push_back)
         )?;
     }
