@@ -54,12 +54,18 @@
 //! assert_eq!(sw.switches().len(), 2);
 //! ```
 
+mod cpg_switch;
 mod go;
+mod offset_pulse;
 pub mod plan;
 mod rows;
 mod stop;
 mod watch;
 
+pub use cpg_switch::{CpgSwitch, CpgSwitchReport, SectionMeasure, ball_apex, switch_parameters};
+pub use offset_pulse::{
+    OffsetPulse, OffsetPulseReport, PulseBisection, PulseEnd, PulseFate, PulseStart,
+};
 pub use plan::{GoSettings, Planned, Request, StopSettings, VelocityRule};
 pub use rows::{JourneyRow, write_rows_csv};
 
