@@ -31,20 +31,6 @@
 //! start from. **[choice]** The target defaults to B's own settled measure (B run from
 //! its scenario's initial state through `settle` crossings) within 0.01; AC-TR-1 sets
 //! 15 ± 0.01.
-//!
-//! ```
-//! use moit_core::transition::CpgSwitch;
-//!
-//! let s = CpgSwitch::builtin("ball-cpg", "ball-cpg-height-15")
-//!     .unwrap()
-//!     .settle(15)
-//!     .within(12)
-//!     .target(15.0, 0.05);
-//! let r = &s.sweep(&[0.5]).unwrap()[0];
-//! // Half a period after a bounce the ball is at its apex, 5 m up.
-//! assert!((r.state[0] - 5.0).abs() < 0.05, "{r:?}");
-//! assert_eq!(r.measures.len(), 12);
-//! ```
 
 use crate::Error;
 use crate::analysis::Section;
@@ -73,6 +59,20 @@ pub fn ball_apex(params: &Params, x: &[f64]) -> f64 {
 /// Switch scenario A's parameters to scenario B's (one model) at a phase of A's settled
 /// cycle, the state kept, and judge whether the motion settles on B's cycle. See the
 /// module docs for the procedure.
+///
+/// ```
+/// use moit_core::transition::CpgSwitch;
+///
+/// let s = CpgSwitch::builtin("ball-cpg", "ball-cpg-height-15")
+///     .unwrap()
+///     .settle(15)
+///     .within(12)
+///     .target(15.0, 0.05);
+/// let r = &s.sweep(&[0.5]).unwrap()[0];
+/// // Half a period after a bounce the ball is at its apex, 5 m up.
+/// assert!((r.state[0] - 5.0).abs() < 0.05, "{r:?}");
+/// assert_eq!(r.measures.len(), 12);
+/// ```
 #[derive(Debug, Clone)]
 pub struct CpgSwitch {
     from: Scenario,
@@ -351,6 +351,20 @@ impl CpgSwitch {
 /// time, mode and whole state kept; the options are `sim`'s. This is the switch itself,
 /// for a front that switches a run it is showing. Refused (an error) when `to` is a
 /// scenario of another model or its model does not accept the state.
+///
+/// ```
+/// use moit_core::scenario::Scenario;
+/// use moit_core::transition::switch_parameters;
+///
+/// let high = Scenario::builtin("ball-cpg-height-15").unwrap();
+/// let mut sim = high.simulation().unwrap();
+/// sim.run_until(1.0, &mut ());
+/// // The apex-5 CPG takes over mid-flight, the ball and CPG state as they are.
+/// let low = switch_parameters(&sim, &Scenario::builtin("ball-cpg").unwrap()).unwrap();
+/// assert_eq!((low.time(), low.state()), (sim.time(), sim.state()));
+/// // Another model's parameters are refused.
+/// assert!(switch_parameters(&sim, &Scenario::builtin("rimless-wheel").unwrap()).is_err());
+/// ```
 pub fn switch_parameters(
     sim: &Simulation<Box<dyn Model>>,
     to: &Scenario,

@@ -36,26 +36,13 @@
 //! `γ + b`), an exact symmetry that moves the basins together with the state, so it
 //! cannot carry a state into another basin, and its range is ±0.15 rad. Here the ground
 //! stays and the portrait moves by `-b` (the registry's sign convention, reversed so that
-//! `b > 0` is downhill as in the thesis's form). **[choice]** The reverse pulse is removed
+//! `b > 0` is downhill as in the thesis's form). The torque shapes the plain-gravity
+//! potential, so on a wheel with its own speed control `eps ≠ 0` the pulsed flow is only
+//! close to that of slope `γ + b`. **[choice]** The reverse pulse is removed
 //! at the first strike, in either direction, whose post-jump `θ̇` (signed) is below
 //! `θ̇_min`. **[choice]** The bisection assumes one threshold between "rests" and "rolls"
 //! (the pulse's torque only adds energy while the wheel rolls forward, `u θ̇ > 0`); the
 //! bracket it returns was simulated at both ends.
-//!
-//! ```
-//! use moit_core::models::RimlessWheel;
-//! use moit_core::transition::{OffsetPulse, PulseFate};
-//!
-//! let wheel = RimlessWheel::default();
-//! // Without a pulse the wheel stays on its two spokes.
-//! let still = OffsetPulse::new(wheel).run().unwrap();
-//! assert_eq!(still.fate, PulseFate::Rest);
-//! assert!(!still.moved);
-//! // A pulse b = 0.4 for a second starts it rolling.
-//! let r = OffsetPulse::new(wheel).offset(0.4).for_duration(1.0).run().unwrap();
-//! assert_eq!(r.fate, PulseFate::Rolling, "{r:?}");
-//! assert!(r.error.unwrap() < 1e-6);
-//! ```
 
 use crate::Error;
 use crate::hybrid::{HybridSystem, Mode};
@@ -110,6 +97,21 @@ pub enum PulseFate {
 
 /// An offset pulse on a rimless wheel: a builder, [`OffsetPulse::run`] and
 /// [`OffsetPulse::minimal_duration`]. See the module docs.
+///
+/// ```
+/// use moit_core::models::RimlessWheel;
+/// use moit_core::transition::{OffsetPulse, PulseFate};
+///
+/// let wheel = RimlessWheel::default();
+/// // Without a pulse the wheel stays on its two spokes.
+/// let still = OffsetPulse::new(wheel).run().unwrap();
+/// assert_eq!(still.fate, PulseFate::Rest);
+/// assert!(!still.moved);
+/// // A pulse b = 0.4 for a second starts it rolling.
+/// let r = OffsetPulse::new(wheel).offset(0.4).for_duration(1.0).run().unwrap();
+/// assert_eq!(r.fate, PulseFate::Rolling, "{r:?}");
+/// assert!(r.error.unwrap() < 1e-6);
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct OffsetPulse {
     wheel: RimlessWheel,
