@@ -4,6 +4,9 @@
 
 /// `(section, start of the quantity)` of the rows where moit disagrees with the thesis:
 ///
+/// - 5.2: switching the ball's CPG from the apex-5 to the apex-15 parameters exactly at
+///   the bounce (phase 0) puts the ball below the new paddle's position: the switch is
+///   refused as an invalid state; at the 7 other phases it reaches 15 within 31 bounces.
 /// - 6.2.1: after a push or a pull on level ground the entrained walker's rhythm is back
 ///   within 2% in at most 5 steps, but its step length needs 6-17 steps to stay within
 ///   5% (the level gait's slow speed mode, |λ| = 0.876); the thesis sees the whole gait
@@ -26,6 +29,7 @@
 ///   too fast for the stance leg and the knee hyperextends (the level gait recovers
 ///   pulls of at most +0.05 rad/s on q̇1, 6.2.1). The `scaled` rule is exact at any pace.
 const KNOWN: &[(&str, &str)] = &[
+    ("5.2", "AC-TR-1: CPG switch 5 → 15 at phase 0.000"),
     ("7.3", "support-leg go: start speeds"),
     ("6.2.1", "steps until the step length stays within"),
     ("6.2.2", "alpha_m = 0.3 "),

@@ -55,8 +55,7 @@ use crate::scenario::Scenario;
 use crate::sim::{EventLog, Simulation, Trace};
 
 mod basin;
-// AC-TR-1 and AC-TR-2's rows, for section 5.2's experiment (to come) to list.
-#[allow(dead_code)]
+// AC-TR-1 and AC-TR-2's rows, which section 5.2's experiment lists after AC-MG-1..6.
 mod s5_2_transitions;
 
 pub use basin::{stance_rate_basin, velocity_basin, velocity_basin_of};

@@ -255,6 +255,7 @@ pub(super) fn run() -> Result<Experiment, Error> {
     wheel(&mut rows, 0.5)?;
     simplest(&mut rows)?;
     stance(&mut rows)?;
+    rows.extend(super::s5_2_transitions::rows()?);
     Ok(Experiment {
         section: "5.2",
         claim: "cell mapping finds the motion primitives and the graph of their bordering basins",
