@@ -349,16 +349,50 @@ pub(crate) fn label<S: CellSystem + ?Sized>(
             }
         }
     }
-    let (node_of_group, nodes) = make_nodes(system, grid, groups, &mut uf, &own);
+    let (node_of_group, nodes) = make_nodes(system, grid, options, groups, &mut uf, &own);
     // Every group of an unstable set was merged away with it.
     let unstable: Vec<bool> = (0..count).map(|g| unstable[roots0[g] as usize]).collect();
     (node_of_group, nodes, unstable)
+}
+
+/// The distinct cells an attractor's orbit visits: a fixed point's cell, a period-p
+/// orbit's p cells (the cells hold the attractor even when the centres spiral round it,
+/// as complex multipliers make them); none for a ring.
+fn orbit_cells<S: CellSystem + ?Sized>(
+    system: &S,
+    grid: &CellGrid,
+    options: &CellMapOptions,
+    kind: NodeKind,
+    x: &[f64],
+) -> Vec<usize> {
+    let p = match kind {
+        NodeKind::FixedPoint => 1,
+        NodeKind::Periodic(p) => p,
+        _ => return Vec::new(),
+    };
+    let mut cells = Vec::with_capacity(p);
+    let mut z = x.to_vec();
+    for k in 0..p {
+        if let Some(c) = grid.cell_of(&z)
+            && !cells.contains(&c)
+        {
+            cells.push(c);
+        }
+        if k + 1 < p {
+            match settle(system, grid, &z, options.reentry) {
+                Ok(y) => z = y,
+                Err(_) => break,
+            }
+        }
+    }
+    cells
 }
 
 /// One node per merged set, in order of the set's lowest cell (sinks last).
 fn make_nodes<S: CellSystem + ?Sized>(
     system: &S,
     grid: &CellGrid,
+    options: &CellMapOptions,
     groups: &Groups,
     uf: &mut UnionFind,
     own: &[Option<(NodeKind, Vec<f64>, bool)>],
@@ -402,7 +436,7 @@ fn make_nodes<S: CellSystem + ?Sized>(
             .map(|c| c as usize)
             .collect();
         attractor_cells.sort_unstable();
-        let cell_period = members
+        let mut cell_period = members
             .iter()
             .filter(|&&g| !groups.members[g].is_empty())
             .map(|&g| groups.members[g].len())
@@ -424,12 +458,14 @@ fn make_nodes<S: CellSystem + ?Sized>(
             }
             (None, Some(&g)) => {
                 let (k, x, _) = own[g].clone().unwrap_or((NodeKind::Ring, Vec::new(), true));
-                // The cell holding a fixed point is its attractor's cell even when the
-                // centres spiral round it (complex multipliers give a ring of cells).
-                if let (NodeKind::FixedPoint, Some(c)) = (k, grid.cell_of(&x))
-                    && let Err(at) = attractor_cells.binary_search(&c)
-                {
-                    attractor_cells.insert(at, c);
+                let orbit = orbit_cells(system, grid, options, k, &x);
+                for c in &orbit {
+                    if let Err(at) = attractor_cells.binary_search(c) {
+                        attractor_cells.insert(at, *c);
+                    }
+                }
+                if !orbit.is_empty() {
+                    cell_period = orbit.len();
                 }
                 (k, Some(x))
             }

@@ -217,6 +217,63 @@ fn simplest(rows: &mut Vec<Comparison>) -> Result<(), Error> {
     Ok(())
 }
 
+/// The simplest walker's gait at `slope`, found from `start` (continuation).
+fn gait_at(slope: f64, start: &[f64]) -> Result<crate::cycle::Cycle, Error> {
+    let s = scenario("simplest-walker", &[("slope", slope)])?;
+    let model = s.build()?;
+    let spec = model.cycle_spec().ok_or_else(|| Error::Invalid {
+        field: "simplest-walker".into(),
+        message: "no cycle spec".into(),
+    })?;
+    let options = crate::metrics::MetricsOptions::default();
+    crate::cycle::find_cycle(model.as_ref(), &spec, spec.mode, start, s.sim, None, &options)
+        .map_err(|e| Error::Invalid { field: format!("gait at slope {slope}"), message: e.to_string() })
+}
+
+/// AC-MG-5's second half: past the first period doubling (|λ| = 1, bisected on the
+/// slope along the continued gait) the gait node is a period-2 gait of cell period 2.
+fn period_doubling(rows: &mut Vec<Comparison>) -> Result<(), Error> {
+    let mut stable = (0.009, gait_at(0.009, &scenario("simplest-walker", &[])?.initial)?);
+    let mut unstable = None;
+    while unstable.is_none() && stable.0 < 0.03 {
+        let next = stable.0 + 0.001;
+        let c = gait_at(next, &stable.1.state)?;
+        if c.max_abs_multiplier() < 1.0 {
+            stable = (next, c);
+        } else {
+            unstable = Some(next);
+        }
+    }
+    let Some(mut bad) = unstable else {
+        rows.push(check("MG-5: a period doubling of the gait below slope 0.03", "none found".into(), "one", false));
+        return Ok(());
+    };
+    while bad - stable.0 > 1e-6 {
+        let mid = 0.5 * (stable.0 + bad);
+        let c = gait_at(mid, &stable.1.state)?;
+        if c.max_abs_multiplier() < 1.0 {
+            stable = (mid, c);
+        } else {
+            bad = mid;
+        }
+    }
+    let pd = 0.5 * (stable.0 + bad);
+    rows.push(check("MG-5: first period doubling of the gait (|λ| = 1), slope", format!("{pd:.6}"), "bisected (Garcia et al. 1998: about 0.015)", (0.012..0.02).contains(&pd)));
+    let past = pd + 0.0005;
+    let y = &stable.1.fixed_point.y;
+    let (t, td) = (y[0], y[2]);
+    let axes = [GraphAxis::new("theta", t - 0.015, t + 0.015, 60), GraphAxis::new("theta_dot", td - 0.015, td + 0.015, 60)];
+    let (_, map) = graph("simplest-walker", &[("slope", past)], &axes, MapKind::Section)?;
+    let gait = map.nodes.iter().find(|n| n.kind.is_attractor());
+    rows.push(check(
+        format!("MG-5: slope {past:.5} (past it): the gait node's label and cell period"),
+        gait.map_or("no gait".into(), |g| format!("{}, cell period {}", g.label, g.cell_period)),
+        "period-2 gait, cell period 2",
+        gait.is_some_and(|g| g.label == "period-2 gait" && g.cell_period == 2),
+    ));
+    Ok(())
+}
+
 /// The extent along q_dot of `node`'s domain, in cells, per q column.
 fn extents(map: &CellMap, node: usize) -> Vec<usize> {
     let ax = map.grid.axes();
@@ -254,6 +311,7 @@ pub(super) fn run() -> Result<Experiment, Error> {
     wheel(&mut rows, 0.0)?;
     wheel(&mut rows, 0.5)?;
     simplest(&mut rows)?;
+    period_doubling(&mut rows)?;
     stance(&mut rows)?;
     rows.extend(super::s5_2_transitions::rows()?);
     Ok(Experiment {
