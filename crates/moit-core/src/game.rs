@@ -218,6 +218,47 @@ impl Character {
         self.switcher.primitive()
     }
 
+    /// The path through a motion graph from the character's node (`gait` while it
+    /// walks, `stance` while it stands) to the node labelled `target`: the nodes' labels
+    /// and, for each step, the transition that performs it (the edge's, or `push` for a
+    /// border crossed by the smallest push). `None` when no path leads there.
+    ///
+    /// ```
+    /// use moit_core::cellmap::{Edge, MotionGraph, Node, NodeKind};
+    /// use moit_core::game::Character;
+    /// use moit_core::scenario::Scenario;
+    ///
+    /// let node = |id, label: &str, kind| Node { id, label: label.into(), kind, cells: 0,
+    ///     attractor_cells: vec![], state: None, cell_period: 1, period_s: None };
+    /// let graph = MotionGraph {
+    ///     nodes: vec![node(0, "gait", NodeKind::FixedPoint), node(1, "stance", NodeKind::FixedPoint)],
+    ///     edges: vec![Edge::transition(0, 1, "stop / go")],
+    /// };
+    /// let walker = Character::new(&Scenario::builtin("kneed-walker-cpg").unwrap(), 0.01).unwrap();
+    /// let path = walker.path_to(&graph, "stance").unwrap();
+    /// assert_eq!(path, [("gait".to_string(), String::new()), ("stance".into(), "stop / go".into())]);
+    /// ```
+    pub fn path_to(
+        &self,
+        graph: &crate::cellmap::MotionGraph,
+        target: &str,
+    ) -> Option<Vec<(String, String)>> {
+        let here = match self.primitive() {
+            Primitive::Walk => "gait",
+            Primitive::Stand => "stance",
+        };
+        let path = graph.path(graph.node(here)?, graph.node(target)?)?;
+        let mut out = vec![(graph.nodes[path[0]].label.clone(), String::new())];
+        for w in path.windows(2) {
+            let via = graph
+                .edge(w[0], w[1])
+                .map(|e| e.transition.clone().unwrap_or_else(|| "push".into()))
+                .unwrap_or_default();
+            out.push((graph.nodes[w[1]].label.clone(), via));
+        }
+        Some(out)
+    }
+
     /// Requests refused, and why.
     pub fn messages(&self) -> &[String] {
         self.switcher.messages()

@@ -302,6 +302,24 @@ fn stance(rows: &mut Vec<Comparison>) -> Result<(), Error> {
     Ok(())
 }
 
+/// AC-MG-6's second half: the stance joins the walker's graph, the gait and the stance
+/// joined by the stop and go the journey `stance-go` performs.
+fn joined(rows: &mut Vec<Comparison>) -> Result<(), Error> {
+    let journey = Scenario::builtin("stance-go")?;
+    let j = crate::transition::walk_stance_graph(&journey, 20.0, (0.35, 1.5, 30))?;
+    let g = &j.graph;
+    let labels: Vec<&str> = g.nodes.iter().map(|n| n.label.as_str()).collect();
+    rows.push(check("MG-6: the walker's graph with the stance: nodes", format!("{labels:?}"), "[gait, stance, fall]", labels == ["gait", "stance", "fall"]));
+    let edge = g.node("stance").and_then(|s| g.edge(0, s)).and_then(|e| e.transition.clone());
+    rows.push(check(
+        "MG-6: the gait -- stance edge, labelled by the transitions performed",
+        edge.clone().unwrap_or_else(|| "none".into()),
+        "stop (walk -> stance) / go (stance -> walk)",
+        edge.as_deref() == Some("stop (walk -> stance) / go (stance -> walk)") && j.performed == ["stop", "go"],
+    ));
+    Ok(())
+}
+
 /// Thesis 5.2 as rows.
 pub(super) fn run() -> Result<Experiment, Error> {
     let mut rows = Vec::new();
@@ -313,6 +331,7 @@ pub(super) fn run() -> Result<Experiment, Error> {
     simplest(&mut rows)?;
     period_doubling(&mut rows)?;
     stance(&mut rows)?;
+    joined(&mut rows)?;
     rows.extend(super::s5_2_transitions::rows()?);
     Ok(Experiment {
         section: "5.2",

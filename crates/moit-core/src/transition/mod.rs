@@ -56,6 +56,7 @@
 
 mod cpg_switch;
 mod go;
+mod graph;
 mod offset_pulse;
 pub mod plan;
 mod rows;
@@ -63,6 +64,7 @@ mod stop;
 mod watch;
 
 pub use cpg_switch::{CpgSwitch, CpgSwitchReport, SectionMeasure, ball_apex, switch_parameters};
+pub use graph::{WalkStanceGraph, walk_stance_graph};
 pub use offset_pulse::{
     OffsetPulse, OffsetPulseReport, PulseBisection, PulseEnd, PulseFate, PulseStart,
 };
