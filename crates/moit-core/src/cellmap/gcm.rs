@@ -165,6 +165,35 @@ fn absorb(chain: &Chain, comps: &[Vec<u32>], closed_node: &[u32], k: usize) -> V
     p
 }
 
+/// The closed classes (no probability leaves them): their ids among the components,
+/// their cells, the class of each id (`NONE` outside them) and whether it is in one.
+#[allow(clippy::type_complexity)]
+fn closed_classes(
+    chain: &Chain,
+    comp: &[u32],
+    comps: &[Vec<u32>],
+    total: usize,
+) -> (Vec<usize>, Vec<Vec<u32>>, Vec<u32>, Vec<bool>) {
+    let closed = |ci: usize| {
+        comps[ci].iter().all(|&v| {
+            chain
+                .row(v as usize)
+                .all(|e| comp[chain.to[e] as usize] == ci as u32)
+        })
+    };
+    let class_ids: Vec<usize> = (0..comps.len()).filter(|&c| closed(c)).collect();
+    let members: Vec<Vec<u32>> = class_ids.iter().map(|&c| comps[c].clone()).collect();
+    let mut of = vec![NONE; total];
+    let mut periodic = vec![false; total];
+    for (g, ms) in members.iter().enumerate() {
+        for &v in ms {
+            of[v as usize] = g as u32;
+            periodic[v as usize] = true;
+        }
+    }
+    (class_ids, members, of, periodic)
+}
+
 /// The generalised cell mapping: chain, classes, nodes, absorption, domains, edges.
 pub(crate) fn generalised<S: CellSystem + ?Sized>(
     system: &S,
@@ -177,28 +206,7 @@ pub(crate) fn generalised<S: CellSystem + ?Sized>(
     let total = n + Sink::ALL.len();
     let chain = Chain::new(n, m, images);
     let (comp, comps) = components(&chain, total);
-    let closed: Vec<bool> = comps
-        .iter()
-        .enumerate()
-        .map(|(ci, members)| {
-            members.iter().all(|&v| {
-                chain
-                    .row(v as usize)
-                    .all(|e| comp[chain.to[e] as usize] == ci as u32)
-            })
-        })
-        .collect();
-    // The closed classes are the groups the labelling merges.
-    let class_ids: Vec<usize> = (0..comps.len()).filter(|&c| closed[c]).collect();
-    let members: Vec<Vec<u32>> = class_ids.iter().map(|&c| comps[c].clone()).collect();
-    let mut of = vec![NONE; total];
-    let mut periodic = vec![false; total];
-    for (g, ms) in members.iter().enumerate() {
-        for &v in ms {
-            of[v as usize] = g as u32;
-            periodic[v as usize] = true;
-        }
-    }
+    let (class_ids, members, of, periodic) = closed_classes(&chain, &comp, &comps, total);
     let groups = Groups {
         members: &members,
         of: &of,

@@ -52,6 +52,7 @@ mod gcm;
 mod graph;
 mod grid;
 mod nodes;
+mod refine;
 mod unravel;
 
 pub use graph::{Edge, MotionGraph};

@@ -18,8 +18,9 @@
 use serde::Serialize;
 
 use super::grid::CellGrid;
+use super::refine::{Ending, orbit_cells, refine};
 use super::unravel::unravel;
-use super::{Cell, CellKind, CellMap, CellMapOptions, CellSystem, Sink, settle, target_of};
+use super::{Cell, CellKind, CellMap, CellMapOptions, CellSystem, Sink, target_of};
 
 /// What a node's attractor is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -145,86 +146,19 @@ pub(crate) struct Groups<'a> {
 /// No group.
 pub(crate) const NONE: u32 = u32::MAX;
 
-/// Where iterating the map from a state ends.
-enum Ending {
-    Kind(NodeKind, Vec<f64>),
-    Sink(Sink),
-    /// An unstable fixed point (a saddle or a source the grid's centres happen to sit
-    /// on): where a perturbed start goes instead.
-    Unstable(Result<Vec<f64>, Sink>),
-}
-
-/// Whether a fixed point is stable: starts a quarter cell off it along each axis, both
-/// ways, stay within half a cell for 60 iterations. When one leaves, where it went.
-fn stability<S: CellSystem + ?Sized>(
-    system: &S,
-    grid: &CellGrid,
-    options: &CellMapOptions,
-    x: &[f64],
-) -> Option<Result<Vec<f64>, Sink>> {
-    for (k, axis) in grid.axes().iter().enumerate() {
-        for sign in [1.0, -1.0] {
-            let mut z = x.to_vec();
-            z[k] += sign * 0.25 * axis.width();
-            for _ in 0..60 {
-                match settle(system, grid, &z, options.reentry) {
-                    Ok(y) => z = y,
-                    Err(s) => return Some(Err(s)),
+/// 1. Merge the groups whose periodic cells share a face.
+fn merge_adjacent(grid: &CellGrid, groups: &Groups, uf: &mut UnionFind) {
+    let n = grid.len();
+    for (g, cells) in groups.members.iter().enumerate() {
+        for &c in cells.iter().filter(|&&c| (c as usize) < n) {
+            for d in grid.faces(c as usize) {
+                let h = groups.of[d];
+                if h != NONE && h as usize != g && groups.periodic[d] {
+                    uf.union(g as u32, h);
                 }
             }
-            let near = z
-                .iter()
-                .zip(x)
-                .zip(grid.axes())
-                .all(|((a, b), ax)| (a - b).abs() < 0.5 * ax.width());
-            if !near {
-                return Some(Ok(z));
-            }
         }
     }
-    None
-}
-
-/// Iterate the map from `x` to label the attractor it is on.
-fn refine<S: CellSystem + ?Sized>(
-    system: &S,
-    grid: &CellGrid,
-    options: &CellMapOptions,
-    mut x: Vec<f64>,
-) -> Ending {
-    let widths: Vec<f64> = grid.axes().iter().map(|a| a.width()).collect();
-    let close = |a: &[f64], b: &[f64]| {
-        a.iter()
-            .zip(b)
-            .zip(&widths)
-            .all(|((u, v), w)| (u - v).abs() < 1e-6 * w)
-    };
-    let mut history: Vec<Vec<f64>> = Vec::with_capacity(options.refine_steps + 1);
-    for _ in 0..options.refine_steps.max(1) {
-        match settle(system, grid, &x, options.reentry) {
-            Err(s) => return Ending::Sink(s),
-            Ok(y) => {
-                if close(&x, &y) {
-                    return match stability(system, grid, options, &y) {
-                        None => Ending::Kind(NodeKind::FixedPoint, y),
-                        Some(away) => Ending::Unstable(away),
-                    };
-                }
-                history.push(std::mem::replace(&mut x, y));
-            }
-        }
-    }
-    history.push(x.clone());
-    let last = history.len() - 1;
-    for p in 2..=8 {
-        if last >= 2 * p
-            && close(&history[last], &history[last - p])
-            && close(&history[last - 1], &history[last - 1 - p])
-        {
-            return Ending::Kind(NodeKind::Periodic(p), x);
-        }
-    }
-    Ending::Kind(NodeKind::Ring, x)
 }
 
 /// Each set's representative cell: its periodic cell nearest the centroid of its
@@ -279,17 +213,7 @@ pub(crate) fn label<S: CellSystem + ?Sized>(
     let n = grid.len();
     let count = groups.members.len();
     let mut uf = UnionFind::new(count);
-    // 1. Face-adjacent periodic cells of different groups.
-    for (g, cells) in groups.members.iter().enumerate() {
-        for &c in cells.iter().filter(|&&c| (c as usize) < n) {
-            for d in grid.faces(c as usize) {
-                let h = groups.of[d];
-                if h != NONE && h as usize != g && groups.periodic[d] {
-                    uf.union(g as u32, h);
-                }
-            }
-        }
-    }
+    merge_adjacent(grid, groups, &mut uf);
     // 2. Iterate each set's representative; merge it into where it ends.
     let is_sink_group = |g: usize| groups.members[g].iter().any(|&c| c as usize >= n);
     let roots0: Vec<u32> = (0..count as u32).map(|g| uf.find(g)).collect();
@@ -355,37 +279,27 @@ pub(crate) fn label<S: CellSystem + ?Sized>(
     (node_of_group, nodes, unstable)
 }
 
-/// The distinct cells an attractor's orbit visits: a fixed point's cell, a period-p
-/// orbit's p cells (the cells hold the attractor even when the centres spiral round it,
-/// as complex multipliers make them); none for a ring.
-fn orbit_cells<S: CellSystem + ?Sized>(
-    system: &S,
-    grid: &CellGrid,
-    options: &CellMapOptions,
-    kind: NodeKind,
-    x: &[f64],
-) -> Vec<usize> {
-    let p = match kind {
-        NodeKind::FixedPoint => 1,
-        NodeKind::Periodic(p) => p,
-        _ => return Vec::new(),
-    };
-    let mut cells = Vec::with_capacity(p);
-    let mut z = x.to_vec();
-    for k in 0..p {
-        if let Some(c) = grid.cell_of(&z)
-            && !cells.contains(&c)
-        {
-            cells.push(c);
-        }
-        if k + 1 < p {
-            match settle(system, grid, &z, options.reentry) {
-                Ok(y) => z = y,
-                Err(_) => break,
-            }
-        }
+/// The merged sets' groups, in order of each set's lowest cell.
+fn sets_of(groups: &Groups, uf: &mut UnionFind) -> Vec<Vec<usize>> {
+    let mut sets: Vec<Vec<usize>> = Vec::new();
+    let mut set_of_root = std::collections::BTreeMap::new();
+    for g in 0..groups.members.len() {
+        let r = uf.find(g as u32);
+        let k = *set_of_root.entry(r).or_insert_with(|| {
+            sets.push(Vec::new());
+            sets.len() - 1
+        });
+        sets[k].push(g);
     }
-    cells
+    let first_cell = |members: &[usize]| {
+        members
+            .iter()
+            .flat_map(|&g| groups.members[g].iter().copied())
+            .min()
+            .unwrap_or(u32::MAX)
+    };
+    sets.sort_by_key(|m| first_cell(m));
+    sets
 }
 
 /// One node per merged set, in order of the set's lowest cell (sinks last).
@@ -399,27 +313,10 @@ fn make_nodes<S: CellSystem + ?Sized>(
 ) -> (Vec<u32>, Vec<Node>) {
     let n = grid.len();
     let count = groups.members.len();
-    let mut sets: Vec<(u32, Vec<usize>)> = Vec::new();
-    let mut set_of_root = std::collections::BTreeMap::new();
-    for g in 0..count {
-        let r = uf.find(g as u32);
-        let k = *set_of_root.entry(r).or_insert_with(|| {
-            sets.push((r, Vec::new()));
-            sets.len() - 1
-        });
-        sets[k].1.push(g);
-    }
-    let first_cell = |members: &[usize]| {
-        members
-            .iter()
-            .flat_map(|&g| groups.members[g].iter().copied())
-            .min()
-            .unwrap_or(u32::MAX)
-    };
-    sets.sort_by_key(|(_, m)| first_cell(m));
+    let sets = sets_of(groups, uf);
     let mut node_of_group = vec![NONE; count];
     let mut nodes = Vec::with_capacity(sets.len());
-    for (_, members) in &sets {
+    for members in &sets {
         let id = nodes.len();
         for &g in members {
             node_of_group[g] = id as u32;
