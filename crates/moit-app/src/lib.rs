@@ -16,6 +16,8 @@
 //!   fixed point);
 //! - [`experiments`]: the thesis's experiments (`moit reproduce`'s runs) in a window, each
 //!   on a background thread, moit's numbers beside the thesis's;
+//! - [`motion_graph`]: the scenario's cell map and motion graph (thesis 5.2) in a window,
+//!   computed on a background thread; a click starts or moves the run;
 //! - [`export`]: the phase portrait's PNG (a crop of an egui screenshot);
 //! - [`solid`]: untextured shapes drawn with a one-line fragment shader (software
 //!   renderers);
@@ -32,6 +34,7 @@ pub mod cycle;
 pub mod experiments;
 pub mod export;
 mod frame_log;
+pub mod motion_graph;
 pub mod series;
 pub mod solid;
 pub mod state;
@@ -61,6 +64,8 @@ pub struct MoitApp {
     pub export_path: String,
     /// The thesis's experiments and their window.
     pub experiments: experiments::Experiments,
+    /// The motion graph and its window.
+    pub graph: motion_graph::GraphExplorer,
     view: ui::ViewState,
     frame_log: Option<FrameLog>,
 }
@@ -130,6 +135,7 @@ impl MoitApp {
             scenario_path: settings.scenario_path,
             export_path: settings.export_path,
             experiments: experiments::Experiments::default(),
+            graph: motion_graph::GraphExplorer::default(),
             view: ui::ViewState::default(),
             frame_log: FrameLog::from_env(),
         }
@@ -170,10 +176,16 @@ impl MoitApp {
             ui.ctx()
                 .request_repaint_after(std::time::Duration::from_millis(100));
         }
+        self.graph.poll();
+        if self.graph.busy() {
+            ui.ctx()
+                .request_repaint_after(std::time::Duration::from_millis(100));
+        }
         let paths = ui::Paths {
             scenario: &mut self.scenario_path,
             export: &mut self.export_path,
             experiments_open: &mut self.experiments.open,
+            graph_open: &mut self.graph.open,
         };
         ui::show(ui, &mut self.state, paths, &mut self.view);
         let report = format!("{}-experiments.md", self.export_path.trim());
@@ -183,6 +195,7 @@ impl MoitApp {
             self.state.scenario(),
             &report,
         );
+        motion_graph::window::show(ui.ctx(), &mut self.graph, &mut self.state);
         if let Some(log) = &mut self.frame_log {
             log.frame(frame_start, frame_start.elapsed().as_secs_f64(), running);
         }

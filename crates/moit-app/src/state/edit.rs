@@ -204,18 +204,34 @@ impl AppState {
                     self.model_kind()
                 )
             })?;
-        let before = sim.state().to_vec();
         let scale = direction.signum() * self.push_size;
         let dv: Vec<f64> = forward.iter().map(|f| f * scale).collect();
-        // The core's push (`Model::pushed`), then the state set on the run.
+        self.apply_push(&dv, word)
+    }
+
+    /// Add `dv` (one value per generalised velocity) to the running state by the core's
+    /// push (`Model::pushed`), mark it in the plots as an event named `word`, and say
+    /// what changed. Push and Pull use it, and so does the motion graph's "Switch to".
+    pub(super) fn apply_push(&mut self, dv: &[f64], word: &'static str) -> Result<String, String> {
+        if self.outcome.is_some() {
+            return Err(format!("cannot {word}: the run has ended (reset first)"));
+        }
+        let sim = self.run.sim();
+        let mode = sim.mode();
+        let before = sim.state().to_vec();
         let x = self
             .model()
-            .pushed(mode, &before, &dv)
+            .pushed(mode, &before, dv)
             .map_err(|e| format!("cannot {word}: {e}"))?;
         self.run
             .set_state(mode, &x)
             .map_err(|e| format!("cannot {word}: {e}"))?;
         let (dof, t) = (dv.len(), self.time());
+        // Name the velocities that changed (the first when none did: a zero push).
+        let changed: Vec<String> = (0..dof)
+            .filter(|&i| dv[i] != 0.0 || i == 0 && dv.iter().all(|v| *v == 0.0))
+            .map(|i| format!("{} {:+.3}", self.state_name(dof + i), dv[i]))
+            .collect();
         push_bounded(
             &mut self.events,
             EventMark {
@@ -231,12 +247,7 @@ impl AppState {
         );
         self.piece += 1;
         self.record_sample();
-        Ok(format!(
-            "{word}: {} {:+.3} at t = {:.3} s",
-            self.state_name(dof),
-            dv[0],
-            t
-        ))
+        Ok(format!("{word}: {} at t = {t:.3} s", changed.join(", ")))
     }
 
     /// +1 if increasing the first velocity pushes the model forward (+x), -1 if it

@@ -10,11 +10,12 @@
 //! The state is one [`AppState`]; its methods live by concern in the files of this
 //! module: `open` (opening scenarios and models), `run` (the simulation, or a walker's
 //! [`Switcher`] that stops and walks again), `edit` (parameters, terrain, reset, push),
-//! `group` (the group actions and the predicted cycle), `transitions` (the Stop and Walk
-//! requests, the journey), `stance` (the stance's support bands and basin), `driver`
-//! (the fixed timestep), `history` (samples, events, trail, foot prints), `readout`
-//! (what the UI displays), `files` (save and export) and [`settings`] (what persists
-//! between runs).
+//! `place` (a run from a given state, a jump, a velocity change: the motion graph's
+//! clicks), `group` (the group actions and the predicted cycle), `transitions` (the Stop
+//! and Walk requests, the journey), `stance` (the stance's support bands and basin),
+//! `driver` (the fixed timestep), `history` (samples, events, trail, foot prints),
+//! `readout` (what the UI displays), `files` (save and export) and [`settings`] (what
+//! persists between runs).
 //!
 //! ```
 //! use moit_app::state::{AppState, TICK};
@@ -35,6 +36,7 @@ mod files;
 mod group;
 mod history;
 mod open;
+mod place;
 mod readout;
 mod run;
 mod stance;

@@ -1,5 +1,5 @@
-//! The top bar: the scenario file (load, save), the exports and the experiments
-//! window's toggle.
+//! The top bar: the scenario file (load, save), the exports and the toggles of the
+//! experiments and motion graph windows.
 
 use eframe::egui;
 
@@ -11,6 +11,8 @@ pub(crate) struct Paths<'a> {
     pub(crate) export: &'a mut String,
     /// Whether the thesis-experiments window is open (a toggle in the same bar).
     pub(crate) experiments_open: &'a mut bool,
+    /// Whether the motion graph window is open.
+    pub(crate) graph_open: &'a mut bool,
 }
 
 /// The top bar: scenario file (load, save) and exports; returns the path of a PNG
@@ -65,6 +67,10 @@ pub(super) fn files_bar(
         ui.separator();
         ui.toggle_value(paths.experiments_open, "Experiments")
             .on_hover_text("the thesis's experiments, moit's numbers beside the thesis's");
+        ui.toggle_value(paths.graph_open, "Motion graph")
+            .on_hover_text(
+                "the scenario's attractors, their domains and the graph between them (thesis 5.2)",
+            );
     });
     png
 }
