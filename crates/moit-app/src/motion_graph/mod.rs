@@ -92,7 +92,8 @@ const PRESETS: &[Preset] = &[
     (
         "simplest-walker",
         "section",
-        &[("theta", 0.1, 0.3, 30), ("theta_dot", -0.4, -0.05, 30)],
+        // Around Garcia's gait (0.2003, -0.1998): its basin is a thin sliver.
+        &[("theta", 0.17, 0.23, 40), ("theta_dot", -0.23, -0.17, 40)],
     ),
 ];
 

@@ -21,7 +21,7 @@ pub(crate) fn show(ctx: &egui::Context, g: &mut GraphExplorer, state: &mut AppSt
     let mut open = g.open;
     egui::Window::new("Motion graph")
         .open(&mut open)
-        .default_size([860.0, 640.0])
+        .default_size([860.0, 720.0])
         .show(ctx, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| contents(ui, g, state));
         });
@@ -67,7 +67,8 @@ fn contents(ui: &mut egui::Ui, g: &mut GraphExplorer, state: &mut AppState) {
         }
         None => {}
     }
-    let size = ((ui.available_width() - 24.0) / 2.0).clamp(160.0, 420.0);
+    // Both pictures in a default-sized window without scrolling.
+    let size = ((ui.available_width() - 24.0) / 2.0).clamp(160.0, 360.0);
     let run = result.run_point(state);
     let current = result.current_node(state);
     // The table first: it is short, and stays in view above the pictures.
@@ -291,7 +292,8 @@ fn node_list(ui: &mut egui::Ui, result: &GraphResult, current: Option<usize>) ->
                     .filter_map(|m| {
                         let faces = result.graph.edge(i, m).map_or(0, |e| e.shared_faces);
                         let label = &result.map.nodes.get(m)?.label;
-                        Some(format!("{label} ({faces} faces)"))
+                        let s = if faces == 1 { "" } else { "s" };
+                        Some(format!("{label} ({faces} face{s})"))
                     })
                     .collect();
                 ui.label(near.join(", "));
