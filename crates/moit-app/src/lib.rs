@@ -135,7 +135,7 @@ impl MoitApp {
             scenario_path: settings.scenario_path,
             export_path: settings.export_path,
             experiments: experiments::Experiments::default(),
-            graph: motion_graph::GraphExplorer::default(),
+            graph: motion_graph::GraphExplorer::from_env(),
             view: ui::ViewState::default(),
             frame_log: FrameLog::from_env(),
         }

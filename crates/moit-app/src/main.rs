@@ -8,7 +8,8 @@
 //! anti-aliasing off or on (default: off on a software renderer, on otherwise);
 //! `MOIT_APP_DITHERING=1` turns egui's dithering on (default off);
 //! `MOIT_APP_SOLID_SHADER=0|1` forces `moit_app::solid` (untextured shapes drawn with a
-//! one-line shader) off or on (default: on with a software renderer, off otherwise).
+//! one-line shader) off or on (default: on with a software renderer, off otherwise);
+//! `MOIT_APP_OPEN=motion-graph` opens the *Motion graph* window computing its defaults.
 
 use moit_app::{MoitApp, egui};
 

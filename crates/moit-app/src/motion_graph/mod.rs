@@ -234,6 +234,9 @@ pub struct GraphProgress {
 pub struct GraphExplorer {
     /// Whether the window is open.
     pub open: bool,
+    /// Compute with the defaults the first time the window shows (for screenshots:
+    /// [`GraphExplorer::from_env`]).
+    pub compute_on_open: bool,
     /// What to compute (defaults follow the scenario: [`GraphSettings::for_scenario`]).
     pub settings: GraphSettings,
     /// The scenario and model the settings' defaults were made for.
@@ -259,6 +262,17 @@ impl Default for GraphSettings {
 }
 
 impl GraphExplorer {
+    /// Closed, unless `MOIT_APP_OPEN=motion-graph`: then open and computing its defaults
+    /// at start (how CI takes the window's screenshot).
+    pub fn from_env() -> Self {
+        let open = std::env::var("MOIT_APP_OPEN").as_deref() == Ok("motion-graph");
+        Self {
+            open,
+            compute_on_open: open,
+            ..Self::default()
+        }
+    }
+
     /// Reset the settings to the defaults of `scenario` when it (or its model) changed
     /// since they were made.
     pub fn follow(&mut self, scenario: &Scenario, model: &dyn Model, x: &[f64]) {

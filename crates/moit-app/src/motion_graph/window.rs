@@ -18,6 +18,9 @@ pub(crate) fn show(ctx: &egui::Context, g: &mut GraphExplorer, state: &mut AppSt
         return;
     }
     g.follow(state.scenario(), state.model(), state.sim().state());
+    if std::mem::take(&mut g.compute_on_open) {
+        g.compute(state.scenario(), state.model());
+    }
     let mut open = g.open;
     egui::Window::new("Motion graph")
         .open(&mut open)
