@@ -222,6 +222,49 @@ impl GraphPlan {
         self.label(CellMap::compute(self, self.grid.clone(), options))
     }
 
+    /// The section coordinates the axes neither cover nor determine (through
+    /// [`Model::complete_section`]): each return resets them to the base state's, so
+    /// the cells follow a projection of the section map, not the map itself. Empty for a
+    /// time map over the whole state and for a section the axes span.
+    pub fn reset_coordinates(&self) -> Vec<String> {
+        let free: Vec<usize> = match (&self.section, self.map) {
+            (Some(s), MapKind::Section) => s.free().to_vec(),
+            _ => (0..self.model.dim()).collect(),
+        };
+        // A coordinate is determined when completing moves it as the axes move.
+        let centre: Vec<f64> = self
+            .grid
+            .axes()
+            .iter()
+            .map(|a| 0.5 * (a.lo + a.hi))
+            .collect();
+        let moved: Vec<f64> = self
+            .grid
+            .axes()
+            .iter()
+            .map(|a| 0.5 * (a.lo + a.hi) + 0.1 * (a.hi - a.lo))
+            .collect();
+        let (_, x0) = self.state_at(&centre);
+        let (_, x1) = self.state_at(&moved);
+        free.into_iter()
+            .filter(|i| !self.indices.contains(i) && x0[*i] == x1[*i])
+            .map(|i| self.model.state_name(i).into_owned())
+            .collect()
+    }
+
+    /// A warning when the cells follow a projection ([`GraphPlan::reset_coordinates`]).
+    pub fn note(&self) -> Option<String> {
+        let reset = self.reset_coordinates();
+        (!reset.is_empty()).then(|| {
+            format!(
+                "a projection: {} reset to the base state at every return, so the nodes \
+                 are those of the slice, not necessarily the system's attractors; give \
+                 them axes (up to 3) for the map itself",
+                reset.join(", ")
+            )
+        })
+    }
+
     /// The box of cells.
     pub fn grid(&self) -> &CellGrid {
         &self.grid

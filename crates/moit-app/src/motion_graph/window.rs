@@ -213,6 +213,9 @@ fn summary(ui: &mut egui::Ui, result: &GraphResult, state: &AppState) {
     if result.scenario != *state.scenario() {
         ui.label("(computed for earlier parameters: compute again)");
     }
+    if let Some(note) = result.plan.note() {
+        ui.label(format!("Note: {note}"));
+    }
 }
 
 /// The run's node and the "Switch to" menu of its neighbours; returns what a switch did.

@@ -197,8 +197,12 @@ pub fn execute(args: &GraphArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     }
     let flat: Vec<u32> = rows.into_values().flatten().collect();
     let map = plan.label(CellMap::build(&plan, grid, &options, &flat));
-    files.write(args, &name, &map)?;
+    let note = plan.note();
+    files.write(args, &name, &map, note.as_deref())?;
     summary(out, &map, todo.len(), resumed)?;
+    if let Some(note) = note {
+        writeln!(out, "note: {note}")?;
+    }
     Ok(())
 }
 
@@ -270,7 +274,13 @@ impl Outputs {
         })
     }
 
-    fn write(self, args: &GraphArgs, name: &str, map: &CellMap) -> anyhow::Result<()> {
+    fn write(
+        self,
+        args: &GraphArgs,
+        name: &str,
+        map: &CellMap,
+        note: Option<&str>,
+    ) -> anyhow::Result<()> {
         if let Some(f) = self.cells {
             f.commit(|w| write_cells(w, map))?;
         }
@@ -280,6 +290,7 @@ impl Outputs {
                 "scenario": name,
                 "map": args.map,
                 "samples": map.samples,
+                "note": note,
                 "axes": serde_json::to_value(map.grid.axes())?,
                 "nodes": serde_json::to_value(&graph.nodes)?,
                 "edges": serde_json::to_value(&graph.edges)?,

@@ -93,5 +93,13 @@ mechanical_model!(
         fn phase_pairs(&self) -> Vec<(usize, usize)> {
             vec![(0, 2), (1, 3)]
         }
+        /// On the strike surface (point feet) both feet touch the slope:
+        /// `q1 + q2 = -2γ` ([`CompassGait::post_strike_state`]); arc feet roll, so their
+        /// contact is not this line and nothing is completed.
+        fn complete_section(&self, x: &mut [f64]) {
+            if !self.arc_foot {
+                x[1] = -x[0] - 2.0 * self.slope;
+            }
+        }
     }
 );
