@@ -47,6 +47,14 @@ pub struct GameDoc;
 pub struct ModelsDoc;
 
 #[cfg(doctest)]
+#[doc = include_str!("../docs/motion-graph.md")]
+pub struct MotionGraphDoc;
+
+#[cfg(doctest)]
+#[doc = include_str!("../docs/motion-transitions.md")]
+pub struct MotionTransitionsDoc;
+
+#[cfg(doctest)]
 #[doc = include_str!("../docs/performance.md")]
 pub struct PerformanceDoc;
 

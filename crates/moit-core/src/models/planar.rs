@@ -6,8 +6,8 @@
 //!   four-basins   x' = a x - x³,  y' = a y - y³
 //!                 four stable nodes (±√a, ±√a), saddles on the axes, a source at 0;
 //!                 the basins are the open quadrants (the axes are invariant)
-//!   ring-cycle    r' = r (mu + c3 r² - c5 r⁴),  θ' = omega   (polar normal form)
-//!                 defaults mu = -0.5, c3 = 2, c5 = 1: a stable focus at 0, an unstable
+//!   ring-cycle    r' = r (mu + k3 r² - k5 r⁴),  θ' = omega   (polar normal form; keys mu, k3, k5)
+//!                 defaults mu = -0.5, k3 = 2, k5 = 1: a stable focus at 0, an unstable
 //!                 cycle at r_u² = 1 - √0.5 (r_u = 0.5412), a stable cycle at
 //!                 r_s² = 1 + √0.5 (r_s = 1.3066): a "stance and walk" in one portrait
 //! ```
@@ -62,9 +62,9 @@ pub const RING_CYCLE_PARAMS: &[ParamSpec] = &[
         2.0,
         "linear radial rate (< 0: the origin is stable)",
     ),
-    ParamSpec::new("c3", "1/s", 2.0, 0.0, 10.0, "cubic radial rate"),
+    ParamSpec::new("k3", "1/s", 2.0, 0.0, 10.0, "cubic radial rate"),
     ParamSpec::new(
-        "c5",
+        "k5",
         "1/s",
         1.0,
         0.01,
@@ -139,7 +139,12 @@ pub(crate) const FOUR_BASINS_INFO: ModelInfo = ModelInfo {
     build: |p, _| Ok(Box::new(FourBasins { a: p.get("a") })),
     initial: |_, _| (0, vec![0.3, -0.2]),
     cycle: super::without_cycle,
-    symmetry: Symmetries::NONE,
+    // The flow is autonomous: a time shift is exact (and the only action: neither is
+    // mechanical, so the speed and energy actions have no potential to act through).
+    symmetry: Symmetries {
+        time_shift: true,
+        ..Symmetries::NONE
+    },
 };
 
 /// The registry's entry for `ring-cycle`.
@@ -157,14 +162,19 @@ pub(crate) const RING_CYCLE_INFO: ModelInfo = ModelInfo {
     build: |p, _| {
         Ok(Box::new(RingCycle {
             mu: p.get("mu"),
-            c3: p.get("c3"),
-            c5: p.get("c5"),
+            c3: p.get("k3"),
+            c5: p.get("k5"),
             omega: p.get("omega"),
         }))
     },
     initial: |_, _| (0, vec![0.6, 0.0]),
     cycle: super::without_cycle,
-    symmetry: Symmetries::NONE,
+    // The flow is autonomous: a time shift is exact (and the only action: neither is
+    // mechanical, so the speed and energy actions have no potential to act through).
+    symmetry: Symmetries {
+        time_shift: true,
+        ..Symmetries::NONE
+    },
 };
 
 impl super::Model for FourBasins {
