@@ -158,3 +158,42 @@ fn paths_follow_the_edges_and_stop_at_terminal_nodes() {
     );
     assert!(graph.to_dot().contains("n0 -- n1"));
 }
+
+#[test]
+fn every_builtin_scenario_with_a_section_maps_and_names_its_nodes() {
+    // One axis along the section's first velocity, around the scenario's start: a cell
+    // map runs (failed cells are `error` sinks, never an abort) and its nodes have names.
+    for (name, _) in moit::scenario::BUILTIN {
+        let s = Scenario::builtin(name).unwrap();
+        let model = s.build().unwrap();
+        let Some(spec) = model.cycle_spec() else {
+            continue;
+        };
+        let dof = model.dof().unwrap_or(1);
+        let Some(&i) = spec
+            .free
+            .iter()
+            .find(|&&i| i >= dof && i < 2 * dof)
+            .or(spec.free.first())
+        else {
+            continue;
+        };
+        let key = model.state_name(i).into_owned();
+        let v = s.initial[i];
+        let half = 0.2 * v.abs().max(0.1);
+        let plan = GraphPlan::new(
+            s.clone(),
+            &[GraphAxis::new(&key, v - half, v + half, 6)],
+            MapKind::Section,
+        )
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let map = plan.run(&CellMapOptions::default());
+        assert!(!map.nodes.is_empty(), "{name}");
+        assert_eq!(
+            map.nodes.iter().map(|n| n.cells).sum::<usize>(),
+            6,
+            "{name}"
+        );
+        assert!(map.nodes.iter().all(|n| !n.label.is_empty()), "{name}");
+    }
+}
