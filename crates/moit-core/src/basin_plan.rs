@@ -5,7 +5,8 @@
 //! ```text
 //!   grid      analysis::BasinGrid: cell i at (x_{i mod nx}, y_{i div nx}), x fastest
 //!   target    both keys free coordinates of the model's map: PoincareMap::basin_cell
-//!             from the section, towards the cycle of the scenario's initial state
+//!             from the section (completed by Model::complete_section), towards the
+//!             cycle of the scenario's initial state
 //!             both keys state components: the first return from each cell's initial
 //!             state, then returns towards that same cycle (metrics::converge_to)
 //!             a parameter among the keys: each cell's own cycle (metrics::evaluate)
@@ -155,9 +156,15 @@ impl BasinPlan {
             ny: y.count,
         };
         let on_section = match (&spec, &cycle, free_x, free_y) {
-            (Some(s), Some(c), Some(_), Some(_)) => Some(PoincareMap::new(
-                model, s.section, s.mode, &c.state, &s.free, base.sim,
-            )?),
+            (Some(s), Some(c), Some(_), Some(_)) => {
+                // Each cell starts on the section: the coordinates it fixes follow the
+                // cell's (a walker's swing leg after a strike, Model::complete_section).
+                let completer = base.build().map_err(AnalysisError::from)?;
+                Some(
+                    PoincareMap::new(model, s.section, s.mode, &c.state, &s.free, base.sim)?
+                        .with_completion(move |x| completer.complete_section(x)),
+                )
+            }
             _ => None,
         };
         Ok(Self {

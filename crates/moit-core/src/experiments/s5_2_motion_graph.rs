@@ -203,6 +203,26 @@ fn wheel(rows: &mut Vec<Comparison>, eps: f64) -> Result<(), Error> {
     Ok(())
 }
 
+/// `moit basin`'s verdict (converged to the cycle) at every cell centre of a 2-D map.
+fn basin_at_centres(map: &CellMap, scenario: &Scenario) -> Result<Vec<bool>, Error> {
+    use crate::basin_plan::{Axis, BasinPlan, Target};
+    let model = scenario.build()?;
+    let names: Vec<String> = (0..model.dim()).map(|i| model.state_name(i).into_owned()).collect();
+    let axis = |a: &crate::cellmap::CellAxis| {
+        let i = names.iter().position(|n| *n == a.key).unwrap_or(0);
+        Axis {
+            target: Target::State(i, a.key.clone()),
+            start: a.centre(0),
+            stop: a.centre(a.n - 1),
+            count: a.n,
+        }
+    };
+    let ax = map.grid.axes();
+    let plan = BasinPlan::new(scenario.clone(), axis(&ax[0]), axis(&ax[1]), crate::metrics::MetricsOptions::default())
+        .map_err(|e| Error::Invalid { field: "MG-5 basin".into(), message: e.to_string() })?;
+    Ok((0..plan.len()).map(|i| plan.cell(i).metrics.converged).collect())
+}
+
 /// AC-MG-5: the simplest walker's gait and fall.
 fn simplest(rows: &mut Vec<Comparison>) -> Result<(), Error> {
     let axes = [GraphAxis::new("theta", 0.17, 0.23, 40), GraphAxis::new("theta_dot", -0.23, -0.17, 40)];
@@ -214,6 +234,13 @@ fn simplest(rows: &mut Vec<Comparison>) -> Result<(), Error> {
     rows.push(check("MG-5: (0.20031, -0.19983) in an attractor cell of the gait", in_cell.to_string(), "true", in_cell));
     let (share, _) = agreement(&plan, &map, 100, 1);
     rows.push(check("MG-5: cells agreeing with direct iteration of their centres", format!("{:.2} %", 100.0 * share), ">= 97 %", share >= 0.97));
+    // moit basin on the same grid: its points at the cells' centres.
+    let basin = basin_at_centres(&map, plan.scenario())?;
+    let same = (0..map.grid.len())
+        .filter(|&c| basin[c] == (map.cells[c].node as usize == 0))
+        .count();
+    let share = same as f64 / map.grid.len() as f64;
+    rows.push(check("MG-5: cells agreeing with moit basin at their centres (gait = converged)", format!("{:.2} %", 100.0 * share), ">= 97 %", share >= 0.97));
     Ok(())
 }
 
