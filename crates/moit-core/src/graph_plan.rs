@@ -364,6 +364,9 @@ impl GraphPlan {
 
     fn section_image(&self, section: &PoincareMap<Box<dyn Model>>, point: &[f64]) -> Image {
         let (mode, x) = self.state_at(point);
+        if self.model.check_state(mode, &x).is_err() {
+            return Image::Sink(Sink::Error);
+        }
         if let Some(s) = self.past_terminal(mode, &x) {
             return Image::Sink(s);
         }

@@ -196,6 +196,14 @@ pub fn execute(args: &GraphArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         return Ok(());
     }
     let flat: Vec<u32> = rows.into_values().flatten().collect();
+    let error = cellmap::target_id(&grid, Target::Sink(cellmap::Sink::Error));
+    if flat.iter().all(|&t| t == error) {
+        bail!(
+            "--map {}: the map failed from every cell of the box (no return to the section, \
+             or the run could not start): nothing to map",
+            args.map
+        );
+    }
     let map = plan.label(CellMap::build(&plan, grid, &options, &flat));
     let note = plan.note();
     files.write(args, &name, &map, note.as_deref())?;
