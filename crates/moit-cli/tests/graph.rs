@@ -122,7 +122,10 @@ fn bad_input_names_the_flag_and_writes_nothing() {
             "unknown key",
         ),
         ("graph four-basins --x x=-2:2:10 --map time:0", "--map"),
-        ("graph four-basins --x x=-2:2:10", "no Poincaré section"),
+        (
+            "graph four-basins --x x=-2:2:10 --map section",
+            "no Poincaré section",
+        ),
         (
             "graph four-basins --x x=-2:2:5000 --y y=-2:2:5000 --map time:1",
             "over the budget",
@@ -151,4 +154,38 @@ fn bad_input_names_the_flag_and_writes_nothing() {
     ));
     assert!(other.contains("written for another graph"), "{other}");
     assert_eq!(files_in(d), ["a.img"]);
+}
+
+#[test]
+fn the_scenario_box_is_the_default_and_a_bad_one_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let text = stdout(&mut moit_in(d, "graph four-basins -o c.csv"));
+    assert!(
+        text.contains("3600 cells") && text.contains("4 nodes, 4 edges"),
+        "{text}"
+    );
+    let (none, _) = error_line(&mut moit_in(d, "graph duffing"));
+    assert!(none.contains("--x") && none.contains("[graph]"), "{none}");
+    for (table, needle) in [
+        (
+            "map = \"time:1\"\naxes = [\"z=-2:2:10\"]",
+            "graph.axes[0] z",
+        ),
+        ("map = \"time:0\"\naxes = [\"x=-2:2:10\"]", "graph.map"),
+        (
+            "map = \"time:1\"\naxes = [\"x=2:-2:10\"]",
+            "zero or negative width",
+        ),
+        ("map = \"time:1\"\naxes = []", "1 to 3 axes"),
+    ] {
+        let file = d.join("bad.toml");
+        std::fs::write(
+            &file,
+            format!("model = \"four-basins\"\n[graph]\n{table}\n"),
+        )
+        .unwrap();
+        let (line, _) = error_line(&mut moit_in(d, "graph bad.toml"));
+        assert!(line.contains(needle), "{table}: {line}");
+    }
 }

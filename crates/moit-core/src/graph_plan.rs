@@ -108,6 +108,38 @@ impl GraphAxis {
 /// The Poincaré map of a scenario's model.
 type SectionMap = PoincareMap<Box<dyn Model>>;
 
+/// The axes, map and options of a scenario's `[graph]` box (`None` without one).
+///
+/// ```
+/// use moit_core::graph_plan::{GraphPlan, MapKind, scenario_box};
+/// use moit_core::scenario::Scenario;
+///
+/// let s = Scenario::builtin("four-basins").unwrap();
+/// let (axes, map, options) = scenario_box(&s).unwrap().unwrap();
+/// assert_eq!((axes.len(), map), (2, MapKind::Time(1.0)));
+/// let plan = GraphPlan::new(s, &axes, map).unwrap();
+/// assert_eq!(plan.grid().len(), axes[0].n * axes[1].n);
+/// # let _ = options;
+/// ```
+pub fn scenario_box(
+    scenario: &Scenario,
+) -> Result<Option<(Vec<GraphAxis>, MapKind, CellMapOptions)>, Error> {
+    let Some(b) = &scenario.graph else {
+        return Ok(None);
+    };
+    let axes = b
+        .parsed_axes()?
+        .into_iter()
+        .map(|(key, lo, hi, n)| GraphAxis { key, lo, hi, n })
+        .collect();
+    let map = MapKind::parse("graph.map", &b.map)?;
+    let options = CellMapOptions {
+        samples: b.samples,
+        ..CellMapOptions::default()
+    };
+    Ok(Some((axes, map, options)))
+}
+
 /// A scenario's cell map, ready to run: the grid, the map, how nodes are named.
 pub struct GraphPlan {
     scenario: Scenario,

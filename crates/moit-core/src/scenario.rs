@@ -85,6 +85,116 @@ struct RawScenario {
     /// Planned transitions, in `moit run --transition`'s syntax (`"stop@6"`, `"go@16"`).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     transitions: Vec<String>,
+    /// The motion graph's default box.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    graph: Option<GraphBox>,
+}
+
+/// A scenario's motion-graph box (`[graph]` in its file): what `moit graph` and the app's
+/// *Motion graph* window map when not told otherwise (`moit_core::graph_plan`).
+///
+/// ```toml
+/// [graph]
+/// map = "time:1"                       # or "section"
+/// axes = ["x=-2:2:60", "y=-2:2:60"]    # KEY=A:B:N, 1 to 3 state keys
+/// samples = 1                          # per axis and cell (1: simple cell mapping)
+/// ```
+#[derive(Debug, Clone, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct GraphBox {
+    /// `section` (the model's Poincaré section) or `time:T` (the flow for T s).
+    pub map: String,
+    /// The axes, `KEY=A:B:N` each.
+    pub axes: Vec<String>,
+    /// Samples per axis and cell (1: simple cell mapping; up to 16).
+    #[serde(default = "one_sample")]
+    pub samples: usize,
+}
+
+fn one_sample() -> usize {
+    1
+}
+
+/// One axis of a [`GraphBox`]: a state key over `[lo, hi]` in `n` cells.
+pub type BoxAxis = (String, f64, f64, usize);
+
+impl GraphBox {
+    /// Parse `KEY=A:B:N` (`field` names it in errors): `A < B` finite, `N >= 2`.
+    pub fn parse_axis(field: &str, text: &str) -> Result<BoxAxis, Error> {
+        let bad = |why: &str| Error::Invalid {
+            field: field.into(),
+            message: format!("'{text}': {why} (expected KEY=A:B:N, e.g. x=-2:2:60)"),
+        };
+        let (key, range) = text.split_once('=').ok_or_else(|| bad("no '='"))?;
+        let parts: Vec<&str> = range.split(':').collect();
+        let [a, b, n] = parts[..] else {
+            return Err(bad("need A:B:N"));
+        };
+        let (a, b): (f64, f64) = match (a.trim().parse(), b.trim().parse()) {
+            (Ok(a), Ok(b)) => (a, b),
+            _ => return Err(bad("A and B must be numbers")),
+        };
+        let n: usize = n
+            .trim()
+            .parse()
+            .map_err(|_| bad("N must be a whole number"))?;
+        if !(a.is_finite() && b.is_finite()) || a >= b {
+            return Err(bad("the box has zero or negative width: need A < B"));
+        }
+        if n < 2 {
+            return Err(bad("N must be at least 2"));
+        }
+        Ok((key.trim().to_string(), a, b, n))
+    }
+
+    /// The axes, parsed (checked when the scenario was read).
+    pub fn parsed_axes(&self) -> Result<Vec<BoxAxis>, Error> {
+        self.axes
+            .iter()
+            .enumerate()
+            .map(|(i, t)| Self::parse_axis(&format!("graph.axes[{i}]"), t))
+            .collect()
+    }
+
+    /// Check the box against the model's state names.
+    fn check(&self, names: &[String]) -> Result<(), Error> {
+        if self.axes.is_empty() || self.axes.len() > 3 {
+            return Err(Error::Invalid {
+                field: "graph.axes".into(),
+                message: format!("needs 1 to 3 axes, got {}", self.axes.len()),
+            });
+        }
+        for (i, (key, ..)) in self.parsed_axes()?.iter().enumerate() {
+            if !names.contains(key) {
+                return Err(Error::UnknownKey {
+                    field: format!("graph.axes[{i}] {key}"),
+                    allowed: names.join(", "),
+                });
+            }
+        }
+        let time_ok = self
+            .map
+            .strip_prefix("time:")
+            .and_then(|t| t.trim().parse::<f64>().ok())
+            .is_some_and(|t| t.is_finite() && t > 0.0);
+        if self.map != "section" && !time_ok {
+            return Err(Error::Invalid {
+                field: "graph.map".into(),
+                message: format!(
+                    "'{}': expected `section` or `time:T` with T > 0 s",
+                    self.map
+                ),
+            });
+        }
+        if !(1..=16).contains(&self.samples) {
+            return Err(Error::OutOfRange {
+                field: "graph.samples".into(),
+                value: self.samples as f64,
+                range: "[1, 16]".into(),
+            });
+        }
+        Ok(())
+    }
 }
 
 /// A scenario file's `transitions` (`moit run --transition`'s syntax), checked against
@@ -166,6 +276,8 @@ pub struct Scenario {
     /// Planned transitions between walking and standing (a walker's scenario:
     /// `transitions = ["stop@6", "go@16"]`, [`crate::transition::Switcher`]).
     pub transitions: Vec<Planned>,
+    /// The motion graph's default box (`[graph]`), when the scenario gives one.
+    pub graph: Option<GraphBox>,
 }
 
 impl Scenario {
@@ -185,6 +297,7 @@ impl Scenario {
             sim: SimOptions::default(),
             terrain: None,
             transitions: Vec::new(),
+            graph: None,
         }
     }
 
@@ -301,6 +414,9 @@ impl Scenario {
         let sim = raw.sim.unwrap_or_default();
         sim.validate()?;
         let transitions = parse_transitions(&raw.transitions, model, system.as_ref())?;
+        if let Some(g) = &raw.graph {
+            g.check(&names)?;
+        }
         Ok(Self {
             name: name.to_string(),
             title: raw.title.unwrap_or_else(|| model.title().to_string()),
@@ -313,6 +429,7 @@ impl Scenario {
             sim,
             terrain,
             transitions,
+            graph: raw.graph,
         })
     }
 
@@ -366,6 +483,7 @@ impl Scenario {
             sim: Some(self.sim),
             terrain: self.terrain.as_ref().map(|t| t.segments.clone()),
             transitions: self.transitions.iter().map(Planned::to_text).collect(),
+            graph: self.graph.clone(),
         };
         toml::to_string(&raw).unwrap_or_default()
     }

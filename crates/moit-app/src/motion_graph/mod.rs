@@ -65,57 +65,23 @@ pub struct GraphSettings {
     pub samples: usize,
 }
 
-/// Defaults of the built-in scenarios whose pictures are known: the map and the axes
-/// `(key, lo, hi, n)`.
-type Preset = (
-    &'static str,
-    &'static str,
-    &'static [(&'static str, f64, f64, usize)],
-);
-const PRESETS: &[Preset] = &[
-    (
-        "four-basins",
-        "time:1",
-        &[("x", -2.0, 2.0, 60), ("y", -2.0, 2.0, 60)],
-    ),
-    (
-        "double-well",
-        "time:0.5",
-        &[("q", -2.0, 2.0, 60), ("q_dot", -2.0, 2.0, 60)],
-    ),
-    (
-        "ring-cycle",
-        "time:1",
-        &[("x", -2.0, 2.0, 60), ("y", -2.0, 2.0, 60)],
-    ),
-    ("rimless-wheel", "section", &[("theta_dot", 0.0, 3.5, 70)]),
-    (
-        "simplest-walker",
-        "section",
-        // Around Garcia's gait (0.2003, -0.1998): its basin is a thin sliver.
-        &[("theta", 0.17, 0.23, 40), ("theta_dot", -0.23, -0.17, 40)],
-    ),
-];
-
 impl GraphSettings {
-    /// The defaults for `scenario` run by `model` now at state `x`: a preset for the
-    /// built-in scenarios that have one; else the section's first two coordinates (a
+    /// The defaults for `scenario` run by `model` now at state `x`: the scenario's
+    /// `[graph]` box when its file gives one; else the section's first two coordinates (a
     /// model with a cycle section) or the first two state keys (time:1), each around
     /// its current value.
     pub fn for_scenario(scenario: &Scenario, model: &dyn Model, x: &[f64]) -> Self {
-        if let Some((_, map, axes)) = PRESETS.iter().find(|(name, _, _)| *name == scenario.name) {
+        // The scenario's own box ([graph] in its file), the one `moit graph` maps too.
+        if let Some(b) = &scenario.graph
+            && let Ok(axes) = b.parsed_axes()
+        {
             return Self {
                 axes: axes
-                    .iter()
-                    .map(|&(key, lo, hi, n)| AxisSetting {
-                        key: key.into(),
-                        lo,
-                        hi,
-                        n,
-                    })
+                    .into_iter()
+                    .map(|(key, lo, hi, n)| AxisSetting { key, lo, hi, n })
                     .collect(),
-                map: map.to_string(),
-                samples: 1,
+                map: b.map.clone(),
+                samples: b.samples.min(3),
             };
         }
         let (keys, map, n): (Vec<usize>, &str, usize) = match model.cycle_spec() {

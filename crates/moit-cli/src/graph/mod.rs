@@ -44,22 +44,25 @@ pub struct GraphArgs {
     /// The scenario and its `--set`s.
     #[command(flatten)]
     pub scenario: ScenarioArgs,
-    /// The first axis: a state key over [A, B] in N cells (N >= 2).
+    /// The first axis: a state key over [A, B] in N cells (N >= 2); without it, the
+    /// scenario's `[graph]` box.
     #[arg(long, value_name = "KEY=A:B:N", allow_hyphen_values = true)]
-    pub x: String,
+    pub x: Option<String>,
     /// A second axis.
     #[arg(long, value_name = "KEY=A:B:N", allow_hyphen_values = true)]
     pub y: Option<String>,
     /// A third axis.
     #[arg(long, value_name = "KEY=A:B:N", allow_hyphen_values = true)]
     pub z: Option<String>,
-    /// The map: `section` (the model's Poincaré section) or `time:T` (the flow for T s).
-    #[arg(long, default_value = "section")]
-    pub map: String,
+    /// The map: `section` (the model's Poincaré section) or `time:T` (the flow for T s);
+    /// default: the scenario's `[graph]` map, else `section`.
+    #[arg(long)]
+    pub map: Option<String>,
     /// Samples per axis and cell: 1 = simple cell mapping, S > 1 = generalised (S^dim
-    /// samples per cell, absorption probabilities, boundary cells).
-    #[arg(long, default_value_t = 1)]
-    pub samples: usize,
+    /// samples per cell, absorption probabilities, boundary cells); default: the
+    /// scenario's `[graph]` samples, else 1.
+    #[arg(long)]
+    pub samples: Option<usize>,
     /// The cells CSV.
     #[arg(short, long, value_name = "FILE")]
     pub output: Option<PathBuf>,
@@ -85,11 +88,44 @@ pub struct GraphArgs {
     pub threads: ThreadsArgs,
 }
 
+/// What to map: the flags, or the scenario's `[graph]` box where they are not given.
+struct Settings {
+    axes: Vec<GraphAxis>,
+    map: String,
+    samples: usize,
+}
+
+fn settings(
+    args: &GraphArgs,
+    scenario: &moit_core::scenario::Scenario,
+) -> anyhow::Result<Settings> {
+    let given = scenario.graph.as_ref();
+    let axes = match (&args.x, given) {
+        (Some(_), _) => axes(args)?,
+        (None, Some(b)) => b
+            .parsed_axes()?
+            .into_iter()
+            .map(|(key, lo, hi, n)| GraphAxis::new(&key, lo, hi, n))
+            .collect(),
+        (None, None) => bail!(
+            "--x: needed (the scenario {} has no [graph] box to map)",
+            scenario.name
+        ),
+    };
+    let map = args
+        .map
+        .clone()
+        .or_else(|| given.map(|b| b.map.clone()))
+        .unwrap_or_else(|| "section".into());
+    let samples = args.samples.or(given.map(|b| b.samples)).unwrap_or(1);
+    Ok(Settings { axes, map, samples })
+}
+
 /// The axes of the flags.
 fn axes(args: &GraphArgs) -> anyhow::Result<Vec<GraphAxis>> {
     let mut out: Vec<GraphAxis> = Vec::new();
     for (flag, text) in [
-        ("--x", Some(&args.x)),
+        ("--x", args.x.as_ref()),
         ("--y", args.y.as_ref()),
         ("--z", args.z.as_ref()),
     ] {
@@ -117,7 +153,8 @@ fn axes(args: &GraphArgs) -> anyhow::Result<Vec<GraphAxis>> {
 }
 
 /// What the images file's signature says: the same scenario, grid, map and samples.
-fn signature(args: &GraphArgs, axes: &[GraphAxis]) -> String {
+fn signature(args: &GraphArgs, set: &Settings) -> String {
+    let axes = &set.axes;
     let axes: Vec<String> = axes
         .iter()
         .map(|a| format!("{}={}:{}:{}", a.key, a.lo, a.hi, a.n))
@@ -127,18 +164,19 @@ fn signature(args: &GraphArgs, axes: &[GraphAxis]) -> String {
         args.scenario.scenario,
         args.scenario.set.join(" "),
         axes.join(" "),
-        args.map,
-        args.samples
+        set.map,
+        set.samples
     )
 }
 
 /// `moit graph`.
 pub fn execute(args: &GraphArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let scenario = args.scenario.load()?;
-    let axes = axes(args)?;
-    let map_kind = MapKind::parse("--map", &args.map)?;
-    if args.samples == 0 || args.samples > 16 {
-        bail!("--samples {}: out of range, allowed 1..=16", args.samples);
+    let set = settings(args, &scenario)?;
+    let axes = set.axes.clone();
+    let map_kind = MapKind::parse("--map", &set.map)?;
+    if set.samples == 0 || set.samples > 16 {
+        bail!("--samples {}: out of range, allowed 1..=16", set.samples);
     }
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     if shard.is_some() && args.images.is_empty() {
@@ -153,14 +191,14 @@ pub fn execute(args: &GraphArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let plan = GraphPlan::new(scenario, &axes, map_kind)
         .map_err(|e| anyhow::anyhow!(flag_of(&e.to_string())))?;
     let options = CellMapOptions {
-        samples: args.samples,
+        samples: set.samples,
         ..CellMapOptions::default()
     };
     let grid = plan.grid().clone();
     let per_cell = options.samples_per_cell(&grid);
     // Outputs are created before the work so that an unwritable one fails at once.
     let files = Outputs::create(args)?;
-    let signature = signature(args, &axes);
+    let signature = signature(args, &set);
     let mut rows = images::Rows::new();
     for p in &args.images {
         images::read(p, &grid, per_cell, &signature, &mut rows)?;
@@ -201,12 +239,12 @@ pub fn execute(args: &GraphArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         bail!(
             "--map {}: the map failed from every cell of the box (no return to the section, \
              or the run could not start): nothing to map",
-            args.map
+            set.map
         );
     }
     let map = plan.label(CellMap::build(&plan, grid, &options, &flat));
     let note = plan.note();
-    files.write(args, &name, &map, note.as_deref())?;
+    files.write(args, &set.map, &name, &map, note.as_deref())?;
     summary(out, &map, todo.len(), resumed)?;
     if let Some(note) = note {
         writeln!(out, "note: {note}")?;
@@ -285,6 +323,7 @@ impl Outputs {
     fn write(
         self,
         args: &GraphArgs,
+        map_text: &str,
         name: &str,
         map: &CellMap,
         note: Option<&str>,
@@ -296,7 +335,7 @@ impl Outputs {
             let graph = map.graph();
             let doc = serde_json::json!({
                 "scenario": name,
-                "map": args.map,
+                "map": map_text,
                 "samples": map.samples,
                 "note": note,
                 "axes": serde_json::to_value(map.grid.axes())?,
