@@ -415,6 +415,7 @@ impl Figure for HeatMap {
             }
         }
         seen.sort_unstable();
+        let mut entries = Vec::new();
         for outcome in seen {
             let color = if outcome == "converged" {
                 shade((min_steps + max_steps) / 2)
@@ -426,21 +427,31 @@ impl Figure for HeatMap {
             } else {
                 outcome.to_string()
             };
-            chart
-                .draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())
-                .map_err(plot_error)?
-                .label(label)
-                .legend(move |(x, y)| {
-                    Rectangle::new([(x, y - 6), (x + 12, y + 6)], color.filled())
-                });
+            entries.push((label, color));
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 14))
-            .draw()
-            .map_err(plot_error)?;
-        Ok(())
+        legend(&mut chart, entries)
     }
+}
+
+/// A legend of filled squares, one per `(label, colour)`: what the heat map and the
+/// motion graph's cell map draw.
+pub fn legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    entries: Vec<(String, RGBColor)>,
+) -> anyhow::Result<()> {
+    for (label, color) in entries {
+        chart
+            .draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())
+            .map_err(plot_error)?
+            .label(label)
+            .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 12, y + 6)], color.filled()));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .draw()
+        .map_err(plot_error)?;
+    Ok(())
 }

@@ -31,6 +31,9 @@ pub struct GraphResult {
     pub scenario: Scenario,
     /// Wall time of the computation (seconds).
     pub seconds: f64,
+    /// The plan's warning that the box is a slice of the section (computed once here,
+    /// not every frame).
+    pub note: Option<String>,
 }
 
 /// What a computation is doing, shared with its threads.
@@ -101,7 +104,9 @@ fn compute(
     progress.building.store(true, Ordering::Relaxed);
     let map = plan.label(CellMap::build(&plan, grid, options, &images));
     let graph = map.graph();
+    let note = plan.note();
     Ok(GraphResult {
+        note,
         plan,
         map,
         graph,

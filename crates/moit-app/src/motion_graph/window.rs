@@ -213,7 +213,7 @@ fn summary(ui: &mut egui::Ui, result: &GraphResult, state: &AppState) {
     if result.scenario != *state.scenario() {
         ui.label("(computed for earlier parameters: compute again)");
     }
-    if let Some(note) = result.plan.note() {
+    if let Some(note) = &result.note {
         ui.label(format!("Note: {note}"));
     }
 }

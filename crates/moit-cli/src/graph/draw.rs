@@ -87,24 +87,15 @@ impl Figure for Picture<'_> {
                 Rectangle::new([(lx, ly), (lx + wx, ly + wy)], color.filled())
             }))
             .map_err(plot_error)?;
-        for (i, n) in self.map.nodes.iter().enumerate() {
-            let color = node_color(self.map, i);
-            chart
-                .draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())
-                .map_err(plot_error)?
-                .label(format!("{} ({} cells)", n.label, n.cells))
-                .legend(move |(x, y)| {
-                    Rectangle::new([(x, y - 6), (x + 12, y + 6)], color.filled())
-                });
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 14))
-            .draw()
-            .map_err(plot_error)?;
-        Ok(())
+        let entries = (self.map.nodes.iter().enumerate())
+            .map(|(i, n)| {
+                (
+                    format!("{} ({} cells)", n.label, n.cells),
+                    node_color(self.map, i),
+                )
+            })
+            .collect();
+        figure::legend(&mut chart, entries)
     }
 }
 

@@ -239,27 +239,13 @@ pub(crate) fn generalised<S: CellSystem + ?Sized>(
         .map(|c| Cell {
             image: target_of(&grid, images[c * m]),
             group: comp[c],
-            kind: if images[c * m] as usize >= n {
-                CellKind::Sink
-            } else if periodic[c] {
-                CellKind::Periodic
-            } else {
-                CellKind::Transient
-            },
+            kind: CellKind::of(&grid, images[c * m], periodic[c]),
             steps: 0,
             node: cell_node[c],
             boundary: likeliest(c).1.is_some(),
         })
         .collect();
-    let mut map = CellMap {
-        grid,
-        samples: options.samples.max(1),
-        cells,
-        nodes,
-        edges: Vec::new(),
-        absorption,
-    };
-    map.edges = super::graph::edges(&map);
+    let mut map = CellMap::assemble(grid, options.samples.max(1), cells, nodes, absorption);
     boundary_edges(&mut map);
     map
 }

@@ -246,6 +246,18 @@ pub enum CellKind {
 }
 
 impl CellKind {
+    /// A cell whose first image `image` (an id) is a sink, or which lies on a periodic
+    /// group (closed class), or neither.
+    pub(crate) fn of(grid: &CellGrid, image: u32, periodic: bool) -> Self {
+        if image as usize >= grid.len() {
+            CellKind::Sink
+        } else if periodic {
+            CellKind::Periodic
+        } else {
+            CellKind::Transient
+        }
+    }
+
     /// Its name in files.
     pub fn name(self) -> &'static str {
         match self {
@@ -322,6 +334,26 @@ impl CellMap {
         } else {
             gcm::generalised(system, grid, options, images)
         }
+    }
+
+    /// A map from its labelled cells and nodes, with the edges between the domains.
+    pub(crate) fn assemble(
+        grid: CellGrid,
+        samples: usize,
+        cells: Vec<Cell>,
+        nodes: Vec<Node>,
+        absorption: Vec<Vec<(u32, f64)>>,
+    ) -> CellMap {
+        let mut map = CellMap {
+            grid,
+            samples,
+            cells,
+            nodes,
+            edges: Vec::new(),
+            absorption,
+        };
+        map.edges = graph::edges(&map);
+        map
     }
 
     /// The node a point of the box is in (`None` outside the box).

@@ -469,27 +469,12 @@ pub(crate) fn simple<S: CellSystem + ?Sized>(
         .map(|c| Cell {
             image: target_of(&grid, image[c]),
             group: u.group[c],
-            kind: if image[c] as usize >= n {
-                CellKind::Sink
-            } else if u.periodic[c] {
-                CellKind::Periodic
-            } else {
-                CellKind::Transient
-            },
+            kind: CellKind::of(&grid, image[c], u.periodic[c]),
             steps: u.steps[c],
             node: cell_node[c],
             // Cells that fed an unstable fixed point sit on its stable manifold.
             boundary: unstable[u.group[c] as usize],
         })
         .collect();
-    let mut map = CellMap {
-        grid,
-        samples: 1,
-        cells,
-        nodes,
-        edges: Vec::new(),
-        absorption: Vec::new(),
-    };
-    map.edges = super::graph::edges(&map);
-    map
+    CellMap::assemble(grid, 1, cells, nodes, Vec::new())
 }
