@@ -56,13 +56,16 @@ pub enum ParamGroup {
     Terrain,
     /// A Lie-group action's parameter (offset, speed, energy, time shift).
     Action,
+    /// Out of the sagittal plane: foot actuation, lateral sway, turning (thesis 8.2).
+    World,
 }
 
 impl ParamGroup {
     /// Every group, in the order fronts show them.
-    pub const ALL: [ParamGroup; 5] = [
+    pub const ALL: [ParamGroup; 6] = [
         ParamGroup::Control,
         ParamGroup::Action,
+        ParamGroup::World,
         ParamGroup::Cpg,
         ParamGroup::Body,
         ParamGroup::Terrain,
@@ -76,6 +79,7 @@ impl ParamGroup {
             ParamGroup::Cpg => "CPG",
             ParamGroup::Terrain => "Terrain",
             ParamGroup::Action => "Group actions",
+            ParamGroup::World => "Out of plane: feet, sway, turning",
         }
     }
 }

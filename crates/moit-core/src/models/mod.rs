@@ -67,6 +67,7 @@ mod duffing;
 pub mod group;
 mod kneed_walker;
 mod model;
+pub mod out_of_plane;
 mod planar;
 mod registry;
 mod rimless_wheel;

@@ -116,11 +116,13 @@ macro_rules! registry {
             }
 
             /// The parameter table: the model's own ([`ModelInfo::params`]) followed by
-            /// its group actions' ([`super::group`]), built at compile time.
+            /// its group actions' ([`super::group`]) and, for walkers, the out-of-plane
+            /// parameters ([`super::out_of_plane`]), built at compile time.
             pub fn params(self) -> &'static [$crate::params::ParamSpec] {
                 match self {
                     $(ModelKind::$variant => {
-                        const N: usize = $info.params.len() + $info.symmetry.count();
+                        const N: usize = $info.params.len() + $info.symmetry.count()
+                            + $crate::models::out_of_plane::count(&$info);
                         static TABLE: [$crate::params::ParamSpec; N] = $crate::models::group::table::<N>(&$info);
                         &TABLE
                     })+
@@ -240,11 +242,12 @@ impl ModelKind {
                 ),
             });
         }
-        if GroupValues::of(params).plant_is_identity() {
-            (self.info().build)(params, terrain)
+        let model = if GroupValues::of(params).plant_is_identity() {
+            (self.info().build)(params, terrain)?
         } else {
-            group::build(self.info(), params, terrain)
-        }
+            group::build(self.info(), params, terrain)?
+        };
+        super::out_of_plane::wrap(self.info(), params, model)
     }
 }
 

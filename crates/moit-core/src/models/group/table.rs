@@ -25,7 +25,8 @@ const ADJOINT_DOC: &str = "the CPG's adjoint transformation (thesis 5.1.2): 1 tr
      0 transforms the plant only";
 
 /// The model's table followed by its action parameters (what [`ModelKind::params`]
-/// returns); `N` is `info.params.len() + info.symmetry.count()`.
+/// returns), then a walker's out-of-plane parameters; `N` is `info.params.len() +
+/// info.symmetry.count() + out_of_plane::count(info)`.
 pub(crate) const fn table<const N: usize>(info: &ModelInfo) -> [ParamSpec; N] {
     let mut out = [ParamSpec::new("", "", 0.0, 0.0, 0.0, ""); N];
     let mut n = 0;
@@ -83,7 +84,16 @@ pub(crate) const fn table<const N: usize>(info: &ModelInfo) -> [ParamSpec; N] {
         ));
         n += 1;
     }
-    assert!(n == N, "table length is params + actions");
+    if let super::super::Motion::Walk = info.motion {
+        let extra = super::super::out_of_plane::OUT_OF_PLANE_PARAMS;
+        let mut i = 0;
+        while i < extra.len() {
+            out[n] = extra[i];
+            n += 1;
+            i += 1;
+        }
+    }
+    assert!(n == N, "table length is params + actions + out-of-plane");
     out
 }
 
