@@ -85,6 +85,25 @@ pub trait Model: HybridSystem + Send + Sync {
     fn biped(&self) -> Option<&dyn Biped> {
         None
     }
+    /// The lateral sway angle `α` (rad, thesis 8.2.2) at `(mode, x)`: the tilt of the
+    /// sagittal plane about the walking direction, positive towards the walker's left.
+    /// Zero for models without sway ([`super::out_of_plane`] wraps the walkers that sway).
+    fn sway_angle(&self, _mode: Mode, _x: &[f64]) -> f64 {
+        0.0
+    }
+    /// The energy (J) that foot actuation (thesis eq. 8.1) injected at an event from
+    /// `x_before` (mode `mode_before`, guard `guard`) to `x_after`: `Some` at the heel
+    /// strikes of a foot-actuated walker, `None` for every other event and model. Not
+    /// physics: the blend is an impulsive change of velocity.
+    fn foot_actuation_energy(
+        &self,
+        _mode_before: Mode,
+        _guard: usize,
+        _x_before: &[f64],
+        _x_after: &[f64],
+    ) -> Option<f64> {
+        None
+    }
     /// The velocity change of a unit push *forward*: `+1` or `-1` on the first velocity,
     /// whichever moves the drawing's focus (a walker's hip) towards `+x` when the first
     /// coordinate moves that way (a walker's stance angle grows backwards). `None` for
