@@ -443,13 +443,18 @@ impl Scenario {
         let system = model.build_on(params, terrain)?;
         // The reference initial state with the given components, mapped by the group
         // action (the identity when no action is set).
-        let initial = group::initial(model, params, terrain, &|x: &mut Vec<f64>| {
-            for (i, x) in x.iter_mut().enumerate() {
+        let set = |x: &mut [f64], from: usize| {
+            for (i, x) in x.iter_mut().enumerate().skip(from) {
                 if let Some(v) = given.get(system.state_name(i).as_ref()) {
                     *x = *v;
                 }
             }
-        })?;
+        };
+        let mut initial = group::initial(model, params, terrain, &|x: &mut Vec<f64>| set(x, 0))?;
+        // The states the sway appends (its clock, side or pendulum), after the action.
+        let n = initial.len();
+        initial.extend(crate::models::out_of_plane::initial_extras(params));
+        set(&mut initial, n);
         Ok(initial)
     }
 

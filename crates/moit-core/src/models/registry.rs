@@ -184,7 +184,10 @@ impl ModelKind {
         params: &Params,
         terrain: Option<&Terrain>,
     ) -> (Mode, Vec<f64>) {
-        (self.info().initial)(params, terrain)
+        let (mode, mut x) = (self.info().initial)(params, terrain);
+        // The states foot actuation and sway append (none at their defaults).
+        x.extend(super::out_of_plane::initial_extras(params));
+        (mode, x)
     }
 
     /// Look a model up by name; the error lists the known names.

@@ -97,4 +97,10 @@ impl Model for Symmetric<MechanicalModel> {
     fn biped(&self) -> Option<&dyn super::super::Biped> {
         self.plant.0.biped()
     }
+    // The plant's potential and force inputs: a force given to this model's inputs reaches
+    // the plant's beside the symmetry torque (the lateral sway's share of gravity,
+    // [`super::super::out_of_plane`], is a force on the plant, not on the controller).
+    fn mechanical(&self) -> Option<&dyn Mechanical> {
+        Some(&self.plant)
+    }
 }

@@ -27,8 +27,17 @@
 //! assert!(!ModelKind::MassSpring.params().iter().any(|s| s.key == "sway"));
 //! ```
 
+mod foot;
+mod limit;
+mod sway;
+
+pub use foot::FootActuated;
+pub use limit::LimitCycle;
+pub use sway::{SwayMotion, Swayed};
+
 use super::{Model, ModelInfo, Motion};
 use crate::Error;
+use crate::hybrid::Mode;
 use crate::params::{ParamGroup, ParamSpec, Params};
 
 /// Key of foot actuation's blend `r` (thesis eq. 8.1).
@@ -206,9 +215,70 @@ impl OutOfPlane {
     }
 }
 
+/// The sway's motion for these values (the PD's `g / h` from the walker's `g` and leg
+/// length; the sine's step period from the unswayed cycle). Errors name the key.
+fn motion(
+    v: &OutOfPlane,
+    params: &Params,
+    inner: &dyn Model,
+    start: &(Mode, Vec<f64>),
+) -> Result<SwayMotion, Error> {
+    Ok(match v.sway_mode {
+        0 => SwayMotion::Constant(v.sway),
+        1 => {
+            let cycle = limit::find(inner, start.0, &start.1, SWAY_MODE)?;
+            SwayMotion::Sine {
+                alpha0: v.sway,
+                step_period: cycle.step_period(),
+            }
+        }
+        _ => {
+            let g = params.try_get("g").unwrap_or(9.81);
+            let h = match inner.biped() {
+                Some(b) => b.leg_length(),
+                None => match (params.try_get("a"), params.try_get("b")) {
+                    (Ok(a), Ok(b)) => a + b,
+                    _ => 1.0,
+                },
+            };
+            SwayMotion::Pd {
+                alpha0: v.sway,
+                kp: v.sway_kp,
+                kd: v.sway_kd,
+                g_over_h: g / h,
+            }
+        }
+    })
+}
+
+/// The states the wrappers append to a walker's (the sway's clock, side or pendulum) for
+/// these parameters, at their initial values: what a scenario's initial state gets.
+pub(crate) fn initial_extras(params: &Params) -> Vec<f64> {
+    let v = OutOfPlane::of(params);
+    if v.dynamics_are_plain() {
+        return Vec::new();
+    }
+    let m = match v.sway_mode {
+        0 => SwayMotion::Constant(v.sway),
+        1 => SwayMotion::Sine {
+            alpha0: v.sway,
+            step_period: 1.0,
+        },
+        _ => SwayMotion::Pd {
+            alpha0: v.sway,
+            kp: 0.0,
+            kd: 0.0,
+            g_over_h: 0.0,
+        },
+    };
+    m.extras(v.sway_clearance)
+}
+
 /// Wrap a built walker for its foot actuation and sway (the registry's
 /// [`super::ModelKind::build_on`] calls this after the group actions): the model itself
-/// when [`OutOfPlane::dynamics_are_plain`].
+/// when [`OutOfPlane::dynamics_are_plain`], else [`Swayed`] (when it sways) inside
+/// [`FootActuated`] (when `foot_r > 0`), the foot actuation's cycle that of the swayed
+/// walker.
 pub(crate) fn wrap(
     info: &ModelInfo,
     params: &Params,
@@ -218,9 +288,17 @@ pub(crate) fn wrap(
     if v.dynamics_are_plain() {
         return Ok(model);
     }
-    // Filled in by the foot-actuation and sway wrappers.
-    Err(Error::Invalid {
-        field: format!("params.{}", if v.foot_r != 0.0 { FOOT_R } else { SWAY }),
-        message: format!("'{}' has no foot actuation or sway yet", info.name),
-    })
+    let start = limit::initial_state(info, params, &[])?;
+    let mut model = model;
+    if v.sway != 0.0 || v.sway_clearance {
+        let m = motion(&v, params, model.as_ref(), &start)?;
+        let w = v.sway_clearance.then_some(v.hip_width);
+        model = Box::new(Swayed::new(model, m, v.sway_comp, w)?);
+    }
+    if v.foot_r != 0.0 {
+        let mut x0 = start.1.clone();
+        x0.extend(initial_extras(params));
+        model = Box::new(FootActuated::new(model, v.foot_r, start.0, &x0)?);
+    }
+    Ok(model)
 }
