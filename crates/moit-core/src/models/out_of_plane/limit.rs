@@ -10,9 +10,9 @@ use crate::models::{Model, ModelInfo, ModelKind};
 use crate::params::Params;
 use crate::sim::{Event, Observer, SimOptions, Simulation};
 
-/// The options the wrappers find cycles with: the kneed walkers' scenario integrator
+/// The simulation options the wrappers find cycles with: the kneed walkers' scenario integrator
 /// (Dop853 at 1e-10), so the fixed point is good to about 1e-9.
-pub(crate) fn options() -> SimOptions {
+pub fn options() -> SimOptions {
     SimOptions {
         integrator: crate::integrate::Method::Dop853 {
             rtol: 1e-10,
@@ -90,12 +90,18 @@ fn not_found(field: &str, name: &str, why: impl std::fmt::Display) -> Error {
 /// Newton on the map of its free coordinates (from the settled returns if Newton fails
 /// from the first), then one period run to collect the strikes. Errors name
 /// `params.{field}`, the parameter that needed the cycle.
-pub(crate) fn find(
-    model: &dyn Model,
-    mode: Mode,
-    x0: &[f64],
-    field: &str,
-) -> Result<LimitCycle, Error> {
+///
+/// ```
+/// use moit_core::models::{ModelKind, out_of_plane::find_limit_cycle};
+///
+/// let kind = ModelKind::CompassGait;
+/// let model = kind.build(&kind.default_params()).unwrap();
+/// let (mode, x) = kind.default_initial(&kind.default_params());
+/// let c = find_limit_cycle(model.as_ref(), mode, &x, "foot_r").unwrap();
+/// assert_eq!(c.steps, 1);
+/// assert!(c.period > 0.5);
+/// ```
+pub fn find(model: &dyn Model, mode: Mode, x0: &[f64], field: &str) -> Result<LimitCycle, Error> {
     let name = model.kind().name();
     let spec = model.cycle_spec().ok_or_else(|| Error::Invalid {
         field: format!("params.{field}"),
@@ -133,8 +139,13 @@ pub(crate) fn find(
     if let Some(d) = spec.distance {
         state[d] = 0.0;
     }
-    let strikes = strikes_of(model, &spec, back.mode, &state, fp.period, sim)
+    let mut strikes = strikes_of(model, &spec, back.mode, &state, fp.period, sim)
         .map_err(|o| not_found(field, name, o))?;
+    // The period ends at the section's strike: its target is the fixed point itself, not
+    // the state one integration later (they differ by the map's noise, ~1e-10).
+    if let Some(last) = strikes.last_mut() {
+        last.2 = state.clone();
+    }
     Ok(LimitCycle {
         mode: back.mode,
         steps: strikes.len(),

@@ -29,10 +29,11 @@
 
 mod foot;
 mod limit;
+pub mod measure;
 mod sway;
 
 pub use foot::FootActuated;
-pub use limit::LimitCycle;
+pub use limit::{LimitCycle, find as find_limit_cycle, options as cycle_options};
 pub use sway::{SwayMotion, Swayed};
 
 use super::{Model, ModelInfo, Motion};
