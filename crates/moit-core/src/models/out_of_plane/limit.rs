@@ -38,6 +38,8 @@ pub struct LimitCycle {
     /// The post-strike states of each heel strike of one period, keyed by the mode and
     /// guard before the strike (one entry for equal legs, two for unbalanced ones).
     pub strikes: Vec<(Mode, usize, Vec<f64>)>,
+    /// The distance travelled in one period (m), for walkers that measure it.
+    pub step_length: Option<f64>,
     /// The map's multipliers at the fixed point `(re, im)`.
     pub multipliers: Vec<(f64, f64)>,
 }
@@ -129,7 +131,15 @@ pub fn find(model: &dyn Model, mode: Mode, x0: &[f64], field: &str) -> Result<Li
             for _ in 0..60 {
                 y = map.apply(&y).map_err(err)?.y;
             }
-            map.fixed_point(&y, &newton).map_err(err)?
+            // For maps whose integration noise sits above Newton's tolerance (an
+            // entrained walker's), as `crate::cycle` does.
+            let relaxed = NewtonOptions {
+                tol: newton.tol.max(1e-8),
+                ..newton
+            };
+            map.fixed_point(&y, &newton)
+                .or_else(|_| map.fixed_point(&y, &relaxed))
+                .map_err(err)?
         }
     };
     // A genuine post-strike state (the reset's output), so the constraints the strike
@@ -143,6 +153,9 @@ pub fn find(model: &dyn Model, mode: Mode, x0: &[f64], field: &str) -> Result<Li
         .map_err(|o| not_found(field, name, o))?;
     // The period ends at the section's strike: its target is the fixed point itself, not
     // the state one integration later (they differ by the map's noise, ~1e-10).
+    let step_length = spec
+        .distance
+        .and_then(|d| strikes.last().map(|s| s.2[d] - state[d]));
     if let Some(last) = strikes.last_mut() {
         last.2 = state.clone();
     }
@@ -152,6 +165,7 @@ pub fn find(model: &dyn Model, mode: Mode, x0: &[f64], field: &str) -> Result<Li
         state,
         period: fp.period,
         strikes,
+        step_length,
         multipliers: fp.multipliers,
     })
 }
