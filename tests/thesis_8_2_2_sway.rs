@@ -204,3 +204,46 @@ fn bad_sway_is_an_error_naming_the_key() {
         .to_string();
     assert!(err.contains("params.sway") && err.contains("pi/2"), "{err}");
 }
+
+/// The `[sway]` table of a scenario maps onto the `sway*` parameters; its errors name
+/// `sway.KEY`; the shipped `kneed-walker-sway` scenario sways with the PD and clearance.
+#[test]
+fn the_sway_table_of_a_scenario() {
+    let s = Scenario::builtin("kneed-walker-sway").unwrap();
+    assert_eq!(s.params.get("sway_mode"), 2.0);
+    assert_eq!(s.params.get("sway"), 0.05);
+    assert_eq!(s.params.get("sway_clearance"), 1.0);
+    let m = s.build().unwrap();
+    assert_eq!(m.state_name(8), "sway");
+    assert_eq!(s.initial.len(), 11);
+    let again = Scenario::from_toml_str(&s.to_toml(), "again").unwrap();
+    assert_eq!(again.params, s.params);
+    let head = "model = 'kneed-walker'\n[sway]\n";
+    let err = |body: &str| {
+        Scenario::from_toml_str(&format!("{head}{body}"), "t")
+            .unwrap_err()
+            .to_string()
+    };
+    let e = err("mode = 'wobble'\n");
+    assert!(
+        e.contains("sway.mode") && e.contains("constant, sine, pd"),
+        "{e}"
+    );
+    let e = err("alpha0 = 2.0\n");
+    assert!(e.contains("sway.alpha0") && e.contains("1.5"), "{e}");
+    let e = err("kp = 1.0\nmode = 'pd'\nalpha0 = 0.05\n");
+    assert!(e.contains("params.sway_kp"), "{e}");
+    let e = err("wobble = 1\n");
+    assert!(e.contains("wobble"), "{e}");
+    let e = Scenario::from_toml_str(
+        "model = 'kneed-walker'\n[params]\nsway = 0.1\n[sway]\nalpha0 = 0.1\n",
+        "t",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("sway.alpha0") && e.contains("once"), "{e}");
+    let e = Scenario::from_toml_str("model = 'mass-spring'\n[sway]\nalpha0 = 0.1\n", "t")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("sway.alpha0") && e.contains("walk"), "{e}");
+}

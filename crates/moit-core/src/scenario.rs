@@ -31,6 +31,9 @@
 //! slope = 0.28
 //! ```
 //!
+//! A walker's sway (thesis 8.2.2) may be given as a `[sway]` table (`mode`, `alpha0`, `kp`,
+//! `kd`, `clearance`, `compensate`: [`crate::models::out_of_plane::SwayTable`]).
+//!
 //! Unknown keys anywhere are errors, and so are values outside a parameter's range:
 //!
 //! ```
@@ -88,6 +91,9 @@ struct RawScenario {
     /// The motion graph's default box.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     graph: Option<GraphBox>,
+    /// A walker's sway in words; written back as its `[params]` keys.
+    #[serde(default, skip_serializing)]
+    sway: Option<crate::models::out_of_plane::SwayTable>,
 }
 
 /// A scenario's motion-graph box (`[graph]` in its file): what `moit graph` and the app's
@@ -226,9 +232,10 @@ fn parse_transitions(
     Ok(transitions)
 }
 
-/// Apply a scenario file's `[action]` table: the model's group parameters only.
-fn set_actions(params: &mut Params, action: &BTreeMap<String, f64>) -> Result<(), Error> {
-    for (k, v) in action {
+/// Apply a scenario file's `[action]` table (the model's group parameters only) and its
+/// `[sway]` table.
+fn set_tables(params: &mut Params, raw: &RawScenario) -> Result<(), Error> {
+    for (k, v) in &raw.action {
         let is_action = |s: &&ParamSpec| s.group == ParamGroup::Action;
         if !params.specs().iter().filter(is_action).any(|s| s.key == k) {
             return Err(Error::UnknownKey {
@@ -244,7 +251,10 @@ fn set_actions(params: &mut Params, action: &BTreeMap<String, f64>) -> Result<()
         }
         params.set(k, *v)?;
     }
-    Ok(())
+    match &raw.sway {
+        Some(sway) => sway.apply(params, &|k| raw.params.contains_key(k)),
+        None => Ok(()),
+    }
 }
 
 /// A validated scenario.
@@ -374,7 +384,7 @@ impl Scenario {
                 message: "also given in [params]: give it once".into(),
             });
         }
-        set_actions(&mut params, &raw.action)?;
+        set_tables(&mut params, &raw)?;
         let terrain = raw.terrain.map(Terrain::new).transpose()?;
         let system = model.build_on(&params, terrain.as_ref())?;
         let (default_mode, _) = model.default_initial_on(&params, terrain.as_ref());
@@ -443,18 +453,18 @@ impl Scenario {
         let system = model.build_on(params, terrain)?;
         // The reference initial state with the given components, mapped by the group
         // action (the identity when no action is set).
-        let set = |x: &mut [f64], from: usize| {
-            for (i, x) in x.iter_mut().enumerate().skip(from) {
+        let mut initial = group::initial(model, params, terrain, &|x: &mut Vec<f64>| {
+            for (i, x) in x.iter_mut().enumerate() {
                 if let Some(v) = given.get(system.state_name(i).as_ref()) {
                     *x = *v;
                 }
             }
-        };
-        let mut initial = group::initial(model, params, terrain, &|x: &mut Vec<f64>| set(x, 0))?;
+        })?;
         // The states the sway appends (its clock, side or pendulum), after the action.
-        let n = initial.len();
-        initial.extend(crate::models::out_of_plane::initial_extras(params));
-        set(&mut initial, n);
+        for v in crate::models::out_of_plane::initial_extras(params) {
+            let name = system.state_name(initial.len());
+            initial.push(given.get(name.as_ref()).copied().unwrap_or(v));
+        }
         Ok(initial)
     }
 
@@ -489,6 +499,7 @@ impl Scenario {
             terrain: self.terrain.as_ref().map(|t| t.segments.clone()),
             transitions: self.transitions.iter().map(Planned::to_text).collect(),
             graph: self.graph.clone(),
+            sway: None,
         };
         toml::to_string(&raw).unwrap_or_default()
     }

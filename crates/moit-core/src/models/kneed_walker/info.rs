@@ -17,10 +17,20 @@ pub(crate) const INFO: ModelInfo = ModelInfo {
     dof: Some(3),
     motion: Motion::Walk,
     ground: Ground::Slope,
-    scenarios: &[(
-        "kneed-walker",
-        include_str!("../../../scenarios/kneed-walker.toml"),
-    )],
+    scenarios: &[
+        (
+            "kneed-walker",
+            include_str!("../../../scenarios/kneed-walker.toml"),
+        ),
+        (
+            "kneed-walker-feet",
+            include_str!("../../../scenarios/kneed-walker-feet.toml"),
+        ),
+        (
+            "kneed-walker-sway",
+            include_str!("../../../scenarios/kneed-walker-sway.toml"),
+        ),
+    ],
     build: |p, _| Ok(Box::new(KneedWalker::from_params(p))),
     initial,
     cycle,

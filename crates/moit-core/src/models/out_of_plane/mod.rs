@@ -31,10 +31,12 @@ mod foot;
 mod limit;
 pub mod measure;
 mod sway;
+mod table;
 
 pub use foot::FootActuated;
 pub use limit::{LimitCycle, find as find_limit_cycle, options as cycle_options};
 pub use sway::{SwayMotion, Swayed};
+pub use table::SwayTable;
 
 use super::{Model, ModelInfo, Motion};
 use crate::Error;
