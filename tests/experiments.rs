@@ -28,8 +28,18 @@
 ///   the gait's hip speed, not from 0.8 as the spec expected: slower, the swing leg is
 ///   too fast for the stance leg and the knee hyperextends (the level gait recovers
 ///   pulls of at most +0.05 rad/s on q̇1, 6.2.1). The `scaled` rule is exact at any pace.
+/// - 8.2.1: foot actuation on the simplest walker (slope 0.009) destabilises its gait:
+///   |λ|max 0.589 at r = 0, 1.63 at r = 0.25, 6.05 at r = 1 (the blend fixes the
+///   velocities, and the positions' map alone is unstable); on the kneed walker it falls
+///   0.655 → 0.297 at r = 0.75 (0.424 at r = 1), as the thesis says.
+/// - 8.2.2: the PD sway (α0 = 0.05, k_p 40, k_d 8) with the 3-D clearance walks 120 steps
+///   on a period-one cycle (alternate steps equal to 1e-13): the pendulum settles on its
+///   lean towards the stance side within each step, which lifts the swing foot, so the
+///   clearance never advances the strike and fig. 8.8's split does not appear.
 const KNOWN: &[(&str, &str)] = &[
     ("5.2", "AC-TR-1: CPG switch 5 → 15 at phase 0.000"),
+    ("8.2.1", "AC-FA-3: simplest walker"),
+    ("8.2.2", "AC-SY-3: PD sway"),
     ("7.3", "support-leg go: start speeds"),
     ("6.2.1", "steps until the step length stays within"),
     ("6.2.2", "alpha_m = 0.3 "),

@@ -57,9 +57,12 @@ use crate::sim::{EventLog, Simulation, Trace};
 mod basin;
 // AC-TR-1 and AC-TR-2's rows, which section 5.2's experiment lists after AC-MG-1..6.
 mod s5_2_transitions;
+mod s8_2_1_cycles;
+mod s8_2_1_foot_actuation;
 
 pub use basin::{stance_rate_basin, velocity_basin, velocity_basin_of};
 pub use s7_2_stance_control::largest_standing_speed;
+pub use s8_2_1_cycles::{hausdorff, normalised_cycles, normalised_cycles_csv};
 
 /// One line per thesis section: `"id", "title" => file;`. Declares the file's module and
 /// adds its `run` to [`REGISTRY`], in this order.
@@ -94,7 +97,8 @@ sections! {
     "7.1", "the stance primitive and its basin" => s7_1_stance;
     "7.2", "speed, energy and fast convergence on the stance; its CPG; the knees" => s7_2_stance_control;
     "7.3", "walk to stance and back" => s7_3_transitions;
-    "8.2.1", "the simplest walker (Garcia et al. 1998)" => s8_2_1_simplest_walker;
+    "8.2.1", "the simplest walker (Garcia et al. 1998); foot actuation; the three walkers' cycles" => s8_2_1_simplest_walker;
+    "8.2.2", "lateral sway (and turning)" => s8_2_2_sway;
 }
 
 /// One thesis section's experiment in [`REGISTRY`]: what the fronts list and how to run it.

@@ -1,6 +1,7 @@
 //! Thesis 8.2.1: compass-gait walkers share the kneed walker's limit-cycle shape; the
 //! simplest walker's stable long-period gait on a slope of 0.009 against Garcia,
-//! Chatterjee, Ruina & Coleman 1998.
+//! Chatterjee, Ruina & Coleman 1998; and foot actuation's rows and the three walkers' cycles
+//! (`s8_2_1_foot_actuation`, `s8_2_1_cycles`).
 
 use super::{Comparison, Experiment, analysis_error, row, trace_of};
 use crate::Error;
@@ -14,10 +15,7 @@ pub(super) fn run() -> Result<Experiment, Error> {
     let s = Scenario::builtin("simplest-walker")?;
     let c = scenario_cycle(&s, &opts).map_err(analysis)?;
     // Garcia, Chatterjee, Ruina & Coleman 1998, slope 0.009, the stable long-period gait.
-    Ok(Experiment {
-        section: "8.2.1",
-        claim: "compass-gait walkers share the kneed walker's limit-cycle shape (simplest walker: Garcia et al. 1998)",
-        rows: vec![
+    let mut rows = vec![
             row(
                 "theta* (simplest walker, slope 0.009)",
                 c.state[0],
@@ -31,7 +29,13 @@ pub(super) fn run() -> Result<Experiment, Error> {
                 reference: "0.589 (|-0.191 ± 0.556i|)".into(),
                 agrees: (c.max_abs_multiplier() - 0.589).abs() < 0.01,
             },
-        ],
+        ];
+    // Foot actuation (eq. 8.1) and the three walkers' cycles (figs. 8.3, 8.4).
+    rows.extend(super::s8_2_1_foot_actuation::rows()?);
+    Ok(Experiment {
+        section: "8.2.1",
+        claim: "compass-gait walkers share the kneed walker's limit-cycle shape (simplest walker: Garcia et al. 1998); foot actuation pushes the walker towards its cycle (eq. 8.1)",
+        rows,
         trace: Some((
             "simplest-walker".into(),
             trace_of(&s, 40.0, 0.01)?,
