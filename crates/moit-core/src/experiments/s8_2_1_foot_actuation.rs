@@ -11,7 +11,12 @@ use crate::models::{KneedWalker, Model};
 use crate::scenario::Scenario;
 use crate::sim::{EventLog, Simulation};
 
-fn report(quantity: impl Into<String>, moit: String, reference: impl Into<String>, agrees: bool) -> Comparison {
+fn report(
+    quantity: impl Into<String>,
+    moit: String,
+    reference: impl Into<String>,
+    agrees: bool,
+) -> Comparison {
     Comparison {
         quantity: quantity.into(),
         moit,
@@ -34,7 +39,10 @@ fn actuated(name: &str, r: f64) -> Result<FootActuated, Error> {
 }
 
 fn max_modulus(c: &LimitCycle) -> f64 {
-    c.multipliers.iter().map(|(a, b)| a.hypot(*b)).fold(0.0, f64::max)
+    c.multipliers
+        .iter()
+        .map(|(a, b)| a.hypot(*b))
+        .fold(0.0, f64::max)
 }
 
 /// AC-FA-1: the largest violation of the blend identity over the strikes of a pushed run.
@@ -47,9 +55,15 @@ fn identity_error(r: f64) -> Result<(f64, usize), Error> {
     let mut log = EventLog::default();
     sim.run_until(6.0, &mut log);
     let (mut worst, mut n) = (0.0f64, 0);
-    for e in log.events.iter().filter(|e| KneedWalker::is_heel_strike(e.mode_before, e.guard)) {
+    for e in log
+        .events
+        .iter()
+        .filter(|e| KneedWalker::is_heel_strike(e.mode_before, e.guard))
+    {
         let mut xp = vec![0.0; e.x_before.len()];
-        if let Jump::To(_) = plain.reset(e.mode_before, e.guard, e.t, &e.x_before, &[0.0; 3], &mut xp) {
+        if let Jump::To(_) =
+            plain.reset(e.mode_before, e.guard, e.t, &e.x_before, &[0.0; 3], &mut xp)
+        {
             let target = fa.target(e.mode_before, e.guard);
             for k in 0..3 {
                 let d = (e.x_after[3 + k] - target[k]) - (1.0 - r) * (xp[3 + k] - target[k]);
@@ -70,7 +84,11 @@ fn fixed_point_error() -> Result<(f64, f64), Error> {
         let c = fa.cycle().clone();
         let (steps, _) = walk(&fa, c.mode, &c.state, 2, 2.0, cycle_options())?;
         for s in &steps {
-            dx = dx.max((0..6).map(|i| (s.state[i] - c.state[i]).abs()).fold(0.0, f64::max));
+            dx = dx.max(
+                (0..6)
+                    .map(|i| (s.state[i] - c.state[i]).abs())
+                    .fold(0.0, f64::max),
+            );
             de = de.max(s.foot_input.abs());
         }
     }
@@ -92,7 +110,10 @@ fn multipliers(name: &str, rs: &[f64]) -> Result<(Vec<f64>, Vec<f64>), Error> {
 }
 
 fn list(v: &[f64]) -> String {
-    v.iter().map(|x| format!("{x:.3}")).collect::<Vec<_>>().join(", ")
+    v.iter()
+        .map(|x| format!("{x:.3}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// AC-FA-4: the velocity range with only the start blended and with every strike.
@@ -121,14 +142,24 @@ fn stretched(iv: &[(f64, f64)], r: f64) -> Vec<(f64, f64)> {
 
 /// Whether two interval lists agree within `tol` at every end.
 fn same(a: &[(f64, f64)], b: &[(f64, f64)], tol: f64) -> bool {
-    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x.0 - y.0).abs() <= tol && (x.1 - y.1).abs() <= tol)
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .all(|(x, y)| (x.0 - y.0).abs() <= tol && (x.1 - y.1).abs() <= tol)
 }
 
 /// The per-step energy of the blend after a push (k = 0.97 on q̇1), beside the strikes'.
 fn energy_rows(r: f64) -> Result<Comparison, Error> {
     let fa = actuated("kneed-walker", r)?;
     let c = fa.cycle().clone();
-    let (steps, ok) = walk(&fa, c.mode, &scaled_start(&c.state, 3, 0.97), 6, 3.0, cycle_options())?;
+    let (steps, ok) = walk(
+        &fa,
+        c.mode,
+        &scaled_start(&c.state, 3, 0.97),
+        6,
+        3.0,
+        cycle_options(),
+    )?;
     let weight = (0.5 + 2.0 * 0.55) * 9.81;
     let mut prev = 0.0;
     let mut cells = Vec::new();
@@ -209,13 +240,20 @@ fn range_rows() -> Result<Vec<Comparison>, Error> {
         rows.push(report(
             format!("AC-FA-4: k on q̇1 that walk {steps} steps, only the start blended, r = {r}"),
             intervals_text(&start),
-            format!("1 + (k_range(0) − 1)/(1 − r) = {} (k_range(0) = {})", intervals_text(&formula), intervals_text(&s0)),
+            format!(
+                "1 + (k_range(0) − 1)/(1 − r) = {} (k_range(0) = {})",
+                intervals_text(&formula),
+                intervals_text(&s0)
+            ),
             same(&start, &clip(&formula, &ks), tol),
         ));
         rows.push(report(
             format!("AC-FA-4: the same range, blended at every strike, r = {r}"),
             intervals_text(&every),
-            format!("the thesis's 1/(1 − r) enlargement: {}", intervals_text(&formula)),
+            format!(
+                "the thesis's 1/(1 − r) enlargement: {}",
+                intervals_text(&formula)
+            ),
             same(&every, &clip(&formula, &ks), tol),
         ));
     }
