@@ -62,7 +62,7 @@ mod s8_2_1_foot_actuation;
 
 pub use basin::{stance_rate_basin, velocity_basin, velocity_basin_of};
 pub use s7_2_stance_control::largest_standing_speed;
-pub use s8_2_1_cycles::{hausdorff, normalised_cycles, normalised_cycles_csv};
+pub use s8_2_1_cycles::{NormalisedCycle, hausdorff, normalised_cycles, normalised_cycles_csv};
 
 /// One line per thesis section: `"id", "title" => file;`. Declares the file's module and
 /// adds its `run` to [`REGISTRY`], in this order.

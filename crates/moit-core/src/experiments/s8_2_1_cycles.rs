@@ -83,8 +83,11 @@ pub fn hausdorff(a: &[(f64, f64)], b: &[(f64, f64)]) -> f64 {
     one_way(a, b).max(one_way(b, a))
 }
 
+/// A walker's label, its normalised `(q1, q̇1)` loop and its cycle.
+pub type NormalisedCycle = (&'static str, Vec<(f64, f64)>, LimitCycle);
+
 /// The three normalised loops, labelled.
-pub fn normalised_cycles() -> Result<Vec<(&'static str, Vec<(f64, f64)>, LimitCycle)>, Error> {
+pub fn normalised_cycles() -> Result<Vec<NormalisedCycle>, Error> {
     walkers()?
         .into_iter()
         .map(|(name, kind, p)| {

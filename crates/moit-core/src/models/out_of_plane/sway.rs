@@ -122,7 +122,7 @@ impl Swayed {
             SwayMotion::Constant(a) => a,
             SwayMotion::Sine { alpha0, .. } | SwayMotion::Pd { alpha0, .. } => alpha0,
         };
-        if !(amplitude.abs() < std::f64::consts::FRAC_PI_2) {
+        if amplitude.is_nan() || amplitude.abs() >= std::f64::consts::FRAC_PI_2 {
             return Err(Error::OutOfRange {
                 field: format!("params.{}", super::SWAY),
                 value: amplitude,
@@ -133,7 +133,7 @@ impl Swayed {
             kp, kd, g_over_h, ..
         } = motion
         {
-            if !(kp > g_over_h) {
+            if kp.is_nan() || kp <= g_over_h {
                 return Err(Error::OutOfRange {
                     field: format!("params.{}", super::SWAY_KP),
                     value: kp,
@@ -142,7 +142,7 @@ impl Swayed {
                     ),
                 });
             }
-            if !(kd >= 0.0) {
+            if kd.is_nan() || kd < 0.0 {
                 return Err(Error::OutOfRange {
                     field: format!("params.{}", super::SWAY_KD),
                     value: kd,
