@@ -241,3 +241,38 @@ fn defaults_build_the_plain_walker() {
         );
     }
 }
+
+/// Every walker with a cycle takes foot actuation through its parameters: the compass
+/// gait, the arc-foot walker, the simplest walker and the entrained kneed walker (whose
+/// CPG states are not blended) build with `foot_r = 0.5`, walk on their cycle with no
+/// injected energy, and report the energy at heel strikes only.
+#[test]
+fn every_walker_with_a_cycle_takes_foot_actuation() {
+    for kind in [
+        ModelKind::CompassGait,
+        ModelKind::ArcFootWalker,
+        ModelKind::SimplestWalker,
+        ModelKind::KneedWalkerCpg,
+    ] {
+        let mut p = match kind.info().scenarios.first() {
+            Some((name, _)) => Scenario::builtin(name).unwrap().params,
+            None => kind.default_params(),
+        };
+        p.set("foot_r", 0.5).unwrap();
+        let m = kind.build(&p).unwrap();
+        let (mode, x) = kind.default_initial(&p);
+        let c = find_limit_cycle(m.as_ref(), mode, &x, "foot_r").unwrap();
+        let (steps, ok) = walk(m.as_ref(), c.mode, &c.state, 2, 3.0, cycle_options()).unwrap();
+        assert!(ok, "{kind}");
+        for s in &steps {
+            assert!(s.foot_input.abs() < 1e-7, "{kind}: {}", s.foot_input);
+        }
+        eprintln!(
+            "{kind}: r = 0.5 cycle |λ|max {:.4}",
+            c.multipliers
+                .iter()
+                .map(|(a, b)| a.hypot(*b))
+                .fold(0.0, f64::max)
+        );
+    }
+}

@@ -247,3 +247,14 @@ fn the_sway_table_of_a_scenario() {
         .to_string();
     assert!(e.contains("sway.alpha0") && e.contains("walk"), "{e}");
 }
+
+/// The compass gait sways too (its two coordinates take forces): a constant sway scales
+/// its period by 1/sqrt(cos α) and keeps its step.
+#[test]
+fn the_compass_gait_sways_by_the_same_law() {
+    let a = cycle_of("compass-gait", &[]);
+    let b = cycle_of("compass-gait", &[("sway", 0.3)]);
+    let ratio = b.period / a.period;
+    assert!((ratio - 1.0 / 0.3f64.cos().sqrt()).abs() < 1e-6, "{ratio}");
+    assert!((a.step_length.unwrap() - b.step_length.unwrap()).abs() < 1e-9);
+}
