@@ -30,12 +30,14 @@
 //! ```
 
 use crate::Error;
+use crate::hybrid::Mode;
 use crate::integrate::Method;
 use crate::models::Model;
 use crate::pose::Drawing;
 use crate::scenario::Scenario;
-use crate::sim::{Outcome, Simulation};
+use crate::sim::{Event, Observer, Outcome, Simulation};
 use crate::transition::{Primitive, Request, Switcher};
+use crate::world::{Footprint, WorldPose, WorldTracker};
 
 /// Largest number of substeps one call to [`Character::step`] takes (a stalled frame
 /// drops the backlog instead of freezing the game).
@@ -49,6 +51,46 @@ pub struct Character {
     substep: f64,
     backlog: f64,
     substeps: u64,
+    /// The world frame: heading, footprints (thesis 8.2.2 turning).
+    tracker: WorldTracker,
+    /// The walker's model, for the tracker's heel strikes (the running primitive may be
+    /// the stance by the time a frame's events are read).
+    walker_model: Box<dyn Model>,
+    /// The jumps of the frame being stepped, read by the tracker after it.
+    jumps: Jumps,
+}
+
+/// The jumps of one frame, kept for the world tracker (an observer cannot see the model).
+#[derive(Default)]
+struct Jumps {
+    list: Vec<Jump>,
+}
+
+struct Jump {
+    t: f64,
+    mode_before: Mode,
+    guard: usize,
+    mode_after: Mode,
+    x_before: Vec<f64>,
+    x_after: Vec<f64>,
+}
+
+impl Observer for Jumps {
+    fn on_event(&mut self, e: &Event<'_>) {
+        if let Some(mode_after) = e.mode_after {
+            self.list.push(Jump {
+                t: e.t,
+                mode_before: e.mode_before,
+                guard: e.guard,
+                mode_after,
+                x_before: e.x_before.to_vec(),
+                x_after: e.x_after.to_vec(),
+            });
+        }
+    }
+    fn uses_dense_output(&self) -> bool {
+        false
+    }
 }
 
 impl Character {
@@ -65,6 +107,14 @@ impl Character {
         model.check_state(scenario.initial_mode, &scenario.initial)?;
         // From the scenario's time shift, as `Scenario::simulation` starts.
         let t0 = crate::models::group::GroupValues::of(&scenario.params).time_shift;
+        let walker_model = scenario.build()?;
+        let tracker = WorldTracker::new(
+            &*walker_model,
+            &scenario.params,
+            t0,
+            scenario.initial_mode,
+            &scenario.initial,
+        );
         let sim = Simulation::new_at(model, t0, scenario.initial_mode, &scenario.initial, options)?;
         Ok(Self {
             scenario: scenario.clone(),
@@ -72,6 +122,9 @@ impl Character {
             substep,
             backlog: 0.0,
             substeps: 0,
+            tracker,
+            walker_model,
+            jumps: Jumps::default(),
         })
     }
 
@@ -84,12 +137,91 @@ impl Character {
             if n > 0 {
                 // Targets on the substep grid: t = k · substep, no drift over long games.
                 let target = (self.substeps + n) as f64 * self.substep;
-                self.switcher.run_until(target, &mut ());
+                let (primitive, switches) =
+                    (self.switcher.primitive(), self.switcher.switches().len());
+                self.switcher.run_until(target, &mut self.jumps);
+                self.follow(primitive, switches);
                 self.substeps += n;
                 self.backlog = (self.backlog - n as f64 * self.substep).min(self.substep);
             }
         }
         self.switcher.outcome()
+    }
+
+    /// Feed the frame's jumps and switches, in time order, to the world tracker: heel
+    /// strikes while walking, `stand` at a stop, `resume` at a go.
+    fn follow(&mut self, mut primitive: Primitive, seen: usize) {
+        let switches = &self.switcher.switches()[seen..];
+        let mut next = 0;
+        for j in self.jumps.list.drain(..) {
+            // A stop fires at the strike it follows (same time): the strike comes first.
+            while let Some(sw) = switches.get(next).filter(|sw| sw.t < j.t) {
+                primitive = switch(&mut self.tracker, &*self.walker_model, sw);
+                next += 1;
+            }
+            if primitive == Primitive::Walk {
+                self.tracker.on_jump(
+                    &*self.walker_model,
+                    j.t,
+                    (j.mode_before, j.guard, &j.x_before),
+                    (j.mode_after, &j.x_after),
+                );
+            }
+        }
+        for sw in &switches[next..] {
+            switch(&mut self.tracker, &*self.walker_model, sw);
+        }
+    }
+
+    /// The configuration in 3-D world coordinates (z up; the walker's heading, sides and
+    /// sway: [`crate::world`]), written into `out` (its buffers reused). Joints per
+    /// bone for a skeleton ([`crate::world::Joint`]).
+    ///
+    /// ```
+    /// use moit_core::game::Character;
+    /// use moit_core::scenario::Scenario;
+    /// use moit_core::world::WorldPose;
+    ///
+    /// let mut s = Scenario::builtin("kneed-walker-cpg").unwrap();
+    /// s.set("turn_rate=0.5").unwrap();
+    /// let mut c = Character::new(&s, 1.0 / 600.0).unwrap();
+    /// let mut pose = WorldPose::default();
+    /// for _frame in 0..300 {
+    ///     c.step(1.0 / 60.0);
+    ///     c.world_pose_into(&mut pose); // place the skeleton: pose.joints
+    /// }
+    /// assert!((c.heading() - 0.5 * c.time()).abs() < 1e-9);
+    /// let pelvis = pose.joints.iter().find(|j| j.name == "pelvis").unwrap();
+    /// assert!(pelvis.position.z > 0.5);
+    /// assert!(c.footprints().len() >= 8); // one at the start, one per heel strike
+    /// ```
+    pub fn world_pose_into(&self, out: &mut WorldPose) {
+        let sim = self.switcher.sim();
+        let sway = sim.system().sway_angle(sim.mode(), sim.state());
+        let d = self.switcher.draw();
+        self.tracker.pose_of_drawing(&d, self.time(), sway, out);
+    }
+
+    /// The configuration in 3-D world coordinates ([`Character::world_pose_into`]).
+    pub fn world_pose(&self) -> WorldPose {
+        let mut out = WorldPose::default();
+        self.world_pose_into(&mut out);
+        out
+    }
+
+    /// The footprints so far (world; one at the start, one per heel strike).
+    pub fn footprints(&self) -> &[Footprint] {
+        self.tracker.footprints()
+    }
+
+    /// The heading ψ (rad, from +x towards +y; `turn_rate` × the time walked).
+    pub fn heading(&self) -> f64 {
+        self.tracker.heading(self.time())
+    }
+
+    /// The world tracker (footprints, friction needed: [`WorldTracker`]).
+    pub fn world(&self) -> &WorldTracker {
+        &self.tracker
     }
 
     /// The configuration in world coordinates (Y up), written into `out` (its buffers are
@@ -152,6 +284,8 @@ impl Character {
             self.switcher.replace_sim(sim);
         }
         self.switcher.set_walker(scenario.clone());
+        self.walker_model = scenario.build()?;
+        self.tracker.set_params(&scenario.params, self.time());
         self.scenario = scenario;
         Ok(())
     }
@@ -277,5 +411,24 @@ impl Character {
     /// The outcome, if the character's run has ended.
     pub fn outcome(&self) -> Option<&Outcome> {
         self.switcher.outcome()
+    }
+}
+
+/// A switch seen by the world tracker; the primitive it starts.
+fn switch(
+    tracker: &mut WorldTracker,
+    walker: &dyn Model,
+    sw: &crate::transition::Switch,
+) -> Primitive {
+    match sw.request {
+        Request::Stop => {
+            tracker.stand(sw.t);
+            Primitive::Stand
+        }
+        Request::Go => {
+            let x = &sw.states.1;
+            tracker.resume(walker, sw.t, walker.mode_at(0, x), x);
+            Primitive::Walk
+        }
     }
 }

@@ -71,6 +71,7 @@ pub mod supervisor;
 pub mod symmetry;
 pub mod terrain;
 pub mod transition;
+pub mod world;
 
 /// The Lie-group actions at their old path ([`symmetry`]), kept for one release.
 pub use self::symmetry as actions;
