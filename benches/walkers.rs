@@ -405,6 +405,28 @@ fn crowd(c: &mut Criterion) {
             })
         },
     );
+    // The same frame with each walker's 3-D pose (thesis 8.2.2: turning at 0.5 rad/s,
+    // its joints for a skeleton) refilled into one reusable buffer, as a game draws it.
+    let mut turning: Vec<Character> = (0..n)
+        .map(|i| {
+            let mut w = walker(i, n, substep);
+            w.set_param("turn_rate=0.5").unwrap();
+            w
+        })
+        .collect();
+    let mut pose = moit::world::WorldPose::default();
+    g.bench_function(
+        format!("1000 {name} walkers turning, one 60 Hz frame and world_pose_into"),
+        |b| {
+            b.iter(|| {
+                for w in turning.iter_mut() {
+                    w.step(1.0 / 60.0);
+                    w.world_pose_into(&mut pose);
+                }
+                black_box(pose.focus)
+            })
+        },
+    );
     // The same walkers as bare simulations (what `Character` wraps: its fixed substep,
     // its transitions between walking and standing): what the wrapping costs.
     let mut bare: Vec<_> = (0..n)

@@ -55,6 +55,10 @@ pub struct MotionGraphDoc;
 pub struct MotionTransitionsDoc;
 
 #[cfg(doctest)]
+#[doc = include_str!("../docs/turning.md")]
+pub struct TurningDoc;
+
+#[cfg(doctest)]
 #[doc = include_str!("../docs/performance.md")]
 pub struct PerformanceDoc;
 

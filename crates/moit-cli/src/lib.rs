@@ -43,6 +43,7 @@ pub mod reproduce;
 pub mod run;
 pub mod sweep;
 pub mod table;
+pub mod world;
 
 /// moit-core's per-point metrics and cycle analysis (compiled here from
 /// `crates/moit-core/src/metrics.rs` until moit-core exports `metrics`).

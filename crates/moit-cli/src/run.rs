@@ -11,6 +11,9 @@
 //!   --sample DT    Trace::sampled(DT)      (default Trace::every_step; no -o: events only)
 //!   -o FILE|-      Trace::write_csv, to a temp file renamed on success, or to stdout
 //!   --push T:DV    moit_core::models::push at time T (the trace marks it `push-`/`push+`)
+//!   walkers        the trace gains wx, wy, wz, heading, sway (moit_core::world; crate::world)
+//!   --footprints F the footprints as CSV; --strict: a turn needing more friction than
+//!                  mu is an error (without it, a warning in the summary)
 //! ```
 
 use std::collections::BTreeMap;
@@ -83,6 +86,18 @@ pub struct RunArgs {
     /// hip_vx, q1, q1_dot, kinetic_energy, event.
     #[arg(long, value_name = "REQUEST@T[,K=V...]")]
     pub transition: Vec<String>,
+
+    /// Write a walker's footprints as CSV to FILE (t, side, wx, wy, wz, heading, cx, cy,
+    /// event): one per heel strike and the start's stance foot; `moit plot TRACE.csv
+    /// FILE --x wx --y wy` draws the path and the prints (thesis 8.2.2).
+    #[arg(long, value_name = "FILE")]
+    pub footprints: Option<PathBuf>,
+
+    /// Make the friction warning an error: a walker's turn (turn_rate) that needs more
+    /// friction than mu (v*omega/g > mu) fails the run (exit 2), naming the largest
+    /// turn rate allowed.
+    #[arg(long)]
+    pub strict: bool,
 }
 
 /// Apply one push to the running simulation and mark it in the trace.
@@ -176,13 +191,33 @@ pub fn execute(args: &RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyh
     let start = (sim.mode(), sim.state().to_vec());
     let (outcome, pushed) = run_with_pushes(&mut sim, &mut trace, &pushes)?;
     trace.close(&sim);
+    // A walker's world frame (thesis 8.2.2): its columns, footprints and friction check.
+    let world = scenario
+        .params
+        .try_get(moit_core::models::out_of_plane::TURN_RATE)
+        .is_ok()
+        .then(|| moit_core::world::world_columns(&**sim.system(), &scenario.params, &trace));
+    let warning = world.as_ref().and_then(|w| w.tracker.friction_warning());
+    if let (true, Some(text)) = (args.strict, &warning) {
+        bail!("--strict: {text}");
+    }
+    if let Some(path) = &args.footprints {
+        let Some(world) = &world else {
+            bail!(
+                "--footprints {}: model '{}' does not walk (no footprints)",
+                path.display(),
+                scenario.model
+            );
+        };
+        AtomicFile::create(path)?.commit(|w| crate::world::write_footprints(world, w))?;
+    }
     let speed = moit_core::models::group::GroupValues::of(&scenario.params).speed;
     let trace_line = write_trace(
         &sim,
         &trace,
         (start.0, &start.1, speed),
         (&target, file),
-        out,
+        (world.as_ref(), out),
     )?;
 
     let summary = Summary {
@@ -193,6 +228,7 @@ pub fn execute(args: &RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyh
         start: (start.0, &start.1),
         trace_line,
         pushes: pushed,
+        warning,
     };
     let text = summary.render();
     let dest: &mut dyn Write = if target == Target::Stdout { err } else { out };
@@ -274,7 +310,7 @@ fn write_trace(
     trace: &Trace,
     start: (Mode, &[f64], f64),
     (target, file): (&Target, Option<AtomicFile>),
-    out: &mut dyn Write,
+    (world, out): (Option<&moit_core::world::WorldColumns>, &mut dyn Write),
 ) -> anyhow::Result<Option<String>> {
     let model = sim.system();
     let has_energy = model.energy(start.0, start.1).is_some();
@@ -291,14 +327,25 @@ fn write_trace(
     } else {
         &[]
     };
+    // A walker's world columns go after the trace's own.
+    let write = |w: &mut dyn Write| -> std::io::Result<()> {
+        match world {
+            Some(world) => {
+                let mut csv = Vec::new();
+                trace.write_csv_labelled(&mut csv, energy, labels)?;
+                crate::world::append_columns(&csv, world, w)
+            }
+            None => trace.write_csv_labelled(w, energy, labels),
+        }
+    };
     Ok(match (target, file) {
         (Target::File(_), Some(file)) => {
             let shown = file.path().display().to_string();
-            file.commit(|w| trace.write_csv_labelled(w, energy, labels))?;
+            file.commit(|w| write(w))?;
             Some(format!("{shown} ({} rows)", trace.rows.len()))
         }
         (Target::Stdout, _) => {
-            trace.write_csv_labelled(&mut *out, energy, labels)?;
+            write(&mut *out)?;
             out.flush()?;
             Some(format!("stdout ({} rows)", trace.rows.len()))
         }
@@ -315,6 +362,8 @@ struct Summary<'a> {
     start: (Mode, &'a [f64]),
     trace_line: Option<String>,
     pushes: Vec<String>,
+    /// A walker's turn needing more friction than it has.
+    warning: Option<String>,
 }
 
 impl Summary<'_> {
@@ -402,6 +451,9 @@ impl Summary<'_> {
                 "energy".to_string(),
                 format!("start {}, end {} (change {})", g6(e0), g6(e1), g6(e1 - e0)),
             ]);
+        }
+        if let Some(w) = &self.warning {
+            t.row(["warning".to_string(), w.clone()]);
         }
         t.row([
             "trace".to_string(),

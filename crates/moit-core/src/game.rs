@@ -272,6 +272,9 @@ impl Character {
         let mut scenario = self.scenario.clone();
         scenario.params = current.clone();
         scenario.params.set_text(assignment)?;
+        // The tracker's copy of the walker (before anything changes: an error leaves the
+        // character as it was).
+        let walker_model = scenario.build()?;
         if self.switcher.primitive() == Primitive::Walk {
             // Rebuilt on the same terrain; a group parameter's change maps the state too.
             let sim = crate::models::group::live_change(
@@ -284,7 +287,7 @@ impl Character {
             self.switcher.replace_sim(sim);
         }
         self.switcher.set_walker(scenario.clone());
-        self.walker_model = scenario.build()?;
+        self.walker_model = walker_model;
         self.tracker.set_params(&scenario.params, self.time());
         self.scenario = scenario;
         Ok(())

@@ -95,6 +95,7 @@ sections! {
     "7.2", "speed, energy and fast convergence on the stance; its CPG; the knees" => s7_2_stance_control;
     "7.3", "walk to stance and back" => s7_3_transitions;
     "8.2.1", "the simplest walker (Garcia et al. 1998)" => s8_2_1_simplest_walker;
+    "8.2.2", "lateral sway and turning" => s8_2_2_turning;
 }
 
 /// One thesis section's experiment in [`REGISTRY`]: what the fronts list and how to run it.

@@ -165,6 +165,16 @@ pub(super) fn drawn_stance_foot(d: &Drawing) -> Option<(f64, f64)> {
         .map(pair)
 }
 
+/// A model's drawn focus (its hip) at `(mode, x)`, at zero input.
+pub(super) fn drawn_focus(
+    model: &dyn crate::models::Model,
+    mode: crate::hybrid::Mode,
+    x: &[f64],
+) -> (f64, f64) {
+    let u = vec![0.0; model.input_dim()];
+    pair(model.draw(mode, x, &u).focus)
+}
+
 fn pair(p: glam::Vec2) -> (f64, f64) {
     (p.x as f64, p.y as f64)
 }

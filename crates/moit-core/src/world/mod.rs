@@ -46,10 +46,14 @@
 //! assert!(pose.focus.z > 0.5); // the hip, above the ground
 //! ```
 
+mod circle;
+mod columns;
 mod map;
 mod tracker;
 pub mod turning;
 
+pub use circle::{CircleWalk, walk_circle};
+pub use columns::{WORLD_COLUMNS, WorldColumns, world_columns, world_row};
 pub use tracker::WorldTracker;
 
 use glam::{Quat, Vec3};
