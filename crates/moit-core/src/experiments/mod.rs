@@ -59,6 +59,8 @@ mod basin;
 mod s5_2_transitions;
 mod s8_2_1_cycles;
 mod s8_2_1_foot_actuation;
+// The turning rows, which section 8.2.2 lists after the sway rows.
+mod s8_2_2_turning;
 
 pub use basin::{stance_rate_basin, velocity_basin, velocity_basin_of};
 pub use s7_2_stance_control::largest_standing_speed;
@@ -98,7 +100,7 @@ sections! {
     "7.2", "speed, energy and fast convergence on the stance; its CPG; the knees" => s7_2_stance_control;
     "7.3", "walk to stance and back" => s7_3_transitions;
     "8.2.1", "the simplest walker (Garcia et al. 1998); foot actuation; the three walkers' cycles" => s8_2_1_simplest_walker;
-    "8.2.2", "lateral sway (and turning)" => s8_2_2_sway;
+    "8.2.2", "lateral sway and turning" => s8_2_2_sway;
 }
 
 /// One thesis section's experiment in [`REGISTRY`]: what the fronts list and how to run it.

@@ -147,11 +147,12 @@ fn pd_row(kp: f64, kd: f64) -> Result<Comparison, Error> {
     ))
 }
 
-/// The sway rows of section 8.2.2.
+/// The rows of section 8.2.2: sway (AC-SY-1..3), then turning (AC-TU-1..3).
 pub(super) fn rows() -> Result<Vec<Comparison>, Error> {
     let mut rows = ac_sy_1()?;
     rows.extend(eps_and_compensation()?);
     rows.push(pd_row(40.0, 8.0)?);
+    rows.extend(super::s8_2_2_turning::rows()?);
     Ok(rows)
 }
 
@@ -160,7 +161,8 @@ pub(super) fn run() -> Result<Experiment, Error> {
     let s = Scenario::builtin("kneed-walker-sway")?;
     Ok(Experiment {
         section: "8.2.2",
-        claim: "sway scales sagittal gravity by cos α, a speed action the controller can cancel; PD sway splits the cycle (fig. 8.8)",
+        claim: "sway scales sagittal gravity by cos α, a speed action the controller can cancel; PD sway splits the cycle (fig. 8.8); \
+                turning rotates the sagittal plane about the stance foot, the 2-D dynamics unchanged, the prints on a circle of radius s / (2 sin(ω T/2))",
         rows: rows()?,
         trace: Some(("kneed-walker-sway".into(), trace_of(&s, 20.0, 0.01)?, "q1".into(), "q1_dot".into())),
     })
