@@ -66,6 +66,7 @@ mod compass_gait;
 mod duffing;
 pub mod group;
 mod kneed_walker;
+pub mod kneed_walker_torso;
 mod model;
 pub mod out_of_plane;
 mod planar;
@@ -86,6 +87,7 @@ pub use compass_gait::{ARC_FOOT_WALKER_PARAMS, COMPASS_GAIT_PARAMS, CompassGait}
 pub use duffing::{DUFFING_PARAMS, Duffing};
 pub use group::{EnergySupport, Exactness, OffsetKind, OffsetSupport, Symmetries};
 pub use kneed_walker::{KNEED_WALKER_PARAMS, KneedWalker, LegMasses};
+pub use kneed_walker_torso::{KneedWalkerTorso, KneedWalkerTorsoCpg};
 pub use model::{Model, push};
 pub use planar::{FOUR_BASINS_PARAMS, FourBasins, RING_CYCLE_PARAMS, RingCycle};
 pub use registry::{BuildFn, Ground, InitialFn, ModelInfo, Motion, without_cycle};
@@ -127,6 +129,10 @@ registry::registry! {
     /// [`TerrainWalker`] of the entrained walker with the look-ahead offset controller,
     /// thesis 6.4.2 (fig. 6.41-6.45).
     KneedWalkerTerrain => terrain_walker::INFO,
+    /// [`KneedWalkerTorso`], thesis 8.3.1: the kneed walker with a torso and arms.
+    KneedWalkerTorso => kneed_walker_torso::INFO,
+    /// [`KneedWalkerTorsoCpg`], thesis 8.3.1 (fig. 8.13): the same with a CPG at the hip.
+    KneedWalkerTorsoCpg => kneed_walker_torso::CPG_INFO,
     /// [`Stance`], thesis 7.1-7.2: standing, the fixed-point primitive.
     Stance => stance::INFO,
     /// [`StanceCpg`], thesis 7.2.1: the stance entrained by a CPG.
