@@ -130,25 +130,27 @@ impl KneedWalkerTorsoCpg {
         (KneedWalkerTorso::KNEE_FREE, x)
     }
 
-    /// The entrained cycle of the default model on level ground just after heel strike:
-    /// the walker's twelve angles and rates and the CPG's four states.
+    /// The entrained cycle on level ground just after heel strike of the default model
+    /// with the torso damped at 20 % of critical (`d_tor` = 0.4487; period 0.50903 s,
+    /// `|λ|max` 0.932): the walker's twelve angles and rates and the CPG's four states.
+    /// Undamped (the default `d_tor` = 0) the walk wobbles around it (thesis fig. 8.14).
     pub const LEVEL_FIXED_POINT: [f64; 16] = [
-        0.070_134_378_554,
-        -0.070_134_378_554,
-        -0.070_134_378_554,
-        0.0,
-        0.0,
-        0.0,
-        -0.393_395_306_789,
-        -0.065_554_444_055,
-        -0.065_554_444_055,
-        0.0,
-        0.0,
-        0.0,
-        0.296_037_504_337,
-        0.344_929_756_489,
-        0.072_495_244_198,
-        0.049_698_243_534,
+        0.047221411457,
+        -0.047221411457,
+        -0.047221411457,
+        0.005980732255,
+        -0.026191021669,
+        -0.026191021669,
+        -0.201045006194,
+        0.014012637172,
+        0.014012637172,
+        -0.397235857777,
+        -0.532231663934,
+        -0.532231663934,
+        0.244180624522,
+        0.334954218262,
+        0.140024030057,
+        0.059913229843,
     ];
 
     /// Check an initial state.

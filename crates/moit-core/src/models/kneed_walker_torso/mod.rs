@@ -251,20 +251,20 @@ impl KneedWalkerTorso {
     }
 
     /// The passive gait of the default walker on the 0.0504 rad slope just after heel
-    /// strike, `[q1, q2, q3, q_t, q_a, q_b, q̇1, ..., q̇_b]` (tests/thesis_8_3_torso.rs).
+    /// strike (period 0.60054 s, `|λ|max` 0.652; `d_tor` = 0.3, about 13 % of critical), `[q1, q2, q3, q_t, q_a, q_b, q̇1, ..., q̇_b]` (tests/thesis_8_3_torso.rs).
     pub const PASSIVE_FIXED_POINT: [f64; 12] = [
-        0.188_185_460_253,
-        -0.288_985_460_253,
-        -0.288_985_460_253,
-        0.0,
-        0.0,
-        0.0,
-        -1.109_587_331_177,
-        -0.057_148_106_338,
-        -0.057_148_106_338,
-        0.0,
-        0.0,
-        0.0,
+        0.208299152909,
+        -0.309099152909,
+        -0.309099152909,
+        0.018326989729,
+        -0.123659851621,
+        -0.123659851621,
+        -0.930110411442,
+        0.214308254584,
+        0.214308254584,
+        -1.389133014012,
+        -1.609916321339,
+        -1.609916321339,
     ];
 
     /// Whether `mode` is the knee-locked phase.

@@ -45,7 +45,7 @@ pub const KT_D_TOR: ParamSpec = ParamSpec::new(
     0.0,
     0.0,
     100.0,
-    "torso damping torque -d q_t_dot (0: the thesis)",
+    "torso damping torque -d q_t_dot (0: the thesis; critical 2 m l^2 sqrt((k - 1) g / l))",
 );
 /// `torso_reaction`.
 pub const KT_REACTION: ParamSpec = ParamSpec::choice(
@@ -97,6 +97,10 @@ pub const KT_D_ARM: ParamSpec = ParamSpec::new(
     "shoulder damping: -d (q_arm_dot - q_t_dot), about 0.26 of critical for the defaults",
 );
 
+/// `d_tor` of the passive walker: undamped, the passive gait with the stance reaction
+/// falls within a few steps; 0.3 N m s/rad (13 % of critical at k_tor = 20) walks.
+pub const KT_D_TOR_PASSIVE: ParamSpec = KT_D_TOR.with_default(0.3);
+
 /// Parameter table of [`super::KneedWalkerTorso`].
 pub const KNEED_WALKER_TORSO_PARAMS: &[ParamSpec] = &[
     KW_M_H,
@@ -111,7 +115,7 @@ pub const KNEED_WALKER_TORSO_PARAMS: &[ParamSpec] = &[
     KT_M_TOR,
     KT_L_TOR,
     KT_K_TOR,
-    KT_D_TOR,
+    KT_D_TOR_PASSIVE,
     KT_REACTION,
     KT_CLAMP,
     KT_M_ARM,
