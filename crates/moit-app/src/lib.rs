@@ -18,6 +18,8 @@
 //!   on a background thread, moit's numbers beside the thesis's;
 //! - [`motion_graph`]: the scenario's cell map and motion graph (thesis 5.2) in a window,
 //!   computed on a background thread; a click starts or moves the run;
+//! - [`world3d`]: the walker in the world (thesis 8.2): the 3-D, top-down and frontal
+//!   views' scene, camera and painter;
 //! - [`export`]: the phase portrait's PNG (a crop of an egui screenshot);
 //! - [`solid`]: untextured shapes drawn with a one-line fragment shader (software
 //!   renderers);
@@ -39,6 +41,7 @@ pub mod series;
 pub mod solid;
 pub mod state;
 mod ui;
+pub mod world3d;
 
 use std::time::Instant;
 
@@ -66,6 +69,8 @@ pub struct MoitApp {
     pub experiments: experiments::Experiments,
     /// The motion graph and its window.
     pub graph: motion_graph::GraphExplorer,
+    /// The world views (3-D, top-down, frontal) and their camera.
+    pub world: world3d::WorldView,
     view: ui::ViewState,
     frame_log: Option<FrameLog>,
 }
@@ -136,6 +141,7 @@ impl MoitApp {
             export_path: settings.export_path,
             experiments: experiments::Experiments::default(),
             graph: motion_graph::GraphExplorer::from_env(),
+            world: world3d::WorldView::from_env(),
             view: ui::ViewState::default(),
             frame_log: FrameLog::from_env(),
         }
@@ -187,7 +193,7 @@ impl MoitApp {
             experiments_open: &mut self.experiments.open,
             graph_open: &mut self.graph.open,
         };
-        ui::show(ui, &mut self.state, paths, &mut self.view);
+        ui::show(ui, &mut self.state, paths, &mut self.view, &mut self.world);
         let report = format!("{}-experiments.md", self.export_path.trim());
         experiments::window::show(
             ui.ctx(),

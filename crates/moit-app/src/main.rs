@@ -9,7 +9,8 @@
 //! `MOIT_APP_DITHERING=1` turns egui's dithering on (default off);
 //! `MOIT_APP_SOLID_SHADER=0|1` forces `moit_app::solid` (untextured shapes drawn with a
 //! one-line shader) off or on (default: on with a software renderer, off otherwise);
-//! `MOIT_APP_OPEN=motion-graph` opens the *Motion graph* window computing its defaults.
+//! `MOIT_APP_OPEN=motion-graph` opens the *Motion graph* window computing its defaults,
+//! `MOIT_APP_OPEN=world-3d` the world views (3-D, top-down, frontal).
 
 use moit_app::{MoitApp, egui};
 

@@ -161,12 +161,15 @@ impl AppState {
             let e = &self.events[k];
             if let (Some(mode), Some(after)) = (e.mode_after, e.after.clone()) {
                 let (mode_before, guard) = (e.mode_before, e.guard_index);
+                self.world
+                    .on_event(self.run.sim().system().as_ref(), &self.events[k]);
                 if let Some(foot) = self.stance_foot(mode, &after) {
                     self.add_footprint(foot);
                 }
                 self.check_section(mode_before, guard, &after);
             }
         }
+        self.world_follow_primitive();
         self.record_sample();
         self.outcome = match ended {
             Some(outcome) => Some(outcome),

@@ -103,6 +103,7 @@ impl AppState {
                     s.set_walker(self.scenario.clone());
                 }
                 self.notice = Some("standing: the change applies when it walks again".into());
+                self.world_params_changed();
             }
         }
         self.error = None;
@@ -124,10 +125,16 @@ impl AppState {
         self.events_before += old.events();
         self.run.replace(sim);
         if clock_moved {
-            // A time shift moved the clock, maybe backwards: the plots and the trace
-            // assume a clock that only goes forward, so they start again here.
+            // A time shift moved the clock, maybe backwards: the plots, the trace and
+            // the world's heading assume a clock that only goes forward, so they start
+            // again here.
+            self.reset_world();
             self.clear_history();
-        } else if state_moved {
+            return;
+        }
+        // The world path goes on: the tracker turns at the new rate from now.
+        self.world_params_changed();
+        if state_moved {
             // The group mapped the state: a jump in the plots, not a line across, and
             // the distance from the cycle is for the new cycle, at the next crossing.
             self.piece += 1;
@@ -169,6 +176,7 @@ impl AppState {
         self.journey.clear();
         self.switches_seen = 0;
         self.messages_seen = 0;
+        self.reset_world();
         self.clear_history();
     }
 

@@ -20,6 +20,7 @@ impl AppState {
     pub(super) fn clear_history(&mut self) {
         self.clear_plots();
         self.trail.clear();
+        self.clear_world_path();
         self.footprints.clear();
         self.record_sample();
         let sim = self.run.sim();
@@ -79,6 +80,7 @@ impl AppState {
         let d = self.drawing();
         let p = d.discs.first().map(|c| c.center).unwrap_or(d.focus);
         push_bounded(&mut self.trail, [p.x, p.y], TRAIL);
+        self.record_world_point((f64::from(p.x), f64::from(p.y)));
     }
 
     /// Foot prints (world coordinates), oldest first.

@@ -14,7 +14,7 @@
 //! clicks), `group` (the group actions and the predicted cycle), `transitions` (the Stop
 //! and Walk requests, the journey), `stance` (the stance's support bands and basin),
 //! `driver` (the fixed timestep), `history` (samples, events, trail, foot prints),
-//! `readout` (what the UI displays), `files` (save and export) and [`settings`] (what
+//! `readout` (what the UI displays), `world` (foot actuation's energy per step), `files` (save and export) and [`settings`] (what
 //! persists between runs).
 //!
 //! ```
@@ -41,6 +41,7 @@ mod readout;
 mod run;
 mod stance;
 mod transitions;
+mod world;
 
 use std::collections::VecDeque;
 use std::time::Duration;
@@ -56,6 +57,7 @@ pub use crate::series::{EventMark, Sample};
 pub use group::{Prediction, reference_scenario};
 use run::Run;
 pub use stance::{StanceAction, StanceView};
+pub use world::StepEnergy;
 
 /// Simulated seconds per tick of the fixed timestep.
 pub const TICK: f64 = 1.0 / 120.0;
@@ -164,6 +166,8 @@ pub struct AppState {
     /// The switcher's switches and messages already taken note of.
     switches_seen: usize,
     messages_seen: usize,
+    /// The run out of the sagittal plane: foot actuation's energy per step.
+    world: world::World,
 }
 
 impl AppState {

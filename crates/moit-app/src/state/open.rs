@@ -7,6 +7,7 @@ use moit_core::models::{Model, ModelKind};
 use moit_core::scenario::{BUILTIN, Scenario};
 use moit_core::sim::{Simulation, Trace};
 
+use super::world;
 use super::run::Run;
 use super::{AppState, DEFAULT_PUSH, DEFAULT_SCENARIOS, TRACE_DT};
 use crate::cycle::CycleJobs;
@@ -116,7 +117,9 @@ impl AppState {
             journey: VecDeque::new(),
             switches_seen: 0,
             messages_seen: 0,
+            world: world::World::default(),
         };
+        state.reset_world();
         state.clear_history();
         state.request_cycles();
         state

@@ -87,7 +87,8 @@ impl WorldView {
     }
 }
 
-fn role_style(role: Role) -> (Color32, f32) {
+/// The colour and width (points) of a drawing's role, in every view.
+pub(crate) fn role_style(role: Role) -> (Color32, f32) {
     match role {
         Role::Body => (Color32::from_rgb(215, 220, 230), 3.0),
         Role::Stance => (Color32::from_rgb(255, 150, 60), 4.5),

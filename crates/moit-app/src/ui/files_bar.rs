@@ -1,5 +1,5 @@
 //! The top bar: the scenario file (load, save), the exports and the toggles of the
-//! experiments and motion graph windows.
+//! experiments and motion graph windows and of the world views.
 
 use eframe::egui;
 
@@ -15,12 +15,14 @@ pub(crate) struct Paths<'a> {
     pub(crate) graph_open: &'a mut bool,
 }
 
-/// The top bar: scenario file (load, save) and exports; returns the path of a PNG
+/// The top bar: scenario file (load, save), exports and the windows' toggles (`world_open`:
+/// the world views); returns the path of a PNG
 /// export when one was asked for.
 pub(super) fn files_bar(
     ui: &mut egui::Ui,
     state: &mut AppState,
     paths: Paths<'_>,
+    world_open: &mut bool,
 ) -> Option<String> {
     let mut png = None;
     ui.horizontal(|ui| {
@@ -71,6 +73,9 @@ pub(super) fn files_bar(
             .on_hover_text(
                 "the scenario's attractors, their domains and the graph between them (thesis 5.2)",
             );
+        ui.toggle_value(world_open, "3-D world").on_hover_text(
+            "the walker in the world beside the 2-D canvas: a 3-D view, top-down and frontal (thesis 8.2)",
+        );
     });
     png
 }

@@ -11,6 +11,7 @@ use std::sync::mpsc::{self, Receiver, Sender};
 use eframe::egui::{self, Color32, Rect};
 
 use crate::state::AppState;
+use crate::world3d::WorldView;
 
 mod canvas;
 mod controls;
@@ -28,9 +29,11 @@ mod stop_walk;
 mod support_leg;
 mod terrain_editor;
 mod time_series;
+mod world;
 
 pub(crate) use files_bar::Paths;
-pub(crate) use palette::BACKGROUND;
+pub(crate) use canvas::role_style;
+pub(crate) use palette::{BACKGROUND, TRAJECTORY_RGB};
 
 /// View state that is neither logic nor persisted: the camera, the phase portrait's
 /// place on screen for the PNG export, screenshots in flight.
@@ -64,6 +67,7 @@ pub(crate) fn show(
     state: &mut AppState,
     paths: Paths<'_>,
     view: &mut ViewState,
+    world: &mut WorldView,
 ) {
     while let Ok(result) = view.png_rx.try_recv() {
         view.png_pending = view.png_pending.saturating_sub(1);
@@ -78,7 +82,7 @@ pub(crate) fn show(
     }
     let export_png = egui::Panel::top("files")
         .frame(panel_frame(ui, egui::Frame::side_top_panel(ui.style())))
-        .show(ui, |ui| files_bar::files_bar(ui, state, paths))
+        .show(ui, |ui| files_bar::files_bar(ui, state, paths, &mut world.open))
         .inner;
     egui::Panel::left("controls")
         .frame(panel_frame(ui, egui::Frame::side_top_panel(ui.style())))
@@ -94,7 +98,13 @@ pub(crate) fn show(
         .show(ui, |ui| plots(ui, state, view));
     egui::CentralPanel::default()
         .frame(panel_frame(ui, egui::Frame::central_panel(ui.style())))
-        .show(ui, |ui| canvas::canvas(ui, state, &mut view.camera));
+        .show(ui, |ui| {
+            if world.open {
+                world::world_views(ui, state, &mut view.camera, world);
+            } else {
+                canvas::canvas(ui, state, &mut view.camera);
+            }
+        });
     if let Some(path) = export_png {
         request_png(ui.ctx(), state, view, path);
     }

@@ -5,7 +5,7 @@ use eframe::egui::Color32;
 /// The window's background: eframe clears to it (see [`super::panel_frame`]).
 pub(crate) const BACKGROUND: Color32 = Color32::from_rgb(22, 24, 30);
 pub(super) const ERROR_COLOR: Color32 = Color32::from_rgb(255, 110, 100);
-pub(super) const TRAJECTORY_RGB: [u8; 3] = [110, 180, 255];
+pub(crate) const TRAJECTORY_RGB: [u8; 3] = [110, 180, 255];
 pub(super) const CYCLE_COLOR: Color32 = Color32::from_rgb(245, 245, 245);
 /// The predicted cycle `g · C_ref`, beside the measured one.
 pub(super) const PREDICTED_COLOR: Color32 = Color32::from_rgb(190, 255, 90);

@@ -2,7 +2,9 @@
 //! groups each parameter declares ([`ParamGroup`]: live controls, the CPG's, the body's,
 //! the terrain's; the group actions have their own panel, [`super::group_panel`]), so a
 //! new model's sliders need no edit here. A choice (`ParamSpec::choices`: a stance's
-//! `region`, its `schedule`) is a combo box of its names instead.
+//! `region`, its `schedule`; the sway's mode) is a combo box of its names instead, and a
+//! switch of the out-of-plane group (`unit = "on/off"`: `sway_comp`, `sway_clearance`)
+//! a checkbox; the other switches have their own panels (the terrain editor's).
 
 use eframe::egui::{self, ComboBox, RichText, Slider};
 use moit_core::params::{ParamGroup, ParamSpec};
@@ -33,14 +35,17 @@ pub(super) fn param_sliders(ui: &mut egui::Ui, state: &mut AppState) {
         ui.separator();
         ui.label(RichText::new(group.title()).strong());
         for spec in members {
-            if spec.unit == "on/off" {
+            let switch = spec.unit == "on/off";
+            if switch && group != ParamGroup::World {
                 // A switch, shown by its own panel (the terrain editor's look-ahead).
                 continue;
             }
             let Ok(value) = state.scenario().params.try_get(spec.key) else {
                 continue;
             };
-            let moved = if spec.choices.is_empty() {
+            let moved = if switch {
+                checkbox(ui, spec, value)
+            } else if spec.choices.is_empty() {
                 slider(ui, spec, value)
             } else {
                 choice(ui, spec, value)
@@ -94,6 +99,20 @@ pub(super) fn choice(ui: &mut egui::Ui, spec: &ParamSpec, value: f64) -> Option<
         }
     });
     (picked != value).then_some(picked)
+}
+
+/// A switch (`unit = "on/off"`: sway compensation, the 3-D clearance) as a checkbox;
+/// the new value (0 or 1) when it was clicked.
+pub(super) fn checkbox(ui: &mut egui::Ui, spec: &ParamSpec, value: f64) -> Option<f64> {
+    let mut on = value != 0.0;
+    ui.horizontal(|ui| {
+        let response = ui.checkbox(&mut on, spec.key).on_hover_text(hover_text(spec));
+        if !spec.restarts {
+            ui.weak("live");
+        }
+        response.changed().then_some(if on { 1.0 } else { 0.0 })
+    })
+    .inner
 }
 
 /// One parameter's slider (logarithmic over a range of 100 or more), with its doc, range

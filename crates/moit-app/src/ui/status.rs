@@ -1,5 +1,6 @@
-//! The side panel's status: the status line, the readout (time, energy, events, mode)
-//! and the keys.
+//! The side panel's status: the status line, the readout (time, energy, events, mode,
+//! and foot actuation's energy per step when the model reports it), the world tracker's
+//! friction warning and the keys.
 
 use eframe::egui::{self, RichText};
 
@@ -15,6 +16,9 @@ pub(super) fn status(ui: &mut egui::Ui, state: &AppState) {
         _ => RichText::new(status),
     };
     ui.add(egui::Label::new(status).wrap());
+    if let Some(warning) = state.friction_warning() {
+        ui.add(egui::Label::new(RichText::new(format!("Friction: {warning}")).color(NOW_COLOR)).wrap());
+    }
     readout(ui, state);
     ui.weak("keys: R reset, Space pause, S step, P push, L pull");
 }
@@ -38,5 +42,16 @@ fn readout(ui: &mut egui::Ui, state: &AppState) {
         let mode = state.model().mode_name(state.sim().mode()).into_owned();
         ui.monospace(mode);
         ui.end_row();
+        if let Some(step) = state.step_energy() {
+            ui.label("Foot ΔE").on_hover_text(
+                "energy foot actuation injected at the last heel strike (thesis eq. 8.1; an impulse, not physics)",
+            );
+            let mean = state
+                .mean_step_energy()
+                .map(|(n, m)| format!(", mean {m:+.5} J over {n} steps"))
+                .unwrap_or_default();
+            ui.monospace(format!("{:+.5} J at t = {:.2} s{mean}", step.delta, step.t));
+            ui.end_row();
+        }
     });
 }
