@@ -16,7 +16,7 @@ use crate::world3d::{Scene, WorldView};
 /// Vertical field of view of the 3-D view (rad).
 const FOV: f32 = 0.9;
 /// Half the side of the 3-D view's ground grid (metres).
-const GRID_REACH: f32 = 7.0;
+const GRID_REACH: f32 = 6.0;
 /// Gap between the views (points).
 const GAP: f32 = 4.0;
 
@@ -94,6 +94,7 @@ fn perspective(ui: &mut egui::Ui, rect: Rect, scene: &Scene, orbit: &mut Orbit) 
     let camera = Camera::orbiting(orbit, scene.focus, FOV, rect.height(), center(rect));
     let layers = Layers {
         grid_reach: GRID_REACH,
+        grid_centre: None,
         footprints: true,
         path: true,
         heading: false,
@@ -130,21 +131,19 @@ fn top_down(ui: &mut egui::Ui, rect: Rect, scene: &Scene) -> Counts {
     let target = Vec3::new(mid.x, mid.y, scene.ground);
     let camera = Camera::orthographic(target, Vec3::NEG_Z, ppm, center(rect));
     let reach = 0.5 * rect.size().length() / ppm;
-    let mut grid_scene = scene.clone();
-    // The grid around the map's centre, not the walker's.
-    grid_scene.focus = target;
     let counts = paint::paint(
         &painter,
         &camera,
-        &grid_scene,
+        scene,
         Layers {
             grid_reach: reach,
+            grid_centre: Some(mid),
             footprints: true,
             path: true,
             heading: true,
         },
     );
-    let heading = scene.heading.to_degrees();
+    let heading = crate::world3d::camera::wrap_angle(scene.heading).to_degrees();
     frame(
         &painter,
         rect,
@@ -177,6 +176,7 @@ fn frontal(ui: &mut egui::Ui, rect: Rect, scene: &Scene) -> Counts {
         scene,
         Layers {
             grid_reach: 1.5,
+            grid_centre: None,
             footprints: false,
             path: false,
             heading: false,

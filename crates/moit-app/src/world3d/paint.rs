@@ -11,9 +11,11 @@ use super::{Scene, Side};
 use crate::ui::{TRAJECTORY_RGB, role_style};
 
 /// Length and width of a drawn footprint (metres).
-const PRINT_SIZE: (f32, f32) = (0.16, 0.06);
-/// Grid pieces per grid step (each faded by its distance from the focus).
-const GRID_PIECES: usize = 2;
+const PRINT_SIZE: (f32, f32) = (0.09, 0.04);
+/// Pieces of each grid line (each faded by its distance from the grid's centre).
+const GRID_PIECES: usize = 8;
+/// Most grid lines each way (the step grows to keep within it).
+const GRID_LINES: i32 = 12;
 
 /// How many shapes of each kind a view handed to the painter.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -33,8 +35,10 @@ pub struct Counts {
 /// What a view draws besides the character.
 #[derive(Debug, Clone, Copy)]
 pub struct Layers {
-    /// Half the side of the ground grid around the focus (metres); 0: none.
+    /// Half the side of the ground grid (metres); 0: none.
     pub grid_reach: f32,
+    /// The grid's centre on the ground (None: under the focus).
+    pub grid_centre: Option<Vec2>,
     /// The footprints.
     pub footprints: bool,
     /// The hip's path, and its shadow on the ground.
@@ -57,7 +61,8 @@ fn faded(color: Color32, a: f32) -> Color32 {
 pub fn paint(painter: &Painter, camera: &Camera, scene: &Scene, layers: Layers) -> Counts {
     let mut counts = Counts::default();
     if layers.grid_reach > 0.0 {
-        counts.grid = grid(painter, camera, scene, layers.grid_reach);
+        let centre = layers.grid_centre.unwrap_or(scene.focus.truncate());
+        counts.grid = grid(painter, camera, scene, centre, layers.grid_reach);
     }
     for s in scene.segments.iter().filter(|s| s.role == Role::Ground) {
         let (color, width) = role_style(s.role);
@@ -93,22 +98,26 @@ pub fn grid_step(ppm: f32) -> f32 {
     }
 }
 
-/// A square grid on the ground plane around the focus, fixed in the world (motion shows
-/// while the cameras follow), fading with the distance from the focus.
-fn grid(painter: &Painter, camera: &Camera, scene: &Scene, reach: f32) -> usize {
-    let f = scene.focus;
-    let depth = camera.to_camera(f).z;
-    let step = grid_step(camera.scale_at(1.0, depth));
+/// A square grid on the ground plane around `centre`, fixed in the world (motion shows
+/// while the cameras follow), fading with the distance from the centre; at most
+/// [`GRID_LINES`] lines each way of [`GRID_PIECES`] pieces each.
+fn grid(painter: &Painter, camera: &Camera, scene: &Scene, centre: Vec2, reach: f32) -> usize {
+    let depth = camera.to_camera(scene.focus).z;
+    let mut step = grid_step(camera.scale_at(1.0, depth));
+    while reach / step > GRID_LINES as f32 {
+        step *= 2.0;
+    }
     let lines = (reach / step).ceil() as i32;
-    let (cx, cy) = ((f.x / step).round() * step, (f.y / step).round() * step);
+    let (cx, cy) = ((centre.x / step).round() * step, (centre.y / step).round() * step);
     let z = scene.ground;
     let base = Color32::from_rgb(70, 78, 96);
-    let piece = step / GRID_PIECES as f32;
+    let half = lines as f32 * step;
+    let piece = 2.0 * half / GRID_PIECES as f32;
     let mut drawn = 0;
     for k in -lines..=lines {
         let offset = k as f32 * step;
-        for along in 0..(2 * lines as usize * GRID_PIECES) {
-            let s0 = -(lines as f32) * step + along as f32 * piece;
+        for i in 0..GRID_PIECES {
+            let s0 = -half + i as f32 * piece;
             for (a, b) in [
                 (
                     Vec3::new(cx + offset, cy + s0, z),
@@ -120,7 +129,7 @@ fn grid(painter: &Painter, camera: &Camera, scene: &Scene, reach: f32) -> usize 
                 ),
             ] {
                 let mid = 0.5 * (a + b);
-                let d = (mid.truncate() - f.truncate()).length() / reach;
+                let d = (mid.truncate() - centre).length() / (1.2 * reach);
                 if d >= 1.0 {
                     continue;
                 }
