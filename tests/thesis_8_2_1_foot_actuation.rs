@@ -262,7 +262,8 @@ fn every_walker_with_a_cycle_takes_foot_actuation() {
         let m = kind.build(&p).unwrap();
         let (mode, x) = kind.default_initial(&p);
         let c = find_limit_cycle(m.as_ref(), mode, &x, "foot_r").unwrap();
-        let (steps, ok) = walk(m.as_ref(), c.mode, &c.state, 2, 3.0, cycle_options()).unwrap();
+        // 10 s a step: the simplest walker's period is 3.8 in its units of sqrt(l / g).
+        let (steps, ok) = walk(m.as_ref(), c.mode, &c.state, 2, 10.0, cycle_options()).unwrap();
         assert!(ok, "{kind}");
         for s in &steps {
             assert!(s.foot_input.abs() < 1e-7, "{kind}: {}", s.foot_input);

@@ -564,6 +564,8 @@ fn app_every_model_opens_runs_and_draws() {
                 | ModelKind::KneedWalker
                 | ModelKind::KneedWalkerCpg
                 | ModelKind::KneedWalkerTerrain
+                | ModelKind::KneedWalkerTorso
+                | ModelKind::KneedWalkerTorsoCpg
         );
         assert_eq!(s.is_walker(), walker, "{kind}");
     }

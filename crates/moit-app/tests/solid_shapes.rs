@@ -54,8 +54,9 @@ fn a_frame_goes_mostly_to_the_solid_shader_and_keeps_every_triangle_in_order() {
         rest.iter().any(|c| matches!(c.shape, Shape::Text(_))),
         "the labels stay"
     );
+    // Two thirds: the side panel's text grew with the out-of-plane sliders (74% solid).
     assert!(
-        4 * solid > 3 * all,
+        3 * solid > 2 * all,
         "only {solid} of {all} triangles drawn solid"
     );
     // The order is kept: the shapes that stay come in their original order.

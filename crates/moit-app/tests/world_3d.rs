@@ -126,13 +126,14 @@ fn a_live_turn_rate_keeps_the_world_path_continuous_and_a_restart_resets_it() {
     h.run_steps(60);
     let restarts = h.state().state.restarts();
     let t_change = h.state().state.time();
-    let before = h.state().state.world_path().len();
+    let before = *h.state().state.world_path().back().unwrap();
     h.state_mut().state.set_param("turn_rate", 0.6).unwrap();
     assert_eq!(h.state().state.restarts(), restarts, "turn_rate applies live");
     h.run_steps(120);
     let s = &h.state().state;
     let path: Vec<_> = s.world_path().iter().copied().collect();
-    assert!(path.len() > before, "the path went on");
+    // The path is a bounded trail: it goes on if its end moved.
+    assert!((*path.last().unwrap() - before).length() > 0.1, "the path went on");
     for w in path.windows(2) {
         assert!(
             (w[1] - w[0]).length() < 0.05,

@@ -1062,7 +1062,7 @@ fn reproduce_rejects_an_unknown_section() {
             "section '9.9': unknown key (allowed: 1.3.3",
         ))
         .stderr(predicate::str::contains(
-            "6.5.1, 6.5.2, 7.1, 7.2, 7.3, 8.2.1)",
+            "6.5.1, 6.5.2, 7.1, 7.2, 7.3, 8.2.1, 8.2.2",
         ));
     assert!(!dir.path().join("report.md").exists());
 }

@@ -31,9 +31,12 @@ fn a_turning_walker_writes_world_columns_and_footprints_on_a_circle() {
         assert_eq!(num(r, sway), 0.0);
         assert!(num(r, wz) > 0.0);
     }
-    // The path bends left (towards +y) and comes round.
+    // The path bends left (towards +y) and comes round: 6 rad in 12 s on a circle of
+    // about 1.7 m, back near the start line.
+    let top = rows.iter().map(|r| num(r, wy)).fold(f64::MIN, f64::max);
     let last = rows.last().unwrap();
-    assert!(num(last, wy) > 1.0, "{}", num(last, wy));
+    assert!(top > 2.0, "{top}");
+    assert!(num(last, wy) < 0.2 * top, "{} of {top}", num(last, wy));
     assert!(num(last, wx).is_finite());
     let (fh, prints) = read_csv(&dir.path().join("f.csv"));
     let (cx, cy, side) = (column(&fh, "cx"), column(&fh, "cy"), column(&fh, "side"));

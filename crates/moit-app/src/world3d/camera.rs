@@ -312,14 +312,15 @@ mod tests {
         let top = Camera::orthographic(target, Vec3::NEG_Z, 100.0, Vec2::ZERO);
         let (s, _) = top.project(target + Vec3::new(0.5, 0.25, 7.0)).unwrap();
         assert!((s - Vec2::new(50.0, -25.0)).length() < 1e-3, "{s}");
-        // Frontal: looking along the heading +y, so lateral is screen x and z is up.
+        // Frontal: looking along the heading +y (from behind, as a game's camera follows),
+        // so lateral is screen x, the walker's right (+x) on the right, and z is up.
         let front = Camera::orthographic(target, Vec3::Y, 100.0, Vec2::ZERO);
         let (s, _) = front.project(target + Vec3::new(0.0, 3.0, 0.5)).unwrap();
         assert!((s - Vec2::new(0.0, -50.0)).length() < 1e-3, "{s}");
         let (s, _) = front.project(target + Vec3::new(0.2, 0.0, 0.0)).unwrap();
         assert!(
-            (s - Vec2::new(-20.0, 0.0)).length() < 1e-3,
-            "facing +y, +x is on the left: {s}"
+            (s - Vec2::new(20.0, 0.0)).length() < 1e-3,
+            "facing +y, +x is on the right: {s}"
         );
         assert_eq!(front.scale_at(0.1, -5.0), 10.0);
     }
