@@ -119,9 +119,15 @@ fn bad_scenario_files_give_named_errors() {
     );
     // A word where a number goes names the key and its range; a choice takes its name.
     let e = err("model = 'mass-spring'\n[params]\nm = 'heavy'");
-    assert_eq!(e, "params.m: 'heavy' is not a number (allowed [0.001, 1000] kg)");
+    assert_eq!(
+        e,
+        "params.m: 'heavy' is not a number (allowed [0.001, 1000] kg)"
+    );
     let e = err("model = 'kneed-walker-torso'\n[params]\ntorso_reaction = 'hip'");
-    assert!(e.starts_with("params.torso_reaction: 'hip' is not one of"), "{e}");
+    assert!(
+        e.starts_with("params.torso_reaction: 'hip' is not one of"),
+        "{e}"
+    );
     let e = err("model = 'mass-spring'\n[sim]\nintegrator = { method = 'euler' }");
     assert!(e.contains("unknown variant `euler`"), "{e}");
     let e = err("this is not toml");

@@ -333,7 +333,11 @@ fn a_model_that_does_not_walk_is_drawn_in_the_xz_plane() {
 fn the_turning_rows_agree() {
     // Section 8.2.2 lists the sway rows first (one a known disagreement, tests/experiments.rs).
     let e = moit::experiments::run("8.2.2").unwrap();
-    let turning: Vec<_> = e.rows.iter().filter(|r| r.quantity.starts_with("AC-TU")).collect();
+    let turning: Vec<_> = e
+        .rows
+        .iter()
+        .filter(|r| r.quantity.starts_with("AC-TU"))
+        .collect();
     for r in &turning {
         assert!(r.agrees, "{}: {} vs {}", r.quantity, r.moit, r.reference);
     }

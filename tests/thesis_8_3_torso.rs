@@ -8,9 +8,7 @@
 use moit::hybrid::Invariants;
 use moit::integrate::Method;
 use moit::models::kneed_walker_torso::gait::{Walk, dominant_frequency, walk};
-use moit::models::kneed_walker_torso::{
-    Part, PointMass, StaggeredResult, rk4_run, staggered_run,
-};
+use moit::models::kneed_walker_torso::{Part, PointMass, StaggeredResult, rk4_run, staggered_run};
 use moit::models::{KneedWalkerTorso, KneedWalkerTorsoCpg, ModelKind};
 use moit::params::Params;
 use moit::sim::{EventLog, SimOptions, Simulation};
@@ -71,7 +69,11 @@ fn the_flow_matches_the_sympy_derivation() {
         -40.903812959979824,
     ];
     for i in 0..6 {
-        assert!((a[i] - sympy[i]).abs() < 1e-12 * (1.0 + sympy[i].abs()), "{i}: {}", a[i]);
+        assert!(
+            (a[i] - sympy[i]).abs() < 1e-12 * (1.0 + sympy[i].abs()),
+            "{i}: {}",
+            a[i]
+        );
     }
     let m = w.mass_matrix(&x);
     let row = [
@@ -124,7 +126,10 @@ fn ac_to_1_shaped_energy_and_momenta_without_the_reaction() {
             worst = worst.max((now - e_start).abs());
         }
     }
-    assert!(worst < 1e-10, "shaped energy drift in the swing phases: {worst:e}");
+    assert!(
+        worst < 1e-10,
+        "shaped energy drift in the swing phases: {worst:e}"
+    );
     // The strikes lose energy (inelastic), and keep the momenta.
     for (k, ev) in obs.log.events.iter().enumerate() {
         let (b, a) = obs.energies[k];
@@ -159,7 +164,11 @@ fn ac_to_1_shaped_energy_and_momenta_without_the_reaction() {
         // body's momentum is (the arms add their own terms; here the shoulder's).
         if ev.guard_name == "knee-strike" {
             let foot = w.stance_foot(&ev.x_before);
-            close(momentum(&mb, foot, |_| true), momentum(&ma, foot, |_| true), "whole");
+            close(
+                momentum(&mb, foot, |_| true),
+                momentum(&ma, foot, |_| true),
+                "whole",
+            );
             close(
                 momentum(&mb, hb, |p| p == Part::SwingLeg),
                 momentum(&ma, ha, |p| p == Part::SwingLeg),
@@ -196,10 +205,27 @@ fn ac_to_2_the_clamped_torso_is_the_kneed_walker_with_a_heavier_hip() {
     assert!(a.strikes.len() == 5 && b.len() >= 5);
     for k in 0..5 {
         let (s, h) = (&a.strikes[k], b[k]);
-        let d = [s[0] - h[0], s[1] - h[1], s[6] - h[3], s[7] - h[4], s[12] - h[6]];
+        let d = [
+            s[0] - h[0],
+            s[1] - h[1],
+            s[6] - h[3],
+            s[7] - h[4],
+            s[12] - h[6],
+        ];
         let worst = d.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         assert!(worst < 1e-9, "step {k}: {d:?}");
-        assert!((a.strike_times[k] - log.events.iter().filter(|e| e.guard_name == "heel-strike").nth(k).unwrap().t).abs() < 1e-9);
+        assert!(
+            (a.strike_times[k]
+                - log
+                    .events
+                    .iter()
+                    .filter(|e| e.guard_name == "heel-strike")
+                    .nth(k)
+                    .unwrap()
+                    .t)
+                .abs()
+                < 1e-9
+        );
     }
 }
 
@@ -215,7 +241,11 @@ fn ac_to_3_a_gain_below_one_lets_the_torso_fall() {
     // And k = 1.5 holds it over the same time.
     let w = torso(&["k_tor=1.5", "d_tor=0"]);
     let a = walk(w, mode, &x, 2, 0.05, tight());
-    assert!(a.outcome.as_ref().is_none_or(|o| !o.to_string().contains("torso")));
+    assert!(
+        a.outcome
+            .as_ref()
+            .is_none_or(|o| !o.to_string().contains("torso"))
+    );
 }
 
 fn cpg(set: &[&str], zeta: f64) -> KneedWalkerTorsoCpg {
@@ -252,10 +282,17 @@ fn ac_to_4_large_gains_sway_less_and_entrain_to_the_steps() {
         let amp = wk.max_torso_over(50, 100);
         let t = wk.mean_period(50);
         let k_res = m.walker().resonant_gain(t);
-        assert!(k > k_res && amp < last && amp < 0.05, "k {k}: {amp} (k_res {k_res})");
+        assert!(
+            k > k_res && amp < last && amp < 0.05,
+            "k {k}: {amp} (k_res {k_res})"
+        );
         last = amp;
         let f = freq_after(&wk, 50, false);
-        assert!((f * t - 1.0).abs() < 0.05, "k {k}: q_t at {f} Hz, steps at {}", 1.0 / t);
+        assert!(
+            (f * t - 1.0).abs() < 0.05,
+            "k {k}: q_t at {f} Hz, steps at {}",
+            1.0 / t
+        );
     }
 }
 
@@ -276,7 +313,13 @@ fn ac_to_4_the_damped_coupled_cycle_is_stable() {
     .unwrap();
     let guess: Vec<f64> = spec.free.iter().map(|&i| x[i]).collect();
     let fp = map
-        .fixed_point(&guess, &NewtonOptions { tol: 1e-8, ..NewtonOptions::default() })
+        .fixed_point(
+            &guess,
+            &NewtonOptions {
+                tol: 1e-8,
+                ..NewtonOptions::default()
+            },
+        )
         .unwrap();
     assert!(fp.max_abs_multiplier() < 1.0, "{:?}", fp.multipliers);
     assert!((fp.period - 0.50903).abs() < 1e-4, "{}", fp.period);
@@ -291,12 +334,24 @@ fn torso_free_cycle() -> (KneedWalkerTorsoCpg, Vec<f64>, Vec<usize>) {
     let m = cpg(&["torso_clamp=clamped"], 0.0);
     let (mode, x) = m.default_initial();
     let free: Vec<usize> = [0, 1, 2, 6, 7, 8, 14, 15, 16, 17].to_vec();
-    let map =
-        PoincareMap::new(&m, Section::Event { mode: 1, guard: 0 }, mode, &x, &free, tight())
-            .unwrap();
+    let map = PoincareMap::new(
+        &m,
+        Section::Event { mode: 1, guard: 0 },
+        mode,
+        &x,
+        &free,
+        tight(),
+    )
+    .unwrap();
     let guess: Vec<f64> = free.iter().map(|&i| x[i]).collect();
     let fp = map
-        .fixed_point(&guess, &NewtonOptions { tol: 1e-9, ..NewtonOptions::default() })
+        .fixed_point(
+            &guess,
+            &NewtonOptions {
+                tol: 1e-9,
+                ..NewtonOptions::default()
+            },
+        )
         .unwrap();
     assert!(fp.max_abs_multiplier() < 1.0);
     let mut x0 = x.clone();
@@ -316,7 +371,11 @@ fn ac_to_5_undamped_the_gait_wobbles_and_the_arms_swing_with_the_steps() {
     let dist: Vec<f64> = wk
         .strikes
         .iter()
-        .map(|s| free.iter().map(|&i| (s[i] - x0[i]).abs()).fold(0.0, f64::max))
+        .map(|s| {
+            free.iter()
+                .map(|&i| (s[i] - x0[i]).abs())
+                .fold(0.0, f64::max)
+        })
         .collect();
     let late = dist[50..].iter().cloned().fold(f64::INFINITY, f64::min);
     let high = dist.iter().cloned().fold(0.0, f64::max);
@@ -325,12 +384,19 @@ fn ac_to_5_undamped_the_gait_wobbles_and_the_arms_swing_with_the_steps() {
     // limit cycle, but wobble around it"): about 0.28 away (the stance reaction shifts
     // the gait), wobbling by a few 1e-3 from step to step over steps 50-100.
     assert!(high < 0.5 && late > 1e-3, "distance {late:e} .. {high:e}");
-    assert!(late_high - late > 1e-4, "the wobble died out: {late:e} .. {late_high:e}");
+    assert!(
+        late_high - late > 1e-4,
+        "the wobble died out: {late:e} .. {late_high:e}"
+    );
     assert!(wk.max_torso_over(50, 100) < 0.05);
     // The arms: at the step frequency (5 %).
     let t = wk.mean_period(50);
     let f = freq_after(&wk, 50, true);
-    assert!((f * t - 1.0).abs() < 0.05, "arms at {f} Hz, steps at {}", 1.0 / t);
+    assert!(
+        (f * t - 1.0).abs() < 0.05,
+        "arms at {f} Hz, steps at {}",
+        1.0 / t
+    );
 }
 
 #[test]
@@ -360,7 +426,10 @@ fn bad_parameters_name_the_key() {
     assert!(e.contains("k_tor") && e.contains('['), "{e}");
     p.set("l_tor", 1.2).unwrap();
     let e = kind.build(&p).err().unwrap().to_string();
-    assert!(e.contains("params.l_tor") && e.contains("no longer than the legs"), "{e}");
+    assert!(
+        e.contains("params.l_tor") && e.contains("no longer than the legs"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -368,7 +437,9 @@ fn the_drawing_has_a_torso_and_arms() {
     let w = KneedWalkerTorso::default();
     let (mode, x) = w.default_initial();
     let d = moit::models::Model::draw(&w, mode, &x, &[]);
-    let kw = w.legs.draw_at(mode, &[x[0], x[1], x[2], x[6], x[7], x[8], x[12], 0.0]);
+    let kw = w
+        .legs
+        .draw_at(mode, &[x[0], x[1], x[2], x[6], x[7], x[8], x[12], 0.0]);
     assert_eq!(d.discs.len(), kw.discs.len() + 3);
     assert_eq!(d.segments.len(), kw.segments.len() + 3);
     assert!(moit::models::Model::phase_pairs(&w).contains(&(3, 9)));

@@ -431,7 +431,15 @@ fn app_walker_falls_and_says_why() {
 
 #[test]
 fn app_push_and_pull_buttons_and_keys_change_the_stance_leg_rate() {
-    let mut h = harness(MoitApp::from_scenario("kneed-walker"));
+    // A taller window: at 760 points the side panel scrolls and Push is below its fold
+    // (kittest clicks where a widget is, on screen or not).
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 960.0))
+        .with_step_dt(FRAME)
+        .build_ui_state(
+            |ui, app: &mut MoitApp| app.show(ui),
+            MoitApp::from_scenario("kneed-walker"),
+        );
     h.run_steps(3);
     h.get_by_label("Pause").click();
     h.step();

@@ -28,36 +28,65 @@ pub(super) fn param_sliders(ui: &mut egui::Ui, state: &mut AppState) {
         if group == ParamGroup::Action {
             continue;
         }
-        let members: Vec<&ParamSpec> = specs.iter().filter(|s| s.group == group).collect();
+        let members: Vec<&'static ParamSpec> = specs.iter().filter(|s| s.group == group).collect();
         if members.is_empty() {
             continue;
         }
         ui.separator();
-        ui.label(RichText::new(group.title()).strong());
-        for spec in members {
-            let switch = spec.unit == "on/off";
-            if switch && group != ParamGroup::World {
-                // A switch, shown by its own panel (the terrain editor's look-ahead).
-                continue;
-            }
-            let Ok(value) = state.scenario().params.try_get(spec.key) else {
-                continue;
-            };
-            let moved = if switch {
-                checkbox(ui, spec, value)
-            } else if spec.choices.is_empty() {
-                slider(ui, spec, value)
-            } else {
-                choice(ui, spec, value)
-            };
-            if let Some(value) = moved {
-                change = Some((spec.key, value));
-            }
+        if group == ParamGroup::World {
+            // Folded by default: ten rarely moved sliders would push the run's buttons
+            // below a laptop screen; open while any of them is off its default.
+            let moved = members.iter().any(|s| {
+                state
+                    .scenario()
+                    .params
+                    .try_get(s.key)
+                    .is_ok_and(|v| v != s.default)
+            });
+            egui::CollapsingHeader::new(RichText::new(group.title()).strong())
+                .id_salt("params-world")
+                .default_open(moved)
+                .show(ui, |ui| {
+                    group_sliders(ui, state, group, &members, &mut change)
+                });
+        } else {
+            ui.label(RichText::new(group.title()).strong());
+            group_sliders(ui, state, group, &members, &mut change);
         }
     }
     if let Some((key, value)) = change {
         // The error (if any) is kept in the state and shown above.
         let _ = state.set_param(key, value);
+    }
+}
+
+/// One group's sliders (switches and choices as such); a moved one into `change`.
+fn group_sliders(
+    ui: &mut egui::Ui,
+    state: &AppState,
+    group: ParamGroup,
+    members: &[&'static ParamSpec],
+    change: &mut Option<(&'static str, f64)>,
+) {
+    for spec in members {
+        let switch = spec.unit == "on/off";
+        if switch && group != ParamGroup::World {
+            // A switch, shown by its own panel (the terrain editor's look-ahead).
+            continue;
+        }
+        let Ok(value) = state.scenario().params.try_get(spec.key) else {
+            continue;
+        };
+        let moved = if switch {
+            checkbox(ui, spec, value)
+        } else if spec.choices.is_empty() {
+            slider(ui, spec, value)
+        } else {
+            choice(ui, spec, value)
+        };
+        if let Some(value) = moved {
+            *change = Some((spec.key, value));
+        }
     }
 }
 
@@ -106,7 +135,9 @@ pub(super) fn choice(ui: &mut egui::Ui, spec: &ParamSpec, value: f64) -> Option<
 pub(super) fn checkbox(ui: &mut egui::Ui, spec: &ParamSpec, value: f64) -> Option<f64> {
     let mut on = value != 0.0;
     ui.horizontal(|ui| {
-        let response = ui.checkbox(&mut on, spec.key).on_hover_text(hover_text(spec));
+        let response = ui
+            .checkbox(&mut on, spec.key)
+            .on_hover_text(hover_text(spec));
         if !spec.restarts {
             ui.weak("live");
         }

@@ -58,7 +58,7 @@
 //! let mut p = kind.default_params();
 //! p.set("k_tor", -1.0).unwrap_err(); // the table's range: k_tor >= 0
 //! p.set("l_tor", 1.5).unwrap();
-//! let e = kind.build(&p).unwrap_err().to_string();
+//! let e = kind.build(&p).err().unwrap().to_string();
 //! assert!(e.contains("params.l_tor"), "{e}");
 //! let w = KneedWalkerTorso::default();
 //! assert_eq!(w.total_mass(), w.legs.total_mass() + w.m_tor + 2.0 * w.m_arm);
