@@ -28,18 +28,28 @@ fn walker() -> Harness<'static, MoitApp> {
 fn world_views_open_from_the_top_bar_and_draw_the_walker() {
     let mut h = walker();
     h.run_steps(3);
-    assert_eq!(h.state().world.drawn, Default::default(), "closed: nothing drawn");
+    assert_eq!(
+        h.state().world.drawn,
+        Default::default(),
+        "closed: nothing drawn"
+    );
     h.get_by_label("3-D world").click();
     h.run_steps(90);
     assert!(h.state().world.open);
     let drawn = h.state().world.drawn;
     let p = drawn.perspective;
     assert!(p.grid > 50, "{p:?}");
-    assert!(p.segments >= 4 && p.discs >= 1, "both legs and the hip: {p:?}");
+    assert!(
+        p.segments >= 4 && p.discs >= 1,
+        "both legs and the hip: {p:?}"
+    );
     assert!(p.footprints >= 3, "a few steps in 6 s: {p:?}");
     assert!(p.path >= 10, "{p:?}");
     let top = drawn.top;
-    assert!(top.footprints >= 3 && top.path >= 10 && top.grid > 0, "{top:?}");
+    assert!(
+        top.footprints >= 3 && top.path >= 10 && top.grid > 0,
+        "{top:?}"
+    );
     let front = drawn.front;
     assert!(front.segments >= 4 && front.footprints == 0, "{front:?}");
     assert_eq!(h.state().state.status(), RunStatus::Running);
@@ -76,7 +86,10 @@ fn dragging_the_3d_view_orbits_and_scrolling_zooms() {
         modifiers: egui::Modifiers::NONE,
     });
     h.run_steps(20);
-    assert!(h.state().world.orbit.distance < after.distance, "scroll up: closer");
+    assert!(
+        h.state().world.orbit.distance < after.distance,
+        "scroll up: closer"
+    );
 }
 
 #[test]
@@ -128,7 +141,11 @@ fn a_live_turn_rate_keeps_the_world_path_continuous_and_a_restart_resets_it() {
     let t_change = h.state().state.time();
     let before = h.state().state.world_path().len();
     h.state_mut().state.set_param("turn_rate", 0.6).unwrap();
-    assert_eq!(h.state().state.restarts(), restarts, "turn_rate applies live");
+    assert_eq!(
+        h.state().state.restarts(),
+        restarts,
+        "turn_rate applies live"
+    );
     h.run_steps(120);
     let s = &h.state().state;
     let path: Vec<_> = s.world_path().iter().copied().collect();
@@ -147,7 +164,11 @@ fn a_live_turn_rate_keeps_the_world_path_continuous_and_a_restart_resets_it() {
         (heading - 0.6 * (s.time() - t_change)).abs() < 1e-9,
         "heading {heading} from t = {t_change}"
     );
-    assert!(path.last().unwrap().y > 0.2, "turned left: {:?}", path.last());
+    assert!(
+        path.last().unwrap().y > 0.2,
+        "turned left: {:?}",
+        path.last()
+    );
     let prints = tracker.footprints().len();
     assert!(prints > 5);
     h.state_mut().state.reset();
@@ -155,15 +176,25 @@ fn a_live_turn_rate_keeps_the_world_path_continuous_and_a_restart_resets_it() {
     let s = &h.state().state;
     assert!(s.world_tracker().unwrap().footprints().len() < prints);
     assert!(s.world_path().len() < 10);
-    assert!(s.world_path().front().unwrap().truncate().length() < 0.5, "back at the origin");
+    assert!(
+        s.world_path().front().unwrap().truncate().length() < 0.5,
+        "back at the origin"
+    );
 }
 
 #[test]
 fn a_turn_needing_more_friction_than_the_feet_have_is_warned_of() {
     let mut h = walker();
-    h.state_mut().state.set_params(&[("turn_rate", 1.0), ("mu", 0.0)]).unwrap();
+    h.state_mut()
+        .state
+        .set_params(&[("turn_rate", 1.0), ("mu", 0.0)])
+        .unwrap();
     h.run_steps(150);
-    let warning = h.state().state.friction_warning().expect("a warning after two steps");
+    let warning = h
+        .state()
+        .state
+        .friction_warning()
+        .expect("a warning after two steps");
     assert!(warning.contains("turn_rate"), "{warning}");
     h.get_by_label(&format!("Friction: {warning}"));
     assert_eq!(h.state().state.status(), RunStatus::Running);

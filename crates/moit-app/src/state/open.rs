@@ -7,8 +7,8 @@ use moit_core::models::{Model, ModelKind};
 use moit_core::scenario::{BUILTIN, Scenario};
 use moit_core::sim::{Simulation, Trace};
 
-use super::world;
 use super::run::Run;
+use super::world;
 use super::{AppState, DEFAULT_PUSH, DEFAULT_SCENARIOS, TRACE_DT};
 use crate::cycle::CycleJobs;
 

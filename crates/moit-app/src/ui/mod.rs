@@ -31,8 +31,8 @@ mod terrain_editor;
 mod time_series;
 mod world;
 
-pub(crate) use files_bar::Paths;
 pub(crate) use canvas::role_style;
+pub(crate) use files_bar::Paths;
 pub(crate) use palette::{BACKGROUND, TRAJECTORY_RGB};
 
 /// View state that is neither logic nor persisted: the camera, the phase portrait's
@@ -82,7 +82,9 @@ pub(crate) fn show(
     }
     let export_png = egui::Panel::top("files")
         .frame(panel_frame(ui, egui::Frame::side_top_panel(ui.style())))
-        .show(ui, |ui| files_bar::files_bar(ui, state, paths, &mut world.open))
+        .show(ui, |ui| {
+            files_bar::files_bar(ui, state, paths, &mut world.open)
+        })
         .inner;
     egui::Panel::left("controls")
         .frame(panel_frame(ui, egui::Frame::side_top_panel(ui.style())))

@@ -106,7 +106,9 @@ pub(super) fn choice(ui: &mut egui::Ui, spec: &ParamSpec, value: f64) -> Option<
 pub(super) fn checkbox(ui: &mut egui::Ui, spec: &ParamSpec, value: f64) -> Option<f64> {
     let mut on = value != 0.0;
     ui.horizontal(|ui| {
-        let response = ui.checkbox(&mut on, spec.key).on_hover_text(hover_text(spec));
+        let response = ui
+            .checkbox(&mut on, spec.key)
+            .on_hover_text(hover_text(spec));
         if !spec.restarts {
             ui.weak("live");
         }

@@ -17,7 +17,9 @@ pub(super) fn status(ui: &mut egui::Ui, state: &AppState) {
     };
     ui.add(egui::Label::new(status).wrap());
     if let Some(warning) = state.friction_warning() {
-        ui.add(egui::Label::new(RichText::new(format!("Friction: {warning}")).color(NOW_COLOR)).wrap());
+        ui.add(
+            egui::Label::new(RichText::new(format!("Friction: {warning}")).color(NOW_COLOR)).wrap(),
+        );
     }
     readout(ui, state);
     ui.weak("keys: R reset, Space pause, S step, P push, L pull");

@@ -65,8 +65,8 @@ impl Orbit {
     /// The orbit after scrolling by `scroll` points (up, positive: closer), the distance
     /// kept within [`DISTANCE_RANGE`].
     pub fn zoomed(self, scroll: f32) -> Self {
-        let distance = (self.distance * (-ZOOM_RATE * scroll).exp())
-            .clamp(DISTANCE_RANGE.0, DISTANCE_RANGE.1);
+        let distance =
+            (self.distance * (-ZOOM_RATE * scroll).exp()).clamp(DISTANCE_RANGE.0, DISTANCE_RANGE.1);
         Self { distance, ..self }
     }
 }
@@ -93,10 +93,13 @@ pub struct Basis {
 /// `forward` is vertical, the screen's up is world +y).
 pub fn look_along(forward: Vec3) -> Basis {
     let forward = forward.try_normalize().unwrap_or(Vec3::NEG_Z);
-    let right = forward
-        .cross(Vec3::Z)
-        .try_normalize()
-        .unwrap_or_else(|| if forward.z < 0.0 { Vec3::X } else { Vec3::NEG_X });
+    let right = forward.cross(Vec3::Z).try_normalize().unwrap_or_else(|| {
+        if forward.z < 0.0 {
+            Vec3::X
+        } else {
+            Vec3::NEG_X
+        }
+    });
     Basis {
         right,
         up: right.cross(forward),
@@ -194,7 +197,8 @@ impl Camera {
                 return None;
             }
             // Move the end behind the near plane onto it.
-            let clip = |from: Vec3, to: Vec3| from + (to - from) * ((NEAR - from.z) / (to.z - from.z));
+            let clip =
+                |from: Vec3, to: Vec3| from + (to - from) * ((NEAR - from.z) / (to.z - from.z));
             if ca.z < NEAR {
                 ca = clip(ca, cb);
             } else if cb.z < NEAR {
@@ -300,10 +304,16 @@ mod tests {
         let cam = Camera::orbiting(&Orbit::default(), Vec3::ZERO, 0.8, 300.0, Vec2::ZERO);
         let behind = cam.eye - cam.basis.forward;
         assert!(cam.project(behind).is_none());
-        assert!(cam.project_segment(behind, behind - cam.basis.forward).is_none());
+        assert!(
+            cam.project_segment(behind, behind - cam.basis.forward)
+                .is_none()
+        );
         let ([a, b], _) = cam.project_segment(behind, Vec3::ZERO).unwrap();
         assert!(a.is_finite() && b.is_finite());
-        assert!(b.length() < 1e-3, "the front end is the target, at the centre");
+        assert!(
+            b.length() < 1e-3,
+            "the front end is the target, at the centre"
+        );
     }
 
     #[test]

@@ -108,7 +108,10 @@ fn grid(painter: &Painter, camera: &Camera, scene: &Scene, centre: Vec2, reach: 
         step *= 2.0;
     }
     let lines = (reach / step).ceil() as i32;
-    let (cx, cy) = ((centre.x / step).round() * step, (centre.y / step).round() * step);
+    let (cx, cy) = (
+        (centre.x / step).round() * step,
+        (centre.y / step).round() * step,
+    );
     let z = scene.ground;
     let base = Color32::from_rgb(70, 78, 96);
     let half = lines as f32 * step;
@@ -246,7 +249,10 @@ fn character(painter: &Painter, camera: &Camera, scene: &Scene) -> (usize, usize
     for s in scene.segments.iter().filter(|s| s.role != Role::Ground) {
         let (color, width) = role_style(s.role);
         if let Some((ends, depth)) = camera.project_segment(s.a, s.b) {
-            items.push((depth, Item::Segment(ends.map(pos), Stroke::new(width, color))));
+            items.push((
+                depth,
+                Item::Segment(ends.map(pos), Stroke::new(width, color)),
+            ));
         }
     }
     let segments = items.len();

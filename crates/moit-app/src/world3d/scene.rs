@@ -104,7 +104,10 @@ impl Scene {
             .iter()
             .filter(|s| s.role != Role::Ground)
             .flat_map(|s| [(s.a - f).length(), (s.b - f).length()]);
-        let discs = self.discs.iter().map(|d| (d.center - f).length() + d.radius);
+        let discs = self
+            .discs
+            .iter()
+            .map(|d| (d.center - f).length() + d.radius);
         segs.chain(discs).fold(0.0, f32::max)
     }
 
@@ -168,7 +171,10 @@ mod tests {
         let pose = tracker.pose(&*model, sim.time(), sim.mode(), sim.state(), sim.input());
         let scene = Scene::of_pose(pose);
         assert!((scene.heading - 2.0).abs() < 1e-5, "{}", scene.heading);
-        assert!(scene.focus.z > scene.ground + 0.5, "the hip is above the ground");
+        assert!(
+            scene.focus.z > scene.ground + 0.5,
+            "the hip is above the ground"
+        );
         assert!(scene.extent() > 0.5);
         let d = scene.heading_dir();
         assert!((d.length() - 1.0).abs() < 1e-6 && d.z == 0.0);

@@ -101,6 +101,7 @@ sections! {
     "7.3", "walk to stance and back" => s7_3_transitions;
     "8.2.1", "the simplest walker (Garcia et al. 1998); foot actuation; the three walkers' cycles" => s8_2_1_simplest_walker;
     "8.2.2", "lateral sway and turning" => s8_2_2_sway;
+    "8.3", "a torso and arms: the inverted pendulum made a pendulum" => s8_3_torso;
 }
 
 /// One thesis section's experiment in [`REGISTRY`]: what the fronts list and how to run it.

@@ -68,7 +68,10 @@ fn circles() -> Result<Vec<Comparison>, Error> {
     let mut rows = Vec::new();
     for omega in [0.3, -1.0] {
         let c = walk_circle(&walker, omega, 12)?;
-        let tag = format!("AC-TU-2: turn_rate {omega}, s = {:.6} m, T = {:.6} s", c.step, c.period);
+        let tag = format!(
+            "AC-TU-2: turn_rate {omega}, s = {:.6} m, T = {:.6} s",
+            c.step, c.period
+        );
         rows.push(row(
             format!("{tag}: radius of the centreline prints (m), s / (2 sin(omega T/2))"),
             c.radius_measured,
@@ -89,7 +92,11 @@ fn circles() -> Result<Vec<Comparison>, Error> {
         });
         let ((i0, i1), (o0, o1)) = c.side_measured;
         let (ri, ro) = c.side_radii;
-        let off = (i0 - ri).abs().max((i1 - ri).abs()).max((o0 - ro).abs()).max((o1 - ro).abs());
+        let off = (i0 - ri)
+            .abs()
+            .max((i1 - ri).abs())
+            .max((o0 - ro).abs())
+            .max((o1 - ro).abs());
         rows.push(Comparison {
             quantity: format!(
                 "{tag}: side prints (w = 0.1) on sqrt(R^2 + w^2 -+ 2 R w cos(omega T/2)): \

@@ -162,7 +162,8 @@ impl KneedWalkerTorsoCpg {
                 got: x.len(),
             });
         }
-        self.walker().check_initial(mode, &x[..KneedWalkerTorso::DIM])
+        self.walker()
+            .check_initial(mode, &x[..KneedWalkerTorso::DIM])
     }
 }
 

@@ -1,10 +1,13 @@
 //! Walking a number of steps and measuring the upper body: the heel-strike states and
 //! times, the largest `|q_t|` of each step, `q_t` (and the arms) sampled on a uniform
-//! grid, and the dominant frequency of a sampled signal. Shared by the tests and the
-//! 8.3 experiment.
+//! grid, the dominant frequency of a sampled signal, and the two cycles the walk is
+//! compared with (the damped coupled cycle, the torso-free one). Shared by the tests and
+//! the 8.3 experiment.
 
-use super::{KneedWalkerTorso, N, QT};
+use super::{KneedWalkerTorso, KneedWalkerTorsoCpg, N, QT};
+use crate::analysis::{AnalysisError, FixedPoint, NewtonOptions, PoincareMap, Section};
 use crate::hybrid::{HybridSystem, Mode};
+use crate::models::Model;
 use crate::sim::{Event, Observer, Outcome, SimOptions, Simulation, StepResult, StepView};
 
 /// What [`walk`] saw.
@@ -37,6 +40,20 @@ impl Walk {
         self.max_torso[from.min(to)..to]
             .iter()
             .fold(0.0, |a, &b| a.max(b))
+    }
+    /// The dominant frequency (Hz, in 0.2-8 Hz) of `q_t` (or, with `arm`, of `q_a`)
+    /// after heel strike `from`.
+    pub fn frequency_after(&self, from: usize, arm: bool) -> f64 {
+        let Some(&t0) = self.strike_times.get(from) else {
+            return f64::NAN;
+        };
+        let s: Vec<(f64, f64)> = self
+            .samples
+            .iter()
+            .filter(|s| s.0 > t0)
+            .map(|s| (s.0, if arm { s.2 } else { s.1 }))
+            .collect();
+        dominant_frequency(&s, 0.2, 8.0)
     }
     /// Whether the walk fell.
     pub fn fell(&self) -> bool {
@@ -156,4 +173,57 @@ impl KneedWalkerTorso {
     pub fn upper_body(x: &[f64]) -> [f64; 4] {
         [x[QT], x[QT + 1], x[N + QT], x[N + QT + 1]]
     }
+}
+
+/// The period-one cycle of the CPG walker `m` on the heel-strike section, by Newton from
+/// its default start on the coordinates its cycle spec frees (`|λ|max < 1` needs `d_tor`
+/// > 0: undamped, the torso's own oscillation is neutral).
+pub fn coupled_cycle(
+    m: &KneedWalkerTorsoCpg,
+    options: SimOptions,
+) -> Result<FixedPoint, AnalysisError> {
+    let (mode, x) = m.default_initial();
+    let free = m.cycle_spec().map(|s| s.free).unwrap_or_default();
+    cycle_on(m, mode, &x, &free, options, 1e-8)
+}
+
+/// The legs' and the CPG's coordinates: the torso-free cycle's unknowns.
+pub const TORSO_FREE: [usize; 10] = [0, 1, 2, 6, 7, 8, 14, 15, 16, 17];
+
+/// The torso-free cycle: `m` with its upper body clamped upright (`torso_clamp =
+/// clamped`), by Newton on [`TORSO_FREE`]; the full state just after heel strike.
+pub fn torso_free_cycle(
+    m: &KneedWalkerTorsoCpg,
+    options: SimOptions,
+) -> Result<(Vec<f64>, FixedPoint), AnalysisError> {
+    let (mode, x) = m.default_initial();
+    let fp = cycle_on(m, mode, &x, &TORSO_FREE, options, 1e-9)?;
+    let mut x0 = x;
+    for (k, &i) in TORSO_FREE.iter().enumerate() {
+        x0[i] = fp.y[k];
+    }
+    Ok((x0, fp))
+}
+
+fn cycle_on(
+    m: &KneedWalkerTorsoCpg,
+    mode: Mode,
+    x: &[f64],
+    free: &[usize],
+    options: SimOptions,
+    tol: f64,
+) -> Result<FixedPoint, AnalysisError> {
+    let section = Section::Event {
+        mode: KneedWalkerTorso::KNEE_LOCKED,
+        guard: KneedWalkerTorso::HEEL_STRIKE,
+    };
+    let map = PoincareMap::new(m, section, mode, x, free, options)?;
+    let guess: Vec<f64> = free.iter().map(|&i| x[i]).collect();
+    map.fixed_point(
+        &guess,
+        &NewtonOptions {
+            tol,
+            ..NewtonOptions::default()
+        },
+    )
 }

@@ -121,5 +121,4 @@ impl KneedWalkerTorso {
         xp[Self::X_FOOT] = x[Self::X_FOOT] + s;
         xp[Self::STEP_TIME] = 0.0;
     }
-
 }

@@ -141,7 +141,11 @@ impl Model for KneedWalkerTorsoCpg {
     }
     /// The walker's shaped energy (the CPG has none).
     fn energy(&self, mode: Mode, x: &[f64]) -> Option<f64> {
-        Some(Invariants::energy(self.walker(), mode, &x[..KneedWalkerTorso::DIM]))
+        Some(Invariants::energy(
+            self.walker(),
+            mode,
+            &x[..KneedWalkerTorso::DIM],
+        ))
     }
     fn draw(&self, mode: Mode, x: &[f64], _u: &[f64]) -> Drawing {
         self.walker().draw_at(mode, &x[..KneedWalkerTorso::DIM])

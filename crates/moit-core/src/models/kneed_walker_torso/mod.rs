@@ -70,6 +70,7 @@ mod draw;
 pub mod gait;
 mod impacts;
 mod info;
+pub mod invariants;
 mod params;
 mod staggered;
 mod system;

@@ -70,14 +70,8 @@ pub const KT_M_ARM: ParamSpec = ParamSpec::new(
     "each arm's point mass (passive pendulums at the shoulders)",
 );
 /// `l_arm`.
-pub const KT_L_ARM: ParamSpec = ParamSpec::new(
-    "l_arm",
-    "m",
-    0.25,
-    1e-3,
-    10.0,
-    "shoulder to the arm's mass",
-);
+pub const KT_L_ARM: ParamSpec =
+    ParamSpec::new("l_arm", "m", 0.25, 1e-3, 10.0, "shoulder to the arm's mass");
 /// `l_sh`.
 pub const KT_L_SH: ParamSpec = ParamSpec::new(
     "l_sh",

@@ -42,7 +42,13 @@ impl StaggeredResult {
 
 /// The exact coupled flow of `mode` from `x0` for `t_end` s, classic Runge-Kutta with
 /// step `dt` (no events: pick a window inside one phase).
-pub fn rk4_run(w: &KneedWalkerTorso, mode: Mode, x0: &[f64], t_end: f64, dt: f64) -> StaggeredResult {
+pub fn rk4_run(
+    w: &KneedWalkerTorso,
+    mode: Mode,
+    x0: &[f64],
+    t_end: f64,
+    dt: f64,
+) -> StaggeredResult {
     let steps = (t_end / dt).round().max(1.0) as usize;
     let h = t_end / steps as f64;
     let mut x = x0.to_vec();

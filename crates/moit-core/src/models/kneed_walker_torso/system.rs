@@ -172,8 +172,7 @@ impl HybridSystem for KneedWalkerTorso {
         }
     }
     fn check(&self, mode: Mode, _t: f64, x: &[f64], _u: &[f64]) -> Option<Termination> {
-        if !Self::is_knee_locked(mode) && x[2] - x[1] > crate::models::KneedWalker::KNEE_TOLERANCE
-        {
+        if !Self::is_knee_locked(mode) && x[2] - x[1] > crate::models::KneedWalker::KNEE_TOLERANCE {
             return Some(Termination::fall("the knee hyperextended"));
         }
         if x[Self::STEP_TIME] > self.legs.max_step_time {
