@@ -4,7 +4,7 @@
 //! friction of the foot" (../shared/SPEC-CH5-7-8.md §3.2, AC-TU-1..3). The world map is
 //! [`crate::world`]'s.
 
-use super::{Comparison, Experiment, row};
+use super::{Comparison, row};
 use crate::Error;
 use crate::models::out_of_plane::{MU, TURN_RATE};
 use crate::scenario::Scenario;
