@@ -81,6 +81,9 @@ fn every_reproduced_experiment_agrees() {
             "6.2.2" => assert_eq!(e.rows.len(), 13),
             // The passive walker on two slopes, the offset on three, the speed action twice.
             "6.3" => assert_eq!(e.rows.len(), 7),
+            // AC-TO-1, 2, 3, the sweep and its frequencies, the damped cycle, AC-TO-5, the
+            // arms, the staggered integrator's order.
+            "8.3" => assert_eq!(e.rows.len(), 9),
             // The four panels of fig. 6.46 and the CPG on 0.06 rad.
             "6.5.1" => assert!(
                 e.rows

@@ -135,8 +135,11 @@ fn ac_to_4_sweep(steps: usize) -> Result<Vec<Comparison>, Error> {
             let t = wk.mean_period(half);
             freq.push((k, wk.frequency_after(half, false) * t));
         }
-        let fell = if wk.fell() { " (fell)" } else { "" };
-        text.push(format!("k {k}: {n}{fell}, {amp:.4}"));
+        text.push(match &wk.outcome {
+            // Below 2 k_res the sway is large and the walk falls (reported, not asserted).
+            Some(o) => format!("k {k}: fell at step {} ({})", n + 1, o.to_string().split(" (t =").next().unwrap_or("")),
+            None => format!("k {k}: {n}, {amp:.4}"),
+        });
     }
     let worst = freq.iter().map(|(_, r)| (r - 1.0).abs()).fold(0.0, f64::max);
     Ok(vec![
