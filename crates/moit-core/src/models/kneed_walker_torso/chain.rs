@@ -239,11 +239,10 @@ impl KneedWalkerTorso {
         let r = self.reduced(Self::KNEE_FREE);
         let m = r.mass_matrix(&r.lay.angles(q));
         let mut full = [[0.0; N]; N];
-        for i in 0..N {
-            for j in 0..N {
-                let (a, b) = (r.lay.map[i], r.lay.map[j]);
+        for (row, &a) in full.iter_mut().zip(&r.lay.map) {
+            for (cell, &b) in row.iter_mut().zip(&r.lay.map) {
                 if a != FROZEN && b != FROZEN {
-                    full[i][j] = m[a][b];
+                    *cell = m[a][b];
                 }
             }
         }
@@ -351,8 +350,9 @@ pub(crate) fn solve<const S: usize>(mut m: [[f64; S]; S], mut b: [f64; S], n: us
         for r in col + 1..n {
             let f = m[r][col] / d;
             if f != 0.0 {
-                for c in col..n {
-                    m[r][c] -= f * m[col][c];
+                let pivot_row = m[col];
+                for (x, p) in m[r][col..n].iter_mut().zip(&pivot_row[col..n]) {
+                    *x -= f * p;
                 }
                 b[r] -= f * b[col];
             }

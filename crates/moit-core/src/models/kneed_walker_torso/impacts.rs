@@ -115,9 +115,7 @@ impl KneedWalkerTorso {
         xp[N] = w[1];
         xp[N + 1] = w[0];
         xp[N + 2] = w[0];
-        for j in 3..N {
-            xp[N + j] = w[j];
-        }
+        xp[N + 3..2 * N].copy_from_slice(&w[3..N]);
         xp[Self::X_FOOT] = x[Self::X_FOOT] + s;
         xp[Self::STEP_TIME] = 0.0;
     }

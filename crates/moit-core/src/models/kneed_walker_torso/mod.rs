@@ -208,7 +208,8 @@ impl KneedWalkerTorso {
         too_long("l_tor", self.l_tor)?;
         too_long("l_sh", self.l_sh)?;
         too_long("l_arm", self.l_arm)?;
-        if !(self.k_tor >= 0.0) {
+        // NaN fails too: `k_tor >= 0` is false for it.
+        if self.k_tor.is_nan() || self.k_tor < 0.0 {
             return Err(Error::OutOfRange {
                 field: "params.k_tor".into(),
                 value: self.k_tor,
