@@ -125,8 +125,7 @@ fn ac_to_2_the_clamped_torso_is_the_kneed_walker_with_a_heavier_hip() {
     sim.run_until(3.5, &mut log);
     let b: Vec<&[f64]> = log.after("heel-strike").collect();
     assert!(a.strikes.len() == 5 && b.len() >= 5);
-    for k in 0..5 {
-        let (s, h) = (&a.strikes[k], b[k]);
+    for (k, (s, h)) in a.strikes.iter().zip(&b).enumerate().take(5) {
         let d = [
             s[0] - h[0],
             s[1] - h[1],

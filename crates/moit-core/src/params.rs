@@ -272,6 +272,14 @@ impl Params {
         }
     }
 
+    /// Apply a scenario file's value: a number, or a choice's name.
+    pub fn set_value(&mut self, key: &str, value: &ParamValue) -> Result<(), Error> {
+        match value {
+            ParamValue::Number(v) => self.set(key, *v),
+            ParamValue::Name(n) => self.set_text(&format!("{key}={n}")),
+        }
+    }
+
     /// Parse and apply `key=value`.
     pub fn set_text(&mut self, assignment: &str) -> Result<(), Error> {
         let (key, value) = assignment.split_once('=').ok_or_else(|| Error::Invalid {
@@ -305,5 +313,26 @@ impl Params {
             .iter()
             .zip(&self.values)
             .map(|(s, v)| (s.key, *v))
+    }
+}
+
+/// A `[params]` value: a number, or a choice parameter's name (`sway_mode = "pd"`,
+/// `torso_reaction = "none"`), which reads better and survives a reordering of the names.
+#[derive(Debug, serde::Deserialize, serde::Serialize)]
+#[serde(untagged)]
+pub enum ParamValue {
+    /// A number.
+    Number(f64),
+    /// A choice's name.
+    Name(String),
+}
+
+impl ParamValue {
+    /// A choice's value written as its name, any other as its number.
+    pub fn of(spec: &ParamSpec, value: f64) -> Self {
+        match spec.choice_name(value) {
+            Some(n) => Self::Name(n.to_string()),
+            None => Self::Number(value),
+        }
     }
 }

@@ -74,7 +74,7 @@ struct RawScenario {
     #[serde(default)]
     initial_mode: Option<String>,
     #[serde(default)]
-    params: BTreeMap<String, ParamValue>,
+    params: BTreeMap<String, crate::params::ParamValue>,
     /// The group parameters (`offset`, `speed`, `energy`, `time_shift`, `adjoint`): the
     /// same keys as in `[params]`, kept apart for readers.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
@@ -94,25 +94,6 @@ struct RawScenario {
     /// A walker's sway in words; written back as its `[params]` keys.
     #[serde(default, skip_serializing)]
     sway: Option<crate::models::out_of_plane::SwayTable>,
-}
-
-/// A `[params]` value: a number, or a choice parameter's name (`sway_mode = "pd"`,
-/// `torso_reaction = "none"`), which reads better and survives a reordering of the names.
-#[derive(Debug, serde::Deserialize, serde::Serialize)]
-#[serde(untagged)]
-enum ParamValue {
-    Number(f64),
-    Name(String),
-}
-
-impl ParamValue {
-    /// A choice's value written as its name, any other as its number.
-    fn of(spec: &crate::params::ParamSpec, value: f64) -> Self {
-        match spec.choice_name(value) {
-            Some(n) => Self::Name(n.to_string()),
-            None => Self::Number(value),
-        }
-    }
 }
 
 /// A scenario's motion-graph box (`[graph]` in its file): what `moit graph` and the app's
@@ -395,10 +376,7 @@ impl Scenario {
         let model = ModelKind::from_name(&raw.model)?;
         let mut params = model.default_params();
         for (k, v) in &raw.params {
-            match v {
-                ParamValue::Number(v) => params.set(k, *v)?,
-                ParamValue::Name(n) => params.set_text(&format!("{k}={n}"))?,
-            }
+            params.set_value(k, v)?;
         }
         if let Some(k) = raw.action.keys().find(|k| raw.params.contains_key(*k)) {
             return Err(Error::Invalid {
@@ -506,7 +484,7 @@ impl Scenario {
                 .iter()
                 .zip(self.params.values())
                 .filter(|(s, _)| s.group != ParamGroup::Action)
-                .map(|(s, v)| (s.key.to_string(), ParamValue::of(s, *v)))
+                .map(|(s, v)| (s.key.to_string(), crate::params::ParamValue::of(s, *v)))
                 .collect(),
             action: self
                 .params

@@ -93,13 +93,14 @@ pub struct Basis {
 /// `forward` is vertical, the screen's up is world +y).
 pub fn look_along(forward: Vec3) -> Basis {
     let forward = forward.try_normalize().unwrap_or(Vec3::NEG_Z);
-    let right = forward.cross(Vec3::Z).try_normalize().unwrap_or_else(|| {
-        if forward.z < 0.0 {
+    let right = forward
+        .cross(Vec3::Z)
+        .try_normalize()
+        .unwrap_or(if forward.z < 0.0 {
             Vec3::X
         } else {
             Vec3::NEG_X
-        }
-    });
+        });
     Basis {
         right,
         up: right.cross(forward),

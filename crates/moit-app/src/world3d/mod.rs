@@ -44,7 +44,7 @@ pub struct Print {
 
 /// The 3-D views' state that is neither logic nor persisted: whether they show, the
 /// orbit, and what the last frame drew (for tests and the frame log).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct WorldView {
     /// Whether the world views show (beside the 2-D canvas).
     pub open: bool,
@@ -52,16 +52,6 @@ pub struct WorldView {
     pub orbit: Orbit,
     /// What the last frame drew, per view.
     pub drawn: Drawn,
-}
-
-impl Default for WorldView {
-    fn default() -> Self {
-        Self {
-            open: false,
-            orbit: Orbit::default(),
-            drawn: Drawn::default(),
-        }
-    }
 }
 
 impl WorldView {

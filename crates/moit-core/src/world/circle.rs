@@ -64,18 +64,8 @@ pub fn walk_circle(scenario: &Scenario, omega: f64, steps: usize) -> Result<Circ
         field: format!("scenario {}", s.name),
         message: format!("no limit cycle to turn on: {e}"),
     })?;
-    let model = s.build()?;
-    let mode = model.mode_at(s.initial_mode, &cycle.state);
     let period = cycle.period();
-    let mut sim_opts = s.sim;
-    sim_opts.t_max = (steps as f64 + 0.5) * period;
-    let mut sim = Simulation::new(s.build()?, mode, &cycle.state, sim_opts)?;
-    let mut log = EventLog::default();
-    sim.run(&mut log);
-    let mut tracker = WorldTracker::new(&*model, &s.params, 0.0, mode, &cycle.state);
-    for e in &log.events {
-        tracker.on_event(&*model, e);
-    }
+    let tracker = walk_prints(&s, &cycle.state, (steps as f64 + 0.5) * period)?;
     let prints = tracker.footprints();
     if prints.len() < 4 {
         return Err(Error::Invalid {
@@ -135,6 +125,22 @@ pub fn walk_circle(scenario: &Scenario, omega: f64, steps: usize) -> Result<Circ
         heading_error,
         tracker,
     })
+}
+
+/// The tracker after walking `scenario` from `state` for `t` seconds.
+fn walk_prints(scenario: &Scenario, state: &[f64], t: f64) -> Result<WorldTracker, Error> {
+    let model = scenario.build()?;
+    let mode = model.mode_at(scenario.initial_mode, state);
+    let mut sim_opts = scenario.sim;
+    sim_opts.t_max = t;
+    let mut sim = Simulation::new(scenario.build()?, mode, state, sim_opts)?;
+    let mut log = EventLog::default();
+    sim.run(&mut log);
+    let mut tracker = WorldTracker::new(&*model, &scenario.params, 0.0, mode, state);
+    for e in &log.events {
+        tracker.on_event(&*model, e);
+    }
+    Ok(tracker)
 }
 
 fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
