@@ -131,21 +131,10 @@ fn prints(tracker: &WorldTracker) -> Vec<Print> {
         .collect()
 }
 
-/// Before any tracker: the drawing's `(x, y)` at the world's `(x, 0, y)`.
+/// Before any tracker: the drawing's `(x, y)` at the world's `(x, 0, y)` (the core's
+/// [`world::flat`]), with the sway.
 fn lift(d: &Drawing, sway: f64, out: &mut WorldPose) {
-    let at = |p: moit_core::glam::Vec2| Vec3::new(p.x, 0.0, p.y);
-    out.clear();
-    out.segments.extend(d.segments.iter().map(|s| Segment3 {
-        a: at(s.a),
-        b: at(s.b),
-        role: s.role,
-    }));
-    out.discs.extend(d.discs.iter().map(|c| Disc3 {
-        center: at(c.center),
-        radius: c.radius,
-        role: c.role,
-    }));
-    out.focus = at(d.focus);
+    world::flat(d, out);
     out.sway = sway as f32;
 }
 

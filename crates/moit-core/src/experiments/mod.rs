@@ -212,6 +212,22 @@ impl Experiment {
     }
 }
 
+/// A row whose `moit` text and agreement the section computes itself (intervals, counts,
+/// words), where [`row`] compares two numbers.
+fn report(
+    quantity: impl Into<String>,
+    moit: String,
+    reference: impl Into<String>,
+    agrees: bool,
+) -> Comparison {
+    Comparison {
+        quantity: quantity.into(),
+        moit,
+        reference: reference.into(),
+        agrees,
+    }
+}
+
 /// A numeric comparison: `moit` against `reference`, agreeing within `tol` relative to
 /// the reference (absolute below 1).
 fn row(quantity: impl Into<String>, moit: f64, reference: f64, tol: f64) -> Comparison {

@@ -2,7 +2,7 @@
 //! and the three walkers' cycles (figs. 8.3, 8.4). Rows appended to section "8.2.1"
 //! (SPEC-CH5-7-8.md §3.1, AC-FA-1..4, AC-CS-1).
 
-use super::Comparison;
+use super::{Comparison, report};
 use crate::Error;
 use crate::hybrid::{HybridSystem, Jump};
 use crate::models::out_of_plane::measure::{intervals, intervals_text, scaled_start, walk};
@@ -10,20 +10,6 @@ use crate::models::out_of_plane::{FootActuated, LimitCycle, cycle_options, find_
 use crate::models::{KneedWalker, Model};
 use crate::scenario::Scenario;
 use crate::sim::{EventLog, Simulation};
-
-fn report(
-    quantity: impl Into<String>,
-    moit: String,
-    reference: impl Into<String>,
-    agrees: bool,
-) -> Comparison {
-    Comparison {
-        quantity: quantity.into(),
-        moit,
-        reference: reference.into(),
-        agrees,
-    }
-}
 
 /// A scenario's model and its limit cycle.
 fn plain(name: &str) -> Result<(Box<dyn Model>, LimitCycle), Error> {

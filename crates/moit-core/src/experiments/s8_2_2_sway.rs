@@ -1,7 +1,7 @@
 //! Thesis 8.2.2: lateral sway (eq. 8.2, figs. 8.6-8.8; SPEC-CH5-7-8.md §3.2, AC-SY-1..3).
 //! `run` gives the sway rows; the turning rows are another file's, joined by the section.
 
-use super::{Comparison, Experiment, trace_of};
+use super::{Comparison, Experiment, report, trace_of};
 use crate::Error;
 use crate::models::out_of_plane::measure::walk;
 use crate::models::out_of_plane::{LimitCycle, cycle_options, find_limit_cycle};
@@ -9,15 +9,6 @@ use crate::models::{Model, ModelKind};
 use crate::params::Params;
 use crate::scenario::Scenario;
 use crate::sim::Simulation;
-
-fn report(quantity: impl Into<String>, moit: String, reference: impl Into<String>, agrees: bool) -> Comparison {
-    Comparison {
-        quantity: quantity.into(),
-        moit,
-        reference: reference.into(),
-        agrees,
-    }
-}
 
 fn with(name: &str, set: &[(&str, f64)]) -> Result<(Box<dyn Model>, Params), Error> {
     let mut p = Scenario::builtin(name)?.params;

@@ -5,7 +5,7 @@
 //! decomposition (l.2469). The physics is the model's (`kneed_walker_torso::gait`,
 //! `invariants`, `staggered_run`); tests/thesis_8_3_torso.rs asserts the same numbers.
 
-use super::{Comparison, Experiment, trace_of};
+use super::{Comparison, Experiment, report, trace_of};
 use crate::Error;
 use crate::integrate::Method;
 use crate::models::kneed_walker_torso::gait::{TORSO_FREE, coupled_cycle, torso_free_cycle, walk};
@@ -17,15 +17,6 @@ use crate::scenario::Scenario;
 use crate::sim::{EventLog, SimOptions, Simulation};
 
 const SECTION: &str = "8.3";
-
-fn report(quantity: impl Into<String>, moit: String, reference: impl Into<String>, agrees: bool) -> Comparison {
-    Comparison {
-        quantity: quantity.into(),
-        moit,
-        reference: reference.into(),
-        agrees,
-    }
-}
 
 /// The tests' tolerances: the invariants are checked to 1e-10..1e-12.
 fn tight() -> SimOptions {

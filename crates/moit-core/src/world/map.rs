@@ -138,8 +138,10 @@ impl Plane {
     }
 }
 
-/// A drawing of a model without a world frame, in the x-z plane unchanged.
-pub(super) fn flat(d: &Drawing, out: &mut WorldPose) {
+/// A drawing of a model without a world frame, in the x-z plane unchanged (what a
+/// renderer shows before a run has a [`super::WorldTracker`], and for a model that does
+/// not walk).
+pub fn flat(d: &Drawing, out: &mut WorldPose) {
     out.clear();
     let up = |p: glam::Vec2| Vec3::new(p.x, 0.0, p.y);
     out.segments.extend(d.segments.iter().map(|s| Segment3 {

@@ -54,6 +54,7 @@ pub mod turning;
 
 pub use circle::{CircleWalk, walk_circle};
 pub use columns::{WORLD_COLUMNS, WorldColumns, world_columns, world_row};
+pub use map::flat;
 pub use tracker::WorldTracker;
 
 use glam::{Quat, Vec3};

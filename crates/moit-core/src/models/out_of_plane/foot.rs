@@ -15,7 +15,7 @@
 use super::limit::{self, LimitCycle};
 use crate::Error;
 use crate::analysis::CycleSpec;
-use crate::hybrid::{FlowConstants, GuardSpec, HybridSystem, Jump, Mode, Termination};
+use crate::hybrid::{HybridSystem, Jump, Mode, Termination};
 use crate::models::{Model, ModelKind};
 use crate::pose::Drawing;
 
@@ -104,24 +104,7 @@ impl FootActuated {
 impl HybridSystem for FootActuated {
     crate::hybrid::delegate_hybrid_methods!(|s| s.inner =>
         dim, input_dim, state_name, input_name, mode_count, mode_name, flow_constants,
-        flow);
-    fn flow_prepared(
-        &self,
-        mode: Mode,
-        k: &FlowConstants,
-        t: f64,
-        x: &[f64],
-        u: &[f64],
-        dx: &mut [f64],
-    ) {
-        self.inner.flow_prepared(mode, k, t, x, u, dx)
-    }
-    fn guards(&self, mode: Mode) -> &[GuardSpec] {
-        self.inner.guards(mode)
-    }
-    fn guard(&self, mode: Mode, index: usize, t: f64, x: &[f64], u: &[f64]) -> f64 {
-        self.inner.guard(mode, index, t, x, u)
-    }
+        flow, flow_prepared, guards, guard);
     fn reset(
         &self,
         mode: Mode,
