@@ -60,6 +60,7 @@ macro_rules! is_mechanical {
 }
 
 mod ball_cpg;
+pub mod fish;
 pub mod biped;
 mod bouncing_ball;
 mod compass_gait;
@@ -85,6 +86,7 @@ pub use biped::{Biped, Support};
 pub use bouncing_ball::{BOUNCING_BALL_PARAMS, BouncingBall};
 pub use compass_gait::{ARC_FOOT_WALKER_PARAMS, COMPASS_GAIT_PARAMS, CompassGait};
 pub use duffing::{DUFFING_PARAMS, Duffing};
+pub use fish::{FISH_PARAMS, Fish, FishBody};
 pub use group::{EnergySupport, Exactness, OffsetKind, OffsetSupport, Symmetries};
 pub use kneed_walker::{KNEED_WALKER_PARAMS, KneedWalker, LegMasses};
 pub use kneed_walker_torso::{KneedWalkerTorso, KneedWalkerTorsoCpg};
@@ -137,6 +139,8 @@ registry::registry! {
     Stance => stance::INFO,
     /// [`StanceCpg`], thesis 7.2.1: the stance entrained by a CPG.
     StanceCpg => stance::CPG_INFO,
+    /// [`Fish`], thesis 8.4: spring joints with one CPG each, a lag apart.
+    Fish => fish::INFO,
     /// [`FourBasins`], four basins for cell mapping (thesis fig 5.3 analog).
     FourBasins => planar::FOUR_BASINS_INFO,
     /// [`RingCycle`], a focus inside a limit cycle for cell mapping.

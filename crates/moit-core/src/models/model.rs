@@ -80,6 +80,11 @@ pub trait Model: HybridSystem + Send + Sync {
     fn as_stance(&self) -> Option<&Stance> {
         None
     }
+    /// The model as a fish (its joints, lag, world law and spine), for the fronts' swim
+    /// views and columns; `None` for other models.
+    fn as_fish(&self) -> Option<&crate::models::Fish> {
+        None
+    }
     /// The model as a biped whose gait can stop and start ([`Biped`]); `None` for
     /// models without legs.
     fn biped(&self) -> Option<&dyn Biped> {

@@ -24,6 +24,8 @@ pub enum Motion {
     Walk,
     /// Standing in double support: a fixed-point attractor (thesis ch. 7).
     Stand,
+    /// A body of many joints swimming (the fish, thesis 8.4).
+    Swim,
 }
 
 impl Motion {
@@ -34,6 +36,7 @@ impl Motion {
             Motion::Walk => "walking",
             Motion::Roll => "rolling",
             Motion::Stand => "standing",
+            Motion::Swim => "swimming",
             Motion::Oscillate | Motion::Bounce => "running",
         }
     }

@@ -38,6 +38,10 @@ pub fn live_change(
     if kind.info().dof.is_some() {
         g.apply_state(sim.state(), &mut x);
     }
+    // A fish's lag is the time shift of each joint: carry the joints along their cycle.
+    if model.as_fish().is_some() {
+        crate::models::fish::live_relag(from, to, &kind.group_action(to)?, &mut x)?;
+    }
     model.check_state(sim.mode(), &x)?;
     let shift = GroupValues::of(to).time_shift - GroupValues::of(from).time_shift;
     crate::sim::Simulation::new_at(model, sim.time() + shift, sim.mode(), &x, *sim.options())
@@ -67,7 +71,7 @@ fn plan(info: &ModelInfo, params: &Params) -> Result<Plan, Error> {
         });
     }
     let s = &info.symmetry;
-    let dof = info.dof.unwrap_or(0);
+    let dof = super::dof_of(info, params).unwrap_or(0);
     let mut base = params.clone();
     let mut gait = params.clone();
     let mut plant = Action::identity(dof);
@@ -147,7 +151,7 @@ impl ModelKind {
     pub fn group_action(self, params: &Params) -> Result<Action, Error> {
         let v = GroupValues::of(params);
         let s = &self.info().symmetry;
-        let dof = self.info().dof.unwrap_or(0);
+        let dof = super::dof_of(self.info(), params).unwrap_or(0);
         let mut g = Action::identity(dof);
         if let Some(e) = s.energy {
             let f = match e {

@@ -268,6 +268,23 @@ impl Symmetries {
     }
 }
 
+/// The key of the parameter that sets a model's number of coordinates (the fish's
+/// `joints`); a model without it has [`ModelInfo::dof`] coordinates.
+///
+/// [`ModelInfo::dof`]: crate::models::ModelInfo::dof
+pub const DOF_KEY: &str = "joints";
+
+/// The number of generalised coordinates of `info`'s model at `params`: [`DOF_KEY`] where
+/// the table has it, else [`crate::models::ModelInfo::dof`].
+pub fn dof_of(info: &crate::models::ModelInfo, params: &Params) -> Option<usize> {
+    let n = info.dof?;
+    Some(
+        params
+            .try_get(DOF_KEY)
+            .map_or(n, |j| if j >= 1.0 { j as usize } else { n }),
+    )
+}
+
 /// The group parameters' values (identity for keys a table lacks: parameters made from a
 /// model's own table, without the registry's actions, act as the identity).
 #[derive(Debug, Clone, Copy, PartialEq)]

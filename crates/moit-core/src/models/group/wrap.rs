@@ -97,6 +97,9 @@ impl Model for Symmetric<MechanicalModel> {
     fn biped(&self) -> Option<&dyn super::super::Biped> {
         self.plant.0.biped()
     }
+    fn as_fish(&self) -> Option<&super::super::Fish> {
+        self.plant.0.as_fish()
+    }
     // The plant's potential and force inputs: a force given to this model's inputs reaches
     // the plant's beside the symmetry torque (the lateral sway's share of gravity,
     // [`super::super::out_of_plane`], is a force on the plant, not on the controller).

@@ -421,3 +421,6 @@ impl crate::compose::Coupling for CpgCoupling {
         }
     }
 }
+
+mod network;
+pub use network::{Links, Network, advance_system};
