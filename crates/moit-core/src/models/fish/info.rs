@@ -44,7 +44,7 @@ pub const FISH_PARAMS: &[ParamSpec] = &[
         "stiffness",
         "1/s^2",
         39.47841760435743,
-        1e-6,
+        0.0,
         1e4,
         "joint stiffness K of q'' = -K q - d q' + torque (eq. 8.5 read as a spring; (2 pi)^2: 1 Hz)",
     ),
@@ -123,6 +123,14 @@ pub(super) fn check(p: &Params) -> Result<(), Error> {
             field: "params.joints".into(),
             value: joints,
             range: format!("a whole number in [2, {MAX_JOINTS}]"),
+        });
+    }
+    let k = p.get("stiffness");
+    if k <= 0.0 {
+        return Err(Error::OutOfRange {
+            field: "params.stiffness".into(),
+            value: k,
+            range: "(0, 10000] 1/s^2 (a spring: eq. 8.5's q'' = K q with K > 0 is unstable)".into(),
         });
     }
     let lag = p.get("lag");
