@@ -55,6 +55,7 @@ pub mod cycle;
 mod error;
 pub mod experiments;
 pub mod game;
+pub mod swimmer;
 pub mod graph_plan;
 pub mod hybrid;
 pub mod integrate;
