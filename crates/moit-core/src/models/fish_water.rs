@@ -288,8 +288,8 @@ impl Water {
             shape_rate: [0.0; MAX_LINKS],
         };
         let half = 0.5 * self.link;
-        for k in 0..count {
-            let (sin, cos) = (psi + a[k]).sin_cos();
+        for (k, ak) in a[..count].iter().enumerate() {
+            let (sin, cos) = (psi + ak).sin_cos();
             links.tangent[k] = [cos, sin];
             if k > 0 {
                 let (p, t0, t1) = (links.centre[k - 1], links.tangent[k - 1], [cos, sin]);
