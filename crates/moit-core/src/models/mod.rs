@@ -65,7 +65,6 @@ pub mod biped;
 mod bouncing_ball;
 mod compass_gait;
 mod duffing;
-pub mod fish_water;
 pub mod group;
 mod kneed_walker;
 pub mod kneed_walker_torso;
