@@ -10,6 +10,9 @@
 //! system's inputs are the plant's, added to what the coupling applies (so a controller,
 //! such as a group action's torque, can act beside the oscillator).
 //!
+//! The wrappers take any number of inputs: the inputs they form in every evaluation stay
+//! on the stack up to 16 (every walker) and go to the heap beyond (a many-jointed body).
+//!
 //! ```text
 //!   ẋ_p = f_p(x_p, u_p),   u_p = D(x_p, x_o)          (the plant, driven by the oscillator)
 //!   ẋ_o = f_o(x_o, u_o),   u_o = H(x_p)               (the oscillator, fed by the plant)
@@ -34,17 +37,28 @@ use std::borrow::Cow;
 use crate::Error;
 use crate::hybrid::{FlowConstants, HybridSystem, Jump, Mode, delegate_hybrid_methods};
 
-/// Largest plant input a [`Controlled`] system supports (inputs live on the stack).
-pub const MAX_INPUTS: usize = 16;
+/// How many numbers [`with_scratch`] keeps on the stack; more go to the heap. A walker
+/// has 2-4 inputs, a fish or a 20-joint body more: both work, the small ones allocate
+/// nothing.
+pub(crate) const STACK_INPUTS: usize = 16;
 
-/// The error of a wrapper whose `field` (`n`, allowed `[min, MAX_INPUTS]`) would not fit
-/// its inputs on the stack.
-pub(crate) fn too_many_inputs(field: &str, n: usize, min: usize) -> Error {
-    Error::OutOfRange {
-        field: field.into(),
-        value: n as f64,
-        range: format!("[{min}, {MAX_INPUTS}]"),
-    }
+/// Call `f` with `n` zeroed numbers of scratch space: an input or a gradient a wrapper
+/// forms in every flow evaluation. Up to [`STACK_INPUTS`] live on the stack, so the
+/// common small system pays no allocation; a larger one gets a `Vec`, so no system is
+/// refused for its size.
+#[inline(always)]
+pub(crate) fn with_scratch<R>(n: usize, f: impl FnOnce(&mut [f64]) -> R) -> R {
+    let mut stack = [0.0; STACK_INPUTS];
+    // An empty `Vec` does not allocate; one call of `f` for both cases keeps the closure
+    // inlined once.
+    let mut heap = Vec::new();
+    let buf: &mut [f64] = if n <= STACK_INPUTS {
+        &mut stack[..n]
+    } else {
+        heap.resize(n, 0.0);
+        &mut heap
+    };
+    f(buf)
 }
 
 /// A feedback law writing the plant input `u` from the state.
@@ -69,11 +83,10 @@ pub struct Controlled<S, L> {
 }
 
 impl<S: HybridSystem, L: ControlLaw> Controlled<S, L> {
-    /// Close `plant`'s input with `law`.
+    /// Close `plant`'s input with `law`, of any number of inputs. Never fails today; a
+    /// `Result` like the other wrappers' constructors, so that a check can join without
+    /// changing every caller.
     pub fn new(plant: S, law: L) -> Result<Self, Error> {
-        if plant.input_dim() > MAX_INPUTS {
-            return Err(too_many_inputs("plant inputs", plant.input_dim(), 0));
-        }
         Ok(Self { plant, law })
     }
 
@@ -87,10 +100,10 @@ impl<S: HybridSystem, L: ControlLaw> Controlled<S, L> {
         _u: &[f64],
         f: impl FnOnce(&S, &[f64], &[f64]) -> R,
     ) -> R {
-        let mut u = [0.0; MAX_INPUTS];
-        let u = &mut u[..self.plant.input_dim()];
-        self.law.control(mode, t, x, u);
-        f(&self.plant, x, u)
+        with_scratch(self.plant.input_dim(), |u| {
+            self.law.control(mode, t, x, u);
+            f(&self.plant, x, u)
+        })
     }
 }
 
@@ -120,16 +133,10 @@ pub struct Coupled<P, O, C> {
 }
 
 impl<P: HybridSystem, O: HybridSystem, C: Coupling> Coupled<P, O, C> {
-    /// Couple `plant` and `oscillator`.
+    /// Couple `plant` and `oscillator`, of any number of inputs. Never fails today; a
+    /// `Result` like the other wrappers' constructors, so that a check can join without
+    /// changing every caller.
     pub fn new(plant: P, oscillator: O, coupling: C) -> Result<Self, Error> {
-        for (field, n) in [
-            ("plant inputs", plant.input_dim()),
-            ("oscillator inputs", oscillator.input_dim()),
-        ] {
-            if n > MAX_INPUTS {
-                return Err(too_many_inputs(field, n, 0));
-            }
-        }
         Ok(Self {
             plant,
             oscillator,
@@ -145,13 +152,13 @@ impl<P: HybridSystem, O: HybridSystem, C: Coupling> Coupled<P, O, C> {
     /// (which passes through to the plant, so a controller can act beside the CPG).
     fn with_up<R>(&self, t: f64, x: &[f64], u_ext: &[f64], f: impl FnOnce(&[f64]) -> R) -> R {
         let (xp, xo) = self.split(x);
-        let mut u = [0.0; MAX_INPUTS];
-        let u = &mut u[..self.plant.input_dim()];
-        self.coupling.plant_input(t, xp, xo, u);
-        for (a, b) in u.iter_mut().zip(u_ext) {
-            *a += b;
-        }
-        f(u)
+        with_scratch(self.plant.input_dim(), |u| {
+            self.coupling.plant_input(t, xp, xo, u);
+            for (a, b) in u.iter_mut().zip(u_ext) {
+                *a += b;
+            }
+            f(u)
+        })
     }
 
     /// The plant, its part of the state and its input, for [`delegate_hybrid_methods`]'s
@@ -202,10 +209,10 @@ impl<P: HybridSystem, O: HybridSystem, C: Coupling> HybridSystem for Coupled<P, 
         self.with_up(t, x, u_ext, |u| {
             self.plant.flow_prepared(mode, k, t, xp, u, dxp)
         });
-        let mut uo = [0.0; MAX_INPUTS];
-        let uo = &mut uo[..self.oscillator.input_dim()];
-        self.coupling.oscillator_input(t, xp, uo);
-        self.oscillator.flow(0, t, xo, uo, dxo);
+        with_scratch(self.oscillator.input_dim(), |uo| {
+            self.coupling.oscillator_input(t, xp, uo);
+            self.oscillator.flow(0, t, xo, uo, dxo);
+        });
     }
     fn reset(
         &self,

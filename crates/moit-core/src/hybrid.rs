@@ -247,11 +247,21 @@ pub trait HybridSystem {
 /// ([`HybridSystem::flow_constants`]): up to [`FlowConstants::LEN`] numbers, in an order
 /// the system chooses. A fixed array, so that forming them allocates nothing and the trait
 /// stays usable as `dyn HybridSystem`.
+///
+/// An optional per-step cache, not a limit on a system's size: it is for a system whose
+/// parameters are public fields that may change between steps (the kneed walker packs 9
+/// products here), so nothing can be cached in the system itself. A system with more
+/// constants (a body of many joints, whose mass-matrix products grow with the square of
+/// its joints, so no fixed length would do) forms them once when it is built, keeps
+/// them in its own fields, and leaves this at its default. `LEN` stays 16: 32 measured
+/// no faster on the walker benchmarks (docs/performance.md, "Inputs without a ceiling"),
+/// and no fixed length would lift the ceiling a body of many joints meets.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FlowConstants(pub [f64; FlowConstants::LEN]);
 
 impl FlowConstants {
-    /// How many numbers there is room for.
+    /// How many numbers there is room for (see [`FlowConstants`] for a system that needs
+    /// more).
     pub const LEN: usize = 16;
 }
 

@@ -47,7 +47,7 @@
 use std::borrow::Cow;
 
 use crate::Error;
-use crate::compose::{MAX_INPUTS, too_many_inputs};
+use crate::compose::with_scratch;
 use crate::hybrid::{
     Direction, FlowConstants, GuardSpec, HybridSystem, Jump, Mechanical, Mode, Termination,
 };
@@ -111,9 +111,6 @@ impl<S: Mechanical> FastConvergence<S> {
                 value: coordinate as f64,
                 range: format!("[0, {}]", plant.dof().saturating_sub(1)),
             });
-        }
-        if plant.dof() > MAX_INPUTS || plant.input_dim() > MAX_INPUTS {
-            return Err(too_many_inputs("plant dof", plant.dof(), 1));
         }
         let plant_turn: Vec<Option<usize>> = (0..plant.mode_count())
             .map(|m| plant.guards(m).iter().position(|g| g.name == TURN.name))
@@ -183,19 +180,21 @@ impl<S: Mechanical> FastConvergence<S> {
     ) -> R {
         let n = self.plant.dof();
         let pm = mode / 2;
-        let mut u = [0.0; MAX_INPUTS];
-        let u = &mut u[..self.plant.input_dim()];
-        for (dst, src) in u.iter_mut().zip(u_ext) {
-            *dst = *src;
-        }
-        let mut grad = [0.0; MAX_INPUTS];
-        self.plant.potential_gradient(pm, &x[..n], &mut grad[..n]);
-        let eps = self.eps(mode);
-        let k = self.coordinate;
-        if let Some(i) = self.plant.force_input(k) {
-            u[i] += (1.0 - eps * eps) * grad[k];
-        }
-        f(&self.plant, pm, x, u)
+        with_scratch(self.plant.input_dim(), |u| {
+            for (dst, src) in u.iter_mut().zip(u_ext) {
+                *dst = *src;
+            }
+            let k = self.coordinate;
+            if let Some(i) = self.plant.force_input(k) {
+                let eps = self.eps(mode);
+                let grad_k = with_scratch(n, |grad| {
+                    self.plant.potential_gradient(pm, &x[..n], grad);
+                    grad[k]
+                });
+                u[i] += (1.0 - eps * eps) * grad_k;
+            }
+            f(&self.plant, pm, x, u)
+        })
     }
 }
 

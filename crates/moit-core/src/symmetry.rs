@@ -35,7 +35,7 @@
 //! for a while and then undone ([`time_offset_schedule`]).
 
 use crate::Error;
-use crate::compose::{MAX_INPUTS, too_many_inputs};
+use crate::compose::with_scratch;
 use crate::hybrid::{HybridSystem, Mode, delegate_hybrid_methods};
 use crate::sim::{SimOptions, Simulation, Trace};
 
@@ -203,17 +203,19 @@ impl Action {
             }
             return;
         }
-        let mut back = [0.0; MAX_INPUTS];
-        let mut grad_back = [0.0; MAX_INPUTS];
-        for k in 0..n {
-            back[k] = (q[k] - self.offset[k]) / self.scale;
-        }
         system.potential_gradient(mode, q, out);
-        system.potential_gradient(mode, &back[..n], &mut grad_back[..n]);
         let factor = self.scale * self.time_scale * self.time_scale;
-        for k in 0..n {
-            out[k] -= factor * grad_back[k];
-        }
+        with_scratch(n, |back| {
+            for k in 0..n {
+                back[k] = (q[k] - self.offset[k]) / self.scale;
+            }
+            with_scratch(n, |grad_back| {
+                system.potential_gradient(mode, back, grad_back);
+                for k in 0..n {
+                    out[k] -= factor * grad_back[k];
+                }
+            })
+        });
     }
 }
 
@@ -258,9 +260,6 @@ impl<S: Mechanical> Symmetric<S> {
                 got: action.dof(),
             });
         }
-        if plant.dof() > MAX_INPUTS || plant.input_dim() > MAX_INPUTS {
-            return Err(too_many_inputs("plant dof", plant.dof(), 1));
-        }
         Ok(Self { plant, action })
     }
 
@@ -275,20 +274,21 @@ impl<S: Mechanical> Symmetric<S> {
         f: impl FnOnce(&S, &[f64], &[f64]) -> R,
     ) -> R {
         let n = self.plant.dof();
-        let mut u = [0.0; MAX_INPUTS];
-        let u = &mut u[..self.plant.input_dim()];
-        for (dst, src) in u.iter_mut().zip(u_ext) {
-            *dst = *src;
-        }
-        let mut tau = [0.0; MAX_INPUTS];
-        self.action
-            .symmetry_control(&self.plant, mode, &x[..n], &mut tau[..n]);
-        for (k, t) in tau[..n].iter().enumerate() {
-            if let Some(i) = self.plant.force_input(k) {
-                u[i] += t;
+        with_scratch(self.plant.input_dim(), |u| {
+            for (dst, src) in u.iter_mut().zip(u_ext) {
+                *dst = *src;
             }
-        }
-        f(&self.plant, x, u)
+            with_scratch(n, |tau| {
+                self.action
+                    .symmetry_control(&self.plant, mode, &x[..n], tau);
+                for (k, t) in tau.iter().enumerate() {
+                    if let Some(i) = self.plant.force_input(k) {
+                        u[i] += t;
+                    }
+                }
+            });
+            f(&self.plant, x, u)
+        })
     }
 
     /// [`Symmetric::with_u`] for guards and `check`, skipping the torque when the plant's

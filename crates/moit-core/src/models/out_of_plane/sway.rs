@@ -25,7 +25,7 @@
 use super::limit;
 use crate::Error;
 use crate::analysis::CycleSpec;
-use crate::compose::MAX_INPUTS;
+use crate::compose::with_scratch;
 use crate::hybrid::{FlowConstants, HybridSystem, Jump, Mode, Termination};
 use crate::models::{Model, ModelKind};
 use crate::pose::Drawing;
@@ -112,7 +112,7 @@ impl Swayed {
                 format!("'{name}' has no potential N(q) to scale by cos(sway)"),
             )
         })?;
-        if (0..dof).any(|k| mech.force_input(k).is_none()) || dof > MAX_INPUTS {
+        if (0..dof).any(|k| mech.force_input(k).is_none()) {
             return Err(invalid(
                 super::SWAY,
                 format!("'{name}' takes no force on every coordinate"),
@@ -202,26 +202,28 @@ impl Swayed {
         }
     }
 
-    /// The inputs with the sway's force (and its compensation) added.
-    fn inputs(&self, mode: Mode, x: &[f64], u: &[f64]) -> [f64; MAX_INPUTS] {
-        let mut v = [0.0; MAX_INPUTS];
-        let m = self.inner.input_dim().min(MAX_INPUTS);
-        v[..m].copy_from_slice(&u[..m.min(u.len())]);
-        let Some(mech) = self.inner.mechanical() else {
-            return v;
-        };
-        let c = self.lean(x).cos();
-        let mut grad = [0.0; MAX_INPUTS];
-        mech.potential_gradient(mode, &x[..self.dof], &mut grad[..self.dof]);
-        for (k, gk) in grad[..self.dof].iter().enumerate() {
-            if let Some(i) = mech.force_input(k) {
-                v[i] += (1.0 - c) * gk;
-                if self.compensate {
-                    v[i] += (c - 1.0) * gk;
-                }
+    /// `f` of the inputs with the sway's force (and its compensation) added.
+    fn with_inputs<R>(&self, mode: Mode, x: &[f64], u: &[f64], f: impl FnOnce(&[f64]) -> R) -> R {
+        let m = self.inner.input_dim();
+        with_scratch(m, |v| {
+            let given = m.min(u.len());
+            v[..given].copy_from_slice(&u[..given]);
+            if let Some(mech) = self.inner.mechanical() {
+                let c = self.lean(x).cos();
+                with_scratch(self.dof, |grad| {
+                    mech.potential_gradient(mode, &x[..self.dof], grad);
+                    for (k, gk) in grad.iter().enumerate() {
+                        if let Some(i) = mech.force_input(k) {
+                            v[i] += (1.0 - c) * gk;
+                            if self.compensate {
+                                v[i] += (c - 1.0) * gk;
+                            }
+                        }
+                    }
+                });
             }
-        }
-        v
+            f(v)
+        })
     }
 
     fn is_heel_strike(&self, mode: Mode, guard: usize) -> bool {
@@ -280,11 +282,11 @@ impl HybridSystem for Swayed {
         u: &[f64],
         dx: &mut [f64],
     ) {
-        let v = self.inputs(mode, x, u);
-        let m = self.inner.input_dim().min(MAX_INPUTS);
         let n = self.n;
-        self.inner
-            .flow_prepared(mode, k, t, &x[..n], &v[..m], &mut dx[..n]);
+        self.with_inputs(mode, x, u, |v| {
+            self.inner
+                .flow_prepared(mode, k, t, &x[..n], v, &mut dx[..n])
+        });
         dx[n..].fill(0.0);
         match self.motion {
             SwayMotion::Constant(_) => {}
