@@ -250,23 +250,25 @@ impl HybridSystem for Network {
         // Outputs and their rates along the unlinked flow just formed; then each linked
         // cell's flow again with its link input added to the external one (the cell's
         // gain h_i applies to both).
-        let mut y = vec![0.0; n];
-        let mut y_rate = vec![0.0; n];
-        for (i, cell) in self.cells.iter().enumerate() {
-            let (s, d) = (&x[4 * i..4 * i + 4], &dx[4 * i..4 * i + 4]);
-            y[i] = cell.output(s);
-            let d1 = if s[0] > 0.0 { d[0] } else { 0.0 };
-            let d2 = if s[2] > 0.0 { d[2] } else { 0.0 };
-            y_rate[i] = cell.h_o * (d1 - d2);
-        }
-        for (i, cell) in self.cells.iter().enumerate() {
-            let link = self.link_input(links, i, &y, &y_rate);
-            if link == 0.0 {
-                continue;
-            }
-            let b = 4 * i..4 * i + 4;
-            let e = u.get(i).copied().unwrap_or(0.0);
-            cell.flow(mode, t, &x[b.clone()], &[e + link], &mut dx[b]);
-        }
+        crate::compose::with_scratch(n, |y| {
+            crate::compose::with_scratch(n, |y_rate| {
+                for (i, cell) in self.cells.iter().enumerate() {
+                    let (s, d) = (&x[4 * i..4 * i + 4], &dx[4 * i..4 * i + 4]);
+                    y[i] = cell.output(s);
+                    let d1 = if s[0] > 0.0 { d[0] } else { 0.0 };
+                    let d2 = if s[2] > 0.0 { d[2] } else { 0.0 };
+                    y_rate[i] = cell.h_o * (d1 - d2);
+                }
+                for (i, cell) in self.cells.iter().enumerate() {
+                    let link = self.link_input(links, i, y, y_rate);
+                    if link == 0.0 {
+                        continue;
+                    }
+                    let b = 4 * i..4 * i + 4;
+                    let e = u.get(i).copied().unwrap_or(0.0);
+                    cell.flow(mode, t, &x[b.clone()], &[e + link], &mut dx[b]);
+                }
+            })
+        });
     }
 }

@@ -15,7 +15,7 @@ use crate::pose::Drawing;
 use crate::symmetry::{Action, Measure};
 
 /// The most joints a fish may have: the water model's work arrays live on the stack.
-pub const MAX_JOINTS: usize = 32;
+pub const MAX_JOINTS: usize = super::water::MAX_JOINTS;
 
 /// Membrane time constant: the thesis's 0.1 s scaled so the free CPG's period is 1 s
 /// (0.8973 s at 0.1 s), the joint spring's natural period.
