@@ -23,7 +23,8 @@ fn fish(i: usize, n: usize, substep: f64) -> Swimmer {
     } else {
         2.0 * i as f64 / (n - 1) as f64 - 1.0
     };
-    s.set(&format!("lag={}", 0.125 * (1.0 + 0.02 * spread))).unwrap();
+    s.set(&format!("lag={}", 0.125 * (1.0 + 0.02 * spread)))
+        .unwrap();
     Swimmer::new(&s, substep).unwrap()
 }
 

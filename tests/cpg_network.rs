@@ -19,7 +19,9 @@ fn options() -> SimOptions {
 fn unlinked_cells_are_the_single_oscillator_bit_for_bit() {
     let cell = Matsuoka::default();
     let net = Network::uniform(cell, 3).unwrap();
-    let x = [0.3, 0.1, -0.2, 0.05, 0.0, 0.2, 0.4, 0.1, -0.5, 0.0, 0.1, 0.3];
+    let x = [
+        0.3, 0.1, -0.2, 0.05, 0.0, 0.2, 0.4, 0.1, -0.5, 0.0, 0.1, 0.3,
+    ];
     let u = [0.7, -0.2, 0.0];
     let mut dx = [0.0; 12];
     net.flow(0, 0.0, &x, &u, &mut dx);

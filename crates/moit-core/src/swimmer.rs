@@ -91,7 +91,10 @@ impl Swimmer {
 
     /// The fish.
     fn fish(&self) -> &Fish {
-        self.sim.system().as_fish().expect("a swimmer's model is a fish")
+        self.sim
+            .system()
+            .as_fish()
+            .expect("a swimmer's model is a fish")
     }
 
     /// Advance by a frame of `dt` seconds in whole substeps; the outcome if the run has
@@ -120,8 +123,11 @@ impl Swimmer {
         let mut points = std::mem::take(&mut self.points);
         self.spine_into(&mut points);
         out.spine.clear();
-        out.spine
-            .extend(points.iter().map(|p| Vec3::new(p[0] as f32, p[1] as f32, 0.0)));
+        out.spine.extend(
+            points
+                .iter()
+                .map(|p| Vec3::new(p[0] as f32, p[1] as f32, 0.0)),
+        );
         self.points = points;
         out.heading = self.heading() as f32;
         out.speed = self.speed() as f32;

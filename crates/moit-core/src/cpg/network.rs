@@ -147,7 +147,10 @@ impl Network {
 
     /// The same network with every cell replaced by `f(cell)` (an adjoint transformation,
     /// a gain change), the links kept.
-    pub fn map_cells(&self, f: impl Fn(&Matsuoka) -> Result<Matsuoka, Error>) -> Result<Self, Error> {
+    pub fn map_cells(
+        &self,
+        f: impl Fn(&Matsuoka) -> Result<Matsuoka, Error>,
+    ) -> Result<Self, Error> {
         let cells = self.cells.iter().map(f).collect::<Result<Vec<_>, _>>()?;
         Ok(Self {
             cells,

@@ -60,11 +60,11 @@ macro_rules! is_mechanical {
 }
 
 mod ball_cpg;
-pub mod fish;
 pub mod biped;
 mod bouncing_ball;
 mod compass_gait;
 mod duffing;
+pub mod fish;
 pub mod group;
 mod kneed_walker;
 pub mod kneed_walker_torso;

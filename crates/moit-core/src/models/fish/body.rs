@@ -131,7 +131,8 @@ impl HybridSystem for FishBody {
     /// diverges) ends the run as an escape, before any state turns non-finite.
     fn check(&self, _mode: Mode, _t: f64, x: &[f64], _u: &[f64]) -> Option<Termination> {
         let q = &x[..self.joints];
-        let bad = q.iter().position(|v| !(v.abs() < DIVERGED))?;
+        // A NaN counts as diverged too.
+        let bad = q.iter().position(|v| v.abs() >= DIVERGED || v.is_nan())?;
         Some(Termination::escape(format!(
             "diverged: joint {bad} at {:.3} rad, past ±π",
             q[bad]

@@ -36,8 +36,8 @@ mod info;
 pub mod water;
 
 pub use body::{DIVERGED, FishBody, World};
-pub use info::{FISH_PARAMS, MAX_JOINTS, WORLDS};
 pub(crate) use info::INFO;
+pub use info::{FISH_PARAMS, MAX_JOINTS, WORLDS};
 
 use std::sync::OnceLock;
 
@@ -201,10 +201,7 @@ impl Fish {
             .fixed_point(&y, &NewtonOptions::default())
             .map_err(analysis_error)?;
         let state: [f64; 6] = fp.x[..6].try_into().expect("six states");
-        let multiplier = fp
-            .multipliers
-            .first()
-            .map_or(0.0, |(re, im)| re.hypot(*im));
+        let multiplier = fp.multipliers.first().map_or(0.0, |(re, im)| re.hypot(*im));
         let amplitude = joint_amplitude(&sys, &state, fp.period)?;
         Ok(JointCycle {
             state,
@@ -264,27 +261,22 @@ impl Fish {
             return;
         }
         let l = body_length / (n + 1) as f64;
-        let mut a = 0.0;
-        let mut sum = 0.0;
-        for k in 0..=n {
-            sum += a;
-            if k < n {
-                a += x[k];
-            }
-        }
-        let mean = sum / (n + 1) as f64;
+        // a_0 = 0, a_k = Σ_{i<k} q_i: each link's angle relative to the head's.
+        let angles = || {
+            std::iter::once(0.0).chain(x[..n].iter().scan(0.0, |acc, q| {
+                *acc += q;
+                Some(*acc)
+            }))
+        };
+        let mean = angles().sum::<f64>() / (n + 1) as f64;
         out.clear();
         let (mut px, mut py) = (x[w], x[w + 1]);
         out.push([px, py]);
-        let mut a = 0.0;
-        for k in 0..=n {
+        for a in angles() {
             let theta = x[w + 2] + a - mean;
             px -= l * theta.cos();
             py -= l * theta.sin();
             out.push([px, py]);
-            if k < n {
-                a += x[k];
-            }
         }
     }
 }
