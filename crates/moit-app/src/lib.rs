@@ -20,6 +20,9 @@
 //!   computed on a background thread; a click starts or moves the run;
 //! - [`world3d`]: the walker in the world (thesis 8.2): the 3-D, top-down and frontal
 //!   views' scene, camera and painter;
+//! - [`SwimView`]: the fish (thesis 8.4) seen from above, its spine and its path, with its
+//!   joints' phase plot and time series in the right panel (`ui/swim.rs`,
+//!   `ui/swim_plots.rs`); the arrows steer it;
 //! - [`export`]: the phase portrait's PNG (a crop of an egui screenshot);
 //! - [`solid`]: untextured shapes drawn with a one-line fragment shader (software
 //!   renderers);
@@ -49,6 +52,7 @@ pub use cycle::{CycleStatus, LimitCycle};
 pub use eframe::egui;
 pub use state::settings::Settings;
 pub use state::{AppState, RunStatus, default_scenario};
+pub use ui::{SwimDrawn, SwimView};
 
 use frame_log::FrameLog;
 
@@ -56,6 +60,8 @@ use frame_log::FrameLog;
 pub const SPEED_STEP: f64 = 0.05;
 /// What Right and Left add to and take from the offset action (its unit: rad or m).
 pub const OFFSET_STEP: f64 = 0.01;
+/// What Up and Down add to the speed action while the swim view is shown (the fish).
+pub const SWIM_SPEED_STEP: f64 = 0.1;
 
 /// The moit window.
 pub struct MoitApp {
@@ -71,6 +77,8 @@ pub struct MoitApp {
     pub graph: motion_graph::GraphExplorer,
     /// The world views (3-D, top-down, frontal) and their camera.
     pub world: world3d::WorldView,
+    /// The fish's swim view (its zoom, and what it drew).
+    pub swim: SwimView,
     view: ui::ViewState,
     frame_log: Option<FrameLog>,
 }
@@ -142,6 +150,7 @@ impl MoitApp {
             experiments: experiments::Experiments::default(),
             graph: motion_graph::GraphExplorer::from_env(),
             world: world3d::WorldView::from_env(),
+            swim: SwimView::default(),
             view: ui::ViewState::default(),
             frame_log: FrameLog::from_env(),
         }
@@ -193,7 +202,14 @@ impl MoitApp {
             experiments_open: &mut self.experiments.open,
             graph_open: &mut self.graph.open,
         };
-        ui::show(ui, &mut self.state, paths, &mut self.view, &mut self.world);
+        ui::show(
+            ui,
+            &mut self.state,
+            paths,
+            &mut self.view,
+            &mut self.world,
+            &mut self.swim,
+        );
         let report = format!("{}-experiments.md", self.export_path.trim());
         experiments::window::show(
             ui.ctx(),
@@ -241,19 +257,28 @@ impl MoitApp {
 
     /// Up and Down change the speed action by ±[`SPEED_STEP`], Left and Right the offset
     /// by ∓/±[`OFFSET_STEP`], on models that have them. A value out of range stays as
-    /// it was, and the core's error shows.
+    /// it was, and the core's error shows. While the swim view is shown (the fish) they
+    /// steer: Left turns left (the offset by +[`OFFSET_STEP`]: a positive offset bends
+    /// every joint the same way and curves the path counter-clockwise), Right turns right,
+    /// the speed by ±[`SWIM_SPEED_STEP`], both clamped to their table's range.
     fn group_keys(&mut self, ui: &egui::Ui) {
         use moit_core::models::group::{OFFSET, SPEED};
         if ui.memory(|m| m.focused().is_some()) {
             // A focused widget takes the arrows (egui moves the focus or the slider).
             return;
         }
+        let swim = self.state.fish().is_some();
+        let (speed_step, right) = if swim {
+            (SWIM_SPEED_STEP, -OFFSET_STEP)
+        } else {
+            (SPEED_STEP, OFFSET_STEP)
+        };
         let nudges = ui.input(|i| {
             [
-                (egui::Key::ArrowUp, SPEED, SPEED_STEP),
-                (egui::Key::ArrowDown, SPEED, -SPEED_STEP),
-                (egui::Key::ArrowRight, OFFSET, OFFSET_STEP),
-                (egui::Key::ArrowLeft, OFFSET, -OFFSET_STEP),
+                (egui::Key::ArrowUp, SPEED, speed_step),
+                (egui::Key::ArrowDown, SPEED, -speed_step),
+                (egui::Key::ArrowRight, OFFSET, right),
+                (egui::Key::ArrowLeft, OFFSET, -right),
             ]
             .into_iter()
             .filter(|(key, _, _)| i.key_pressed(*key))
@@ -262,7 +287,11 @@ impl MoitApp {
         });
         for (param, delta) in nudges {
             // The error is kept in the state and shown.
-            let _ = self.state.nudge_param(param, delta);
+            let _ = if swim {
+                self.state.nudge_param_clamped(param, delta)
+            } else {
+                self.state.nudge_param(param, delta)
+            };
         }
     }
 }

@@ -177,6 +177,7 @@ impl AppState {
         self.switches_seen = 0;
         self.messages_seen = 0;
         self.reset_world();
+        self.clear_swim(true);
         self.clear_history();
     }
 

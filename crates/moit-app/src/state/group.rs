@@ -115,6 +115,26 @@ impl AppState {
         self.set_param(key, next).map(|()| true)
     }
 
+    /// Add `delta` to parameter `key` as [`AppState::nudge_param`] does, but clamped to
+    /// the range of its table entry (the swim view's steering: a key held at the end of
+    /// the range stays there, with no error). `Ok(false)` when the model has no such
+    /// parameter or the value is already at the end of the range.
+    pub fn nudge_param_clamped(&mut self, key: &str, delta: f64) -> Result<bool, String> {
+        let Ok(value) = self.scenario.params.try_get(key) else {
+            return Ok(false);
+        };
+        let specs = self.scenario.params.specs();
+        let Some(spec) = specs.iter().find(|s| s.key == key) else {
+            return Ok(false);
+        };
+        let next = ((value + delta) * NUDGE_GRID).round() / NUDGE_GRID;
+        let next = next.clamp(spec.min, spec.max);
+        if next == value {
+            return Ok(false);
+        }
+        self.set_param(key, next).map(|()| true)
+    }
+
     /// The reference cycle (every action at the identity): not applicable, computing,
     /// ready or failed.
     pub fn reference_cycle_status(&self) -> &CycleStatus {

@@ -21,6 +21,7 @@ impl AppState {
         self.clear_plots();
         self.trail.clear();
         self.clear_world_path();
+        self.clear_swim(false);
         self.footprints.clear();
         self.record_sample();
         let sim = self.run.sim();
@@ -81,6 +82,7 @@ impl AppState {
         let p = d.discs.first().map(|c| c.center).unwrap_or(d.focus);
         push_bounded(&mut self.trail, [p.x, p.y], TRAIL);
         self.record_world_point((f64::from(p.x), f64::from(p.y)));
+        self.record_swim();
     }
 
     /// Foot prints (world coordinates), oldest first.

@@ -14,7 +14,8 @@
 //! clicks), `group` (the group actions and the predicted cycle), `transitions` (the Stop
 //! and Walk requests, the journey), `stance` (the stance's support bands and basin),
 //! `driver` (the fixed timestep), `history` (samples, events, trail, foot prints),
-//! `readout` (what the UI displays), `world` (foot actuation's energy per step), `files` (save and export) and [`settings`] (what
+//! `readout` (what the UI displays), `world` (foot actuation's energy per step), `swim` (the
+//! fish's head path and distance swum), `files` (save and export) and [`settings`] (what
 //! persists between runs).
 //!
 //! ```
@@ -40,6 +41,7 @@ mod place;
 mod readout;
 mod run;
 mod stance;
+mod swim;
 mod transitions;
 mod world;
 
@@ -57,6 +59,7 @@ pub use crate::series::{EventMark, Sample};
 pub use group::{Prediction, reference_scenario};
 use run::Run;
 pub use stance::{StanceAction, StanceView};
+pub use swim::{DEFAULT_SWIM_JOINTS, SWIM_TRAIL, SwimReadout};
 pub use world::StepEnergy;
 
 /// Simulated seconds per tick of the fixed timestep.
@@ -134,6 +137,8 @@ pub struct AppState {
     pub series_channel: Option<usize>,
     /// Size of a push or pull, within [`PUSH_RANGE`].
     pub push_size: f64,
+    /// The fish's joints the swim plots show ([`AppState::swim_joints`] clamps them).
+    swim_joints: [usize; 4],
     paused: bool,
     outcome: Option<Outcome>,
     error: Option<String>,
@@ -168,6 +173,8 @@ pub struct AppState {
     messages_seen: usize,
     /// The run out of the sagittal plane: foot actuation's energy per step.
     world: world::World,
+    /// The fish's head path and distance swum.
+    swim: swim::Swim,
 }
 
 impl AppState {

@@ -8,7 +8,7 @@ use moit_core::scenario::{BUILTIN, Scenario};
 use moit_core::sim::{Simulation, Trace};
 
 use super::run::Run;
-use super::world;
+use super::{swim, world};
 use super::{AppState, DEFAULT_PUSH, DEFAULT_SCENARIOS, TRACE_DT};
 use crate::cycle::CycleJobs;
 
@@ -94,6 +94,7 @@ impl AppState {
             phase_pair: 0,
             series_channel: None,
             push_size: DEFAULT_PUSH,
+            swim_joints: super::DEFAULT_SWIM_JOINTS,
             paused: false,
             outcome: None,
             error: None,
@@ -118,6 +119,7 @@ impl AppState {
             switches_seen: 0,
             messages_seen: 0,
             world: world::World::default(),
+            swim: swim::Swim::default(),
         };
         state.reset_world();
         state.clear_history();

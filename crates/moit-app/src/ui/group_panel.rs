@@ -4,17 +4,20 @@
 //! offset) are handled with the others, in `MoitApp::show`.
 
 use eframe::egui::{self, RichText};
-use moit_core::models::group::ADJOINT;
+use moit_core::models::group::{ADJOINT, ENERGY, OFFSET, SPEED, TIME_SHIFT};
 use moit_core::params::{ParamGroup, ParamSpec};
 use moit_core::symmetry::Action;
 
 use super::palette::{ERROR_COLOR, PREDICTED_COLOR};
-use super::params::slider;
+use super::params::{slider, slider_labelled};
 use crate::state::AppState;
 
 /// The panel, when the model has group parameters.
 pub(super) fn group_panel(ui: &mut egui::Ui, state: &mut AppState) {
-    let specs = state.action_specs();
+    let mut specs = state.action_specs();
+    // Offset, speed and energy first, then a model's own actions (the fish's lag), so
+    // that the ones steered together sit together; the clock's shift and the switch last.
+    specs.sort_by_key(|s| rank(s.key));
     if specs.is_empty() {
         return;
     }
@@ -49,9 +52,29 @@ pub(super) fn group_panel(ui: &mut egui::Ui, state: &mut AppState) {
     });
 }
 
+/// Where a group parameter goes in the panel (a stable sort keeps the table's order
+/// among equals).
+fn rank(key: &str) -> u8 {
+    match key {
+        OFFSET => 0,
+        SPEED => 1,
+        ENERGY => 2,
+        TIME_SHIFT => 4,
+        ADJOINT => 5,
+        _ => 3,
+    }
+}
+
+/// The fish's lag: the time shift between neighbouring joints (thesis 8.4).
+const LAG: &str = "lag";
+
 /// A slider, or the adjoint's switch; the new value when it was changed.
 fn control(ui: &mut egui::Ui, state: &AppState, spec: &ParamSpec) -> Option<f64> {
     let value = state.scenario().params.try_get(spec.key).ok()?;
+    if spec.key == LAG {
+        let label = format!("lag: time shift between joints ({})", spec.unit);
+        return slider_labelled(ui, spec, value, label);
+    }
     if spec.key != ADJOINT {
         return slider(ui, spec, value);
     }
@@ -66,7 +89,7 @@ fn control(ui: &mut egui::Ui, state: &AppState, spec: &ParamSpec) -> Option<f64>
 fn readout(ui: &mut egui::Ui, state: &AppState, specs: &[ParamSpec]) {
     let unit = specs
         .iter()
-        .find(|s| s.key == moit_core::models::group::OFFSET)
+        .find(|s| s.key == OFFSET)
         .map_or("", |s| s.unit);
     match state.group_action() {
         // One short line: every frame's text is drawn by egui's costlier shader (`solid`).

@@ -3,7 +3,9 @@
 //! [`controls`] (with [`group_panel`], [`params`], [`stop_walk`], [`terrain_editor`] and
 //! [`status`]), [`canvas`], and the plots' [`phase_portrait`] (with a stance's
 //! [`stance_plot`]), [`support_leg`] and [`time_series`] (with [`cycle_info`], and the
-//! lines of [`plot_lines`] and [`coverage`]). The logic they call is in [`crate::state`].
+//! lines of [`plot_lines`] and [`coverage`]). A fish (thesis 8.4) has its own centre, the
+//! top-down [`swim`] view, and plots, [`swim_plots`]. The logic they call is in
+//! [`crate::state`].
 
 use std::path::PathBuf;
 use std::sync::mpsc::{self, Receiver, Sender};
@@ -27,6 +29,8 @@ mod stance_plot;
 mod status;
 mod stop_walk;
 mod support_leg;
+mod swim;
+mod swim_plots;
 mod terrain_editor;
 mod time_series;
 mod world;
@@ -34,6 +38,7 @@ mod world;
 pub(crate) use canvas::role_style;
 pub(crate) use files_bar::Paths;
 pub(crate) use palette::{BACKGROUND, TRAJECTORY_RGB};
+pub use swim::{SwimDrawn, SwimView};
 
 /// View state that is neither logic nor persisted: the camera, the phase portrait's
 /// place on screen for the PNG export, screenshots in flight.
@@ -68,6 +73,7 @@ pub(crate) fn show(
     paths: Paths<'_>,
     view: &mut ViewState,
     world: &mut WorldView,
+    swim: &mut SwimView,
 ) {
     while let Ok(result) = view.png_rx.try_recv() {
         view.png_pending = view.png_pending.saturating_sub(1);
@@ -97,11 +103,13 @@ pub(crate) fn show(
         .frame(panel_frame(ui, egui::Frame::side_top_panel(ui.style())))
         .resizable(true)
         .default_size(440.0)
-        .show(ui, |ui| plots(ui, state, view));
+        .show(ui, |ui| plots(ui, state, view, swim));
     egui::CentralPanel::default()
         .frame(panel_frame(ui, egui::Frame::central_panel(ui.style())))
         .show(ui, |ui| {
-            if world.open {
+            if state.fish().is_some() {
+                swim::swim_view(ui, state, swim);
+            } else if world.open {
                 world::world_views(ui, state, &mut view.camera, world);
             } else {
                 canvas::canvas(ui, state, &mut view.camera);
@@ -113,8 +121,14 @@ pub(crate) fn show(
 }
 
 /// The right panel: the phase portrait above the time series, and between them a
-/// walker's support-leg plot once it was asked to stop.
-fn plots(ui: &mut egui::Ui, state: &mut AppState, view: &mut ViewState) {
+/// walker's support-leg plot once it was asked to stop; a fish's joints instead.
+fn plots(ui: &mut egui::Ui, state: &mut AppState, view: &mut ViewState, swim: &mut SwimView) {
+    if state.fish().is_some() {
+        let (rect, joints) = swim_plots::swim_plots(ui, state);
+        view.phase_rect = Some(rect);
+        swim.drawn.joints = joints;
+        return;
+    }
     let available = ui.available_height();
     let support = support_leg::wanted(state);
     let (phase, leg) = if support { (0.42, 0.3) } else { (0.55, 0.0) };

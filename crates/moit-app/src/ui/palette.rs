@@ -28,3 +28,10 @@ pub(super) const ENERGY_COLOR: Color32 = Color32::from_rgb(120, 230, 140);
 /// The support leg's journey: walking and standing.
 pub(super) const WALK_COLOR: Color32 = Color32::from_rgb(110, 180, 255);
 pub(super) const STAND_COLOR: Color32 = Color32::from_rgb(255, 170, 60);
+/// The fish's four plotted joints, in the selector's order.
+pub(super) const JOINT_COLORS: [Color32; 4] = [
+    Color32::from_rgb(110, 180, 255),
+    Color32::from_rgb(255, 170, 60),
+    Color32::from_rgb(120, 230, 140),
+    Color32::from_rgb(240, 110, 200),
+];

@@ -149,13 +149,23 @@ pub(super) fn checkbox(ui: &mut egui::Ui, spec: &ParamSpec, value: f64) -> Optio
 /// One parameter's slider (logarithmic over a range of 100 or more), with its doc, range
 /// and default on hover and a "live" mark when it applies without a restart; the new
 /// value when it was moved.
-pub(super) fn slider(ui: &mut egui::Ui, spec: &ParamSpec, mut value: f64) -> Option<f64> {
+pub(super) fn slider(ui: &mut egui::Ui, spec: &ParamSpec, value: f64) -> Option<f64> {
+    slider_labelled(ui, spec, value, param_label(spec.key, spec.unit))
+}
+
+/// [`slider`] with another label than the key and unit.
+pub(super) fn slider_labelled(
+    ui: &mut egui::Ui,
+    spec: &ParamSpec,
+    mut value: f64,
+    label: String,
+) -> Option<f64> {
     let log = spec.min > 0.0 && spec.max / spec.min >= 100.0;
     ui.horizontal(|ui| {
         let response = ui
             .add(
                 Slider::new(&mut value, spec.min..=spec.max)
-                    .text(param_label(spec.key, spec.unit))
+                    .text(label)
                     .logarithmic(log),
             )
             .on_hover_text(hover_text(spec));
