@@ -68,7 +68,10 @@ fn the_fish_opens_in_the_swim_view_with_its_joints_and_action_sliders() {
         assert!(w[0] < w[1], "in this order: {tops:?}");
     }
     assert!(tops[3] - tops[0] < 120.0, "one after the other: {tops:?}");
-    assert!(tops[3] < 700.0, "above the fold of a 760-point window: {tops:?}");
+    assert!(
+        tops[3] < 700.0,
+        "above the fold of a 760-point window: {tops:?}"
+    );
     // The legend names the plotted joints, in both plots.
     assert_eq!(h.query_all_by_label("q4").count(), 2);
     assert_eq!(h.query_all_by_label("q1").count(), 0);
@@ -131,7 +134,10 @@ fn the_fish_swims_forward_and_its_trail_grows() {
     assert!(path.len() > len + 300, "{} -> {}", len, path.len());
     assert!(path.len() <= SWIM_TRAIL);
     let head = *path.back().unwrap();
-    assert!(head[0] > start[0] + 1.0, "3 s at about 1 m/s: {start:?} -> {head:?}");
+    assert!(
+        head[0] > start[0] + 1.0,
+        "3 s at about 1 m/s: {start:?} -> {head:?}"
+    );
     assert!(head[1].abs() < 0.2, "straight on: {head:?}");
     let r = s.swim_readout().unwrap();
     assert!(r.speed > 0.1, "{r:?}");

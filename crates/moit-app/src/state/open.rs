@@ -8,8 +8,8 @@ use moit_core::scenario::{BUILTIN, Scenario};
 use moit_core::sim::{Simulation, Trace};
 
 use super::run::Run;
-use super::{swim, world};
 use super::{AppState, DEFAULT_PUSH, DEFAULT_SCENARIOS, TRACE_DT};
+use super::{swim, world};
 use crate::cycle::CycleJobs;
 
 /// A scenario that is known to work, for when the requested one does not.

@@ -174,7 +174,10 @@ fn grid(painter: &Painter, frame: &Frame) -> usize {
     while gx <= w.max.x {
         let v = round_to(gx, step);
         let stroke = if v == 0.0 { axis } else { line };
-        let (a, b) = (frame.at([gx.into(), w.min.y.into()]), frame.at([gx.into(), w.max.y.into()]));
+        let (a, b) = (
+            frame.at([gx.into(), w.min.y.into()]),
+            frame.at([gx.into(), w.max.y.into()]),
+        );
         painter.line_segment([a, b], stroke);
         label(painter, a + vec2(3.0, -4.0), Align2::LEFT_BOTTOM, v);
         lines += 1;
@@ -184,7 +187,10 @@ fn grid(painter: &Painter, frame: &Frame) -> usize {
     while gy <= w.max.y {
         let v = round_to(gy, step);
         let stroke = if v == 0.0 { axis } else { line };
-        let (a, b) = (frame.at([w.min.x.into(), gy.into()]), frame.at([w.max.x.into(), gy.into()]));
+        let (a, b) = (
+            frame.at([w.min.x.into(), gy.into()]),
+            frame.at([w.max.x.into(), gy.into()]),
+        );
         painter.line_segment([a, b], stroke);
         label(painter, a + vec2(4.0, -2.0), Align2::LEFT_BOTTOM, v);
         lines += 1;

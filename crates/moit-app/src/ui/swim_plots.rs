@@ -44,7 +44,7 @@ pub(super) fn swim_plots(ui: &mut egui::Ui, state: &mut AppState) -> (Rect, [usi
         ))
         .strong(),
     );
-    series_plot(ui, state, joints, n);
+    series_plot(ui, state, joints);
     (rect, joints)
 }
 
@@ -55,9 +55,7 @@ fn selector(ui: &mut egui::Ui, state: &mut AppState, joints: [usize; 4], n: usiz
         for (slot, &joint) in joints.iter().enumerate() {
             let mut picked = joint;
             ComboBox::from_id_salt(("swim-joint", slot))
-                .selected_text(
-                    RichText::new(format!("joint {joint}")).color(JOINT_COLORS[slot]),
-                )
+                .selected_text(RichText::new(format!("joint {joint}")).color(JOINT_COLORS[slot]))
                 .width(64.0)
                 .show_ui(ui, |ui| {
                     for i in 0..n {
@@ -72,7 +70,11 @@ fn selector(ui: &mut egui::Ui, state: &mut AppState, joints: [usize; 4], n: usiz
 }
 
 /// The samples of the last `window` seconds.
-fn recent(samples: &VecDeque<Sample>, now: f64, window: f64) -> std::collections::vec_deque::Iter<'_, Sample> {
+fn recent(
+    samples: &VecDeque<Sample>,
+    now: f64,
+    window: f64,
+) -> std::collections::vec_deque::Iter<'_, Sample> {
     let start = samples.partition_point(|s| s.t < now - window);
     samples.range(start..)
 }
@@ -99,7 +101,13 @@ fn joint_lines(
 }
 
 /// `(q_i, q̇_i)` of the four joints, the current state of each marked.
-fn phase_plot(ui: &mut egui::Ui, state: &AppState, joints: [usize; 4], n: usize, height: f32) -> Rect {
+fn phase_plot(
+    ui: &mut egui::Ui,
+    state: &AppState,
+    joints: [usize; 4],
+    n: usize,
+    height: f32,
+) -> Rect {
     let x = state.sim().state();
     let response = Plot::new("swim-phase")
         .show_background(false)
@@ -127,7 +135,7 @@ fn phase_plot(ui: &mut egui::Ui, state: &AppState, joints: [usize; 4], n: usize,
 }
 
 /// `q_i(t)` of the four joints over the last [`SERIES_WINDOW`] seconds.
-fn series_plot(ui: &mut egui::Ui, state: &AppState, joints: [usize; 4], n: usize) {
+fn series_plot(ui: &mut egui::Ui, state: &AppState, joints: [usize; 4]) {
     let height = ui.available_height().max(100.0);
     let response = Plot::new("swim-series")
         .show_background(false)
@@ -138,10 +146,9 @@ fn series_plot(ui: &mut egui::Ui, state: &AppState, joints: [usize; 4], n: usize
         .show(ui, |plot| {
             for (slot, &j) in joints.iter().enumerate() {
                 let name = format!("q{j}");
-                let angle = |s: &Sample| Some([s.t, *s.x.get(j).filter(|_| j < n)?]);
+                let angle = |s: &Sample| Some([s.t, *s.x.get(j)?]);
                 joint_lines(plot, state, SERIES_WINDOW, slot, &name, angle);
             }
         });
     plot_frame(ui, &response.transform);
 }
-
