@@ -3,6 +3,7 @@
 //! actions (clamped to their ranges); the head's trail grows as it swims forward; the
 //! selector picks the four joints the plots show.
 
+use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 
@@ -49,7 +50,7 @@ fn the_fish_opens_in_the_swim_view_with_its_joints_and_action_sliders() {
         "Curvature κ",
         "Heading ψ",
         "Swum",
-        "steer: ←/→ turn (offset), ↑/↓ speed",
+        "steer: Left/Right: turn (offset), Up/Down: speed",
     ] {
         h.get_by_label(label);
     }
@@ -62,7 +63,7 @@ fn the_fish_opens_in_the_swim_view_with_its_joints_and_action_sliders() {
     ];
     let tops: Vec<f32> = sliders
         .iter()
-        .map(|l| h.get_by_label(l).rect().top())
+        .map(|l| h.get_by_role_and_label(Role::Slider, l).rect().top())
         .collect();
     for w in tops.windows(2) {
         assert!(w[0] < w[1], "in this order: {tops:?}");

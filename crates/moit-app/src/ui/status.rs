@@ -68,11 +68,11 @@ fn readout(ui: &mut egui::Ui, state: &AppState) {
 /// and state; the distance the head's path summed).
 fn swim_rows(ui: &mut egui::Ui, r: &SwimReadout) {
     ui.label("Swim speed v")
-        .on_hover_text("v = c_v Σ q̇_i² in the kinematic world (thesis 8.4.1)");
+        .on_hover_text("v = c_v Σ q_i_dot² in the kinematic world (thesis 8.4.1)");
     ui.monospace(format!("{:.4} m/s", r.speed));
     ui.end_row();
     ui.label("Curvature κ")
-        .on_hover_text("κ = c_kappa Σ q_i in the kinematic world: ψ̇ = v κ");
+        .on_hover_text("κ = c_kappa Σ q_i in the kinematic world: dψ/dt = v κ");
     ui.monospace(format!("{:+.4} 1/m", r.curvature));
     ui.end_row();
     ui.label("Heading ψ");

@@ -24,7 +24,7 @@ const PPM_RANGE: (f32, f32) = (2.0, 4000.0);
 const GRID_STEPS: [f32; 9] = [0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0];
 const GRID_MIN_PX: f32 = 45.0;
 /// The keys' hint.
-pub(crate) const KEYS_HINT: &str = "←/→ turn (offset), ↑/↓ speed";
+pub(crate) const KEYS_HINT: &str = "Left/Right: turn (offset), Up/Down: speed";
 
 /// The swim view's camera and what its last frame drew.
 #[derive(Debug, Clone, Default)]

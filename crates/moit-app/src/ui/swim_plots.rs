@@ -113,7 +113,7 @@ fn phase_plot(
         .show_background(false)
         .height(height)
         .custom_x_axes(vec![x_axis("q_i (rad)".into())])
-        .y_axis_label("q̇_i (rad/s)")
+        .y_axis_label("q_i_dot (rad/s)")
         .legend(Legend::default().position(egui_plot::Corner::RightBottom))
         .show(ui, |plot| {
             for (slot, &j) in joints.iter().enumerate() {
