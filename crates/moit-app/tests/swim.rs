@@ -45,7 +45,7 @@ fn the_fish_opens_in_the_swim_view_with_its_joints_and_action_sliders() {
     assert_eq!(drawn.joints, [0, 2, 4, 6], "the default four joints");
     for label in [
         "Joints: phase plot (thesis fig. 8.18)",
-        "Joint angles q_i(t), the last 4 s (fig. 8.19)",
+        "Joint angles q_i(t), the last 2 s (fig. 8.19)",
         "Swim speed v",
         "Curvature κ",
         "Heading ψ",

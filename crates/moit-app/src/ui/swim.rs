@@ -287,13 +287,15 @@ fn head_up(
         text,
     );
     if let Some(r) = readout {
-        painter.text(
-            corner + vec2(0.0, 22.0),
-            Align2::LEFT_TOP,
-            readout_text(&r),
-            FontId::monospace(13.0),
-            text,
-        );
+        for (k, line) in readout_text(&r).iter().enumerate() {
+            painter.text(
+                corner + vec2(0.0, 22.0 + 17.0 * k as f32),
+                Align2::LEFT_TOP,
+                line,
+                FontId::monospace(13.0),
+                text,
+            );
+        }
     }
     let status = match state.status() {
         RunStatus::Running => None,
@@ -322,13 +324,14 @@ fn head_up(
     );
 }
 
-/// `v = 0.98 m/s   κ = +0.240 1/m   heading 35°   swum 12.3 m`.
-pub(crate) fn readout_text(r: &SwimReadout) -> String {
-    format!(
-        "v = {:.3} m/s   κ = {:+.3} 1/m   heading {:+.0}°   swum {:.2} m",
-        r.speed,
-        r.curvature,
-        r.heading.to_degrees(),
-        r.distance
-    )
+/// `v = 0.98 m/s   κ = +0.240 1/m` and `heading +35°   swum 12.3 m`.
+pub(crate) fn readout_text(r: &SwimReadout) -> [String; 2] {
+    [
+        format!("v = {:.3} m/s   κ = {:+.3} 1/m", r.speed, r.curvature),
+        format!(
+            "heading {:+.0}°   swum {:.2} m",
+            r.heading.to_degrees(),
+            r.distance
+        ),
+    ]
 }

@@ -16,7 +16,7 @@ use crate::state::AppState;
 /// Seconds of history in the phase plot (a few joint periods).
 const PHASE_WINDOW: f64 = 3.0;
 /// Seconds of history in the time series.
-const SERIES_WINDOW: f64 = 4.0;
+const SERIES_WINDOW: f64 = 2.0;
 
 /// The selector, the phase plot and the time series; returns the phase plot's rect (for
 /// the PNG export) and the joints shown.
