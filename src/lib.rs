@@ -39,6 +39,10 @@ pub struct EngineDoc;
 pub struct ExperimentsDoc;
 
 #[cfg(doctest)]
+#[doc = include_str!("../docs/fish.md")]
+pub struct FishDoc;
+
+#[cfg(doctest)]
 #[doc = include_str!("../docs/game.md")]
 pub struct GameDoc;
 

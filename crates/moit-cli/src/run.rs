@@ -12,6 +12,7 @@
 //!   -o FILE|-      Trace::write_csv, to a temp file renamed on success, or to stdout
 //!   --push T:DV    moit_core::models::push at time T (the trace marks it `push-`/`push+`)
 //!   walkers        the trace gains wx, wy, wz, heading, sway (moit_core::world; crate::world)
+//!   fish           the trace gains v, kappa (Fish::speed_and_curvature; crate::world)
 //!   --footprints F the footprints as CSV; --strict: a turn needing more friction than
 //!                  mu is an error (without it, a warning in the summary)
 //! ```
@@ -212,12 +213,24 @@ pub fn execute(args: &RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyh
         AtomicFile::create(path)?.commit(|w| crate::world::write_footprints(world, w))?;
     }
     let speed = moit_core::models::group::GroupValues::of(&scenario.params).speed;
+    // Columns after the trace's own: a walker's world frame, a fish's speed and curvature.
+    let extra = match (&world, sim.system().as_fish()) {
+        (Some(world), _) => Some(Extra {
+            names: &moit_core::world::WORLD_COLUMNS,
+            rows: world.rows.iter().map(|r| r.to_vec()).collect(),
+        }),
+        (None, Some(fish)) => Some(Extra {
+            names: &crate::world::FISH_COLUMNS,
+            rows: crate::world::fish_rows(fish, &trace),
+        }),
+        (None, None) => None,
+    };
     let trace_line = write_trace(
         &sim,
         &trace,
         (start.0, &start.1, speed),
         (&target, file),
-        (world.as_ref(), out),
+        (extra.as_ref(), out),
     )?;
 
     let summary = Summary {
@@ -302,15 +315,21 @@ fn run_with_pushes(
     Ok((outcome, pushed))
 }
 
+/// Columns written after the trace's own: their names and one row per trace row.
+struct Extra {
+    names: &'static [&'static str],
+    rows: Vec<Vec<f64>>,
+}
+
 /// Write the trace to its target (the energy column when the model has an energy; a
-/// stance's `region` and `action` columns; `start.2` is the group's speed action); the
-/// summary's line about it.
+/// stance's `region` and `action` columns; `start.2` is the group's speed action; the
+/// `extra` columns after them); the summary's line about it.
 fn write_trace(
     sim: &Simulation<Box<dyn Model>>,
     trace: &Trace,
     start: (Mode, &[f64], f64),
     (target, file): (&Target, Option<AtomicFile>),
-    (world, out): (Option<&moit_core::world::WorldColumns>, &mut dyn Write),
+    (extra, out): (Option<&Extra>, &mut dyn Write),
 ) -> anyhow::Result<Option<String>> {
     let model = sim.system();
     let has_energy = model.energy(start.0, start.1).is_some();
@@ -327,13 +346,13 @@ fn write_trace(
     } else {
         &[]
     };
-    // A walker's world columns go after the trace's own.
+    // A walker's world columns, a fish's path columns, go after the trace's own.
     let write = |w: &mut dyn Write| -> std::io::Result<()> {
-        match world {
-            Some(world) => {
+        match extra {
+            Some(extra) => {
                 let mut csv = Vec::new();
                 trace.write_csv_labelled(&mut csv, energy, labels)?;
-                crate::world::append_columns(&csv, world, w)
+                crate::world::append_columns(&csv, extra.names, &extra.rows, w)
             }
             None => trace.write_csv_labelled(w, energy, labels),
         }

@@ -102,6 +102,7 @@ sections! {
     "8.2.1", "the simplest walker (Garcia et al. 1998); foot actuation; the three walkers' cycles" => s8_2_1_simplest_walker;
     "8.2.2", "lateral sway and turning" => s8_2_2_sway;
     "8.3", "a torso and arms: the inverted pendulum made a pendulum" => s8_3_torso;
+    "8.4", "the fish: one CPG per joint, told apart by a time shift" => s8_4_fish;
 }
 
 /// One thesis section's experiment in [`REGISTRY`]: what the fronts list and how to run it.
