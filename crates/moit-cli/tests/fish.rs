@@ -49,7 +49,9 @@ fn a_sweep_over_the_offset_runs_every_point() {
     assert_eq!(rows.len(), 5, "{header:?}");
     let offset = column(&header, "offset");
     let got: Vec<f64> = rows.iter().map(|r| num(r, offset)).collect();
-    assert_eq!(got, [-0.05, -0.025, 0.0, 0.025, 0.05]);
+    for (g, e) in got.iter().zip([-0.05, -0.025, 0.0, 0.025, 0.05]) {
+        assert!((g - e).abs() < 1e-12, "{got:?}");
+    }
 }
 
 #[test]

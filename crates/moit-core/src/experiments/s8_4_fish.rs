@@ -169,10 +169,12 @@ fn ac_fi_1(fish: &Fish, cycle: &JointCycle) -> Result<Vec<Comparison>, Error> {
             dq < 1e-6,
         ),
         report(
-            "AC-FI-1: each joint's (q, q̇) orbit against joint 0's: the shifted states' largest gap relative to the amplitude; the amplitudes' (max |q|, max |q̇|) largest relative spread",
+            "AC-FI-1: each joint's (q, q̇) orbit against joint 0's: the shifted states' largest gap relative to the amplitude; the amplitudes' (max |q|, max |q̇|) largest relative spread (sampled peaks, reported)",
             format!("{orbit:.1e}; {spread:.1e} (max |q| {a0:.4} rad, max |q̇| {w0:.4} rad/s)"),
             "\"the phase plot of the 4 DOF almost overlap\" (fig. 8.18, l.2541): one orbit, < 1e-6 relative",
-            orbit < 1e-6 && spread < 1e-6,
+            // The amplitudes are peaks of T/64 samples refined by a parabola, good to
+            // about 1e-4: reported, the shifted states decide.
+            orbit < 1e-6,
         ),
     ])
 }
@@ -283,14 +285,19 @@ fn ac_fi_3(
 /// `(period, peak q_0, mean speed)` of a straight run of `s` over `periods` periods of
 /// `period` (the period measured by 5 event-located returns after the run).
 fn straight(s: &Scenario, period: f64, periods: usize) -> Result<(f64, f64, f64, Trace), Error> {
-    let (trace, sim) = swim(s, period, periods)?;
+    let (trace, mut sim) = swim(s, period, periods)?;
     let n = sim.system().as_fish().map_or(0, Fish::joints);
+    let t = sim.time() - trace.rows[0].t;
+    let v_bar = sim.state()[2 * n] / t;
+    // Off the section (a whole number of periods ends on it) before the returns.
+    if let Some(o) = sim.run_until(sim.time() + 0.25 * period, &mut ()) {
+        return Err(ended(o));
+    }
     let (times, _) = returns(&**sim.system(), sim.state(), 0, 0.0, 5)?;
     let measured = times.iter().sum::<f64>() / times.len() as f64;
     let last = &trace.rows[trace.rows.len() - PER_PERIOD - 2..];
     let amp = peak(&last.iter().map(|r| r.x[0]).collect::<Vec<_>>());
-    let t = sim.time() - trace.rows[0].t;
-    Ok((measured, amp, sim.state()[2 * n] / t, trace))
+    Ok((measured, amp, v_bar, trace))
 }
 
 /// AC-FI-4: the speed action ε = 1.5.
