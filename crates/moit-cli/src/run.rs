@@ -213,18 +213,7 @@ pub fn execute(args: &RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyh
         AtomicFile::create(path)?.commit(|w| crate::world::write_footprints(world, w))?;
     }
     let speed = moit_core::models::group::GroupValues::of(&scenario.params).speed;
-    // Columns after the trace's own: a walker's world frame, a fish's speed and curvature.
-    let extra = match (&world, sim.system().as_fish()) {
-        (Some(world), _) => Some(Extra {
-            names: &moit_core::world::WORLD_COLUMNS,
-            rows: world.rows.iter().map(|r| r.to_vec()).collect(),
-        }),
-        (None, Some(fish)) => Some(Extra {
-            names: &crate::world::FISH_COLUMNS,
-            rows: crate::world::fish_rows(fish, &trace),
-        }),
-        (None, None) => None,
-    };
+    let extra = extra_columns(world.as_ref(), &sim, &trace);
     let trace_line = write_trace(
         &sim,
         &trace,
@@ -313,6 +302,25 @@ fn run_with_pushes(
         None => sim.run(trace),
     };
     Ok((outcome, pushed))
+}
+
+/// Columns after the trace's own: a walker's world frame, a fish's speed and curvature.
+fn extra_columns(
+    world: Option<&moit_core::world::WorldColumns>,
+    sim: &Simulation<Box<dyn Model>>,
+    trace: &Trace,
+) -> Option<Extra> {
+    match (world, sim.system().as_fish()) {
+        (Some(world), _) => Some(Extra {
+            names: &moit_core::world::WORLD_COLUMNS,
+            rows: world.rows.iter().map(|r| r.to_vec()).collect(),
+        }),
+        (None, Some(fish)) => Some(Extra {
+            names: &crate::world::FISH_COLUMNS,
+            rows: crate::world::fish_rows(fish, trace),
+        }),
+        (None, None) => None,
+    }
 }
 
 /// Columns written after the trace's own: their names and one row per trace row.
