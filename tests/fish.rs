@@ -416,10 +416,15 @@ fn bad_parameters_name_the_key_and_the_range() {
     let model = kind.build(&p).unwrap();
     assert_eq!(model.dim(), 32 * 6 + 3);
     let x0 = model.as_fish().unwrap().start_state().unwrap();
-    let mut sim = moit::sim::Simulation::new(model, 0, &x0, moit::sim::SimOptions::default()).unwrap();
+    let mut sim =
+        moit::sim::Simulation::new(model, 0, &x0, moit::sim::SimOptions::default()).unwrap();
     sim.run_until(2.0, &mut ());
     assert!(sim.outcome().is_none() || sim.time() >= 2.0);
-    assert!(sim.state()[2 * 32] > 1.0, "32 joints swim forward: x = {}", sim.state()[64]);
+    assert!(
+        sim.state()[2 * 32] > 1.0,
+        "32 joints swim forward: x = {}",
+        sim.state()[64]
+    );
 }
 
 /// Networks whose links feed the cells back far beyond their own inhibition: a run ends
@@ -492,7 +497,12 @@ fn water_swim(sets: &[&str]) -> (f64, f64) {
     let mut v = 0.0;
     for k in 1..=n {
         sim.run_until(k as f64 * 6.0 * period / n as f64, &mut ());
-        v += sim.system().as_fish().unwrap().speed_and_curvature(sim.state()).0;
+        v += sim
+            .system()
+            .as_fish()
+            .unwrap()
+            .speed_and_curvature(sim.state())
+            .0;
     }
     (v / n as f64, sim.state()[3])
 }
@@ -507,13 +517,19 @@ fn in_water_the_chain_swims_and_the_speed_action_scales_speed_by_eps() {
     let mut s = moit::scenario::Scenario::builtin("fish").unwrap();
     let mut sim = s.simulation().unwrap();
     sim.run_until(6.0 * 0.621571, &mut ());
-    assert!((sim.state()[3] - q3).abs() < 1e-7, "{} vs {q3}", sim.state()[3]);
+    assert!(
+        (sim.state()[3] - q3).abs() < 1e-7,
+        "{} vs {q3}",
+        sim.state()[3]
+    );
     // The offset turns it (clockwise for b > 0: the physical sign, docs/fish.md).
     s.set("world=water").unwrap();
     s.set("offset=0.05").unwrap();
     let mut sim = s.simulation().unwrap();
     sim.run_until(5.0, &mut ());
     let psi = sim.state()[2 * 8 + 2];
-    assert!(psi < -0.2, "heading after 5 s in water at offset 0.05: {psi}");
+    assert!(
+        psi < -0.2,
+        "heading after 5 s in water at offset 0.05: {psi}"
+    );
 }
-
