@@ -27,7 +27,7 @@
 //!
 //! let net = Network::uniform(Matsuoka::default(), 8).unwrap();
 //! assert_eq!((net.dim(), net.input_dim(), net.len()), (32, 8, 8));
-//! assert_eq!(net.state_name(5), "s1_1".to_string());
+//! assert_eq!(net.state_name(4), "s1_1".to_string());
 //! // Linked in a ring, each cell driven by its neighbour a quarter period late:
 //! let ring = net.clone().with_links(8, |i, j| {
 //!     if (i + 7) % 8 == j { (0.5, std::f64::consts::FRAC_PI_2) } else { (0.0, 0.0) }
