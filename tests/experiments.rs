@@ -36,12 +36,7 @@
 ///   on a period-one cycle (alternate steps equal to 1e-13): the pendulum settles on its
 ///   lean towards the stance side within each step, which lifts the swing foot, so the
 ///   clearance never advances the strike and fig. 8.8's split does not appear.
-/// - 8.4: the offset run against the reference, sample by sample over 32 periods, differs
-///   by 1.5e-8 (b = +0.05) and 3.0e-8 (b = -0.05), not within the spec's 1e-9: two
-///   adaptive Dop853 runs at 1e-12 drift apart in phase (the radius, 2.5 m, agrees to 1e-6).
 const KNOWN: &[(&str, &str)] = &[
-    ("8.4", "AC-FI-3 (figs. 8.20-8.22): offset +0.05"),
-    ("8.4", "AC-FI-3 (figs. 8.20-8.22): offset -0.05"),
     ("5.2", "AC-TR-1: CPG switch 5 → 15 at phase 0.000"),
     ("8.2.1", "AC-FA-3: simplest walker"),
     ("8.2.2", "AC-SY-3: PD sway"),

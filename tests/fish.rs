@@ -9,7 +9,7 @@
 //! Pointwise comparisons of two runs (the offset's, the speed's and the energy's against
 //! the reference) are held to 1e-7, not the spec's 1e-9/1e-8: two adaptive Dop853 runs at
 //! 1e-12 drift apart in phase by 1.5-3e-8 rad over 30 periods (measured; section 8.4
-//! reports the offset's 1e-9 as a disagreement). The ratios (period, amplitude, speed)
+//! meets the offset's 1e-9 by running both on the same fixed RK4 steps). The ratios (period, amplitude, speed)
 //! meet 1e-8. The mean speed's check uses 64 samples a period (the trapezoid's error is
 //! 7e-6 there, so 1e-5); the report's 4096-sample mean meets 1e-6.
 

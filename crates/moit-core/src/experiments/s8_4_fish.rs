@@ -238,14 +238,23 @@ fn fit_circle(p: &[[f64; 2]]) -> ([f64; 2], f64) {
 fn ac_fi_3(
     fish: &Fish,
     cycle: &JointCycle,
-    base: &Trace,
     b: f64,
 ) -> Result<Vec<Comparison>, Error> {
     let periods = 32;
     let n = fish.joints();
     let (turn, sim) = swim(&scenario(&[("offset", b)])?, cycle.period, periods)?;
+    // The conjugacy itself, apart from the integrator: both runs on the same fixed RK4
+    // steps (two adaptive runs choose different steps and drift apart in phase by ~1e-8
+    // over 32 periods at the cells' kinks, which would measure the integrator, not the
+    // action).
+    let fixed = |set: &[(&str, f64)]| -> Result<Trace, Error> {
+        let mut s = scenario(set)?;
+        s.sim.integrator = crate::integrate::Method::rk4(cycle.period / 512.0);
+        Ok(swim(&s, cycle.period, periods)?.0)
+    };
+    let (reference, shifted) = (fixed(&[])?, fixed(&[("offset", b)])?);
     let mut gap = 0.0f64;
-    for (r, s) in turn.rows.iter().zip(&base.rows) {
+    for (r, s) in shifted.rows.iter().zip(&reference.rows) {
         for i in 0..n {
             gap = gap.max((r.x[i] - b - s.x[i]).abs()).max((r.x[n + i] - s.x[n + i]).abs());
         }
@@ -263,7 +272,7 @@ fn ac_fi_3(
     let sign_ok = psi.signum() == (c_kappa * b).signum();
     Ok(vec![
         report(
-            format!("AC-FI-3 (figs. 8.20-8.22): offset {b:+}: largest |q_i - b - q_i,ref|, |q̇_i - q̇_i,ref| over {periods} periods"),
+            format!("AC-FI-3 (figs. 8.20-8.22): offset {b:+}: largest |q_i - b - q_i,ref|, |q̇_i - q̇_i,ref| over {periods} periods (both on RK4 steps of T/512)"),
             format!("{gap:.1e}"),
             "the offset on all DOFs moves each joint's cycle by b (l.2537): < 1e-9",
             gap < 1e-9,
@@ -425,10 +434,8 @@ pub(super) fn run() -> Result<Experiment, Error> {
     let (fish, cycle) = reference()?;
     let mut rows = ac_fi_1(&fish, &cycle)?;
     rows.extend(ac_fi_2(&fish, &cycle)?);
-    // The reference run the offset runs are compared with, sampled as they are.
-    let (base, _) = swim(&scenario(&[])?, cycle.period, 32)?;
     for b in [0.05, -0.05] {
-        rows.extend(ac_fi_3(&fish, &cycle, &base, b)?);
+        rows.extend(ac_fi_3(&fish, &cycle, b)?);
     }
     rows.push(ac_fi_4(&cycle)?);
     rows.push(ac_fi_5(&cycle)?);
