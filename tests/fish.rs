@@ -1,7 +1,8 @@
 //! The fish (thesis 8.4, l.2504-2543; ../shared/SPEC-CH5-7-8.md §3.4, AC-FI-1..7), in the
 //! kinematic world: the joints on one cycle a time shift apart, straight at lag 1/8, the
 //! offset's circle, the speed and energy actions, a lag changed while swimming, random
-//! CPG starts, the parameter checks, and a diverging network ending with an outcome.
+//! CPG starts, the parameter checks, a diverging network ending with an outcome, and a
+//! joint kicked past half a turn ending as diverged.
 //! Measured here by dense samples `T/64` apart (a lag of 1/8 is 8 samples), independent
 //! of the `moit reproduce --section 8.4` report's code. The water world's tests are at
 //! the end.
@@ -477,6 +478,38 @@ fn a_diverging_network_ends_with_an_outcome_not_nan_rows() {
     // Matsuoka cells saturate rather than blow up); the guarantee checked is that a run
     // ends with an outcome and finite rows whichever way the coupling goes.
     eprintln!("ended: {ended:?}");
+}
+
+/// A joint kicked past half a turn (60 rad/s more on joint 3: about 9.5 rad of swing on
+/// the 1 Hz spring) ends the run as the body's "diverged" escape within its first
+/// quarter swing, with every row finite: the escape the networks above never reach.
+#[test]
+fn a_joint_kicked_past_half_a_turn_ends_the_run_as_diverged() {
+    let fish = Fish::from_params(&ModelKind::Fish.default_params()).unwrap();
+    let mut x0 = fish.start_state().unwrap();
+    x0[8 + 3] += 60.0;
+    let mut sim = Simulation::new(&fish, 0, &x0, SimOptions::default()).unwrap();
+    let mut trace = Trace::every_step(&sim);
+    let outcome = sim.run(&mut trace);
+    assert_eq!(outcome.code(), "escape", "{outcome}");
+    assert!(
+        outcome.to_string().contains("diverged: joint 3"),
+        "{outcome}"
+    );
+    assert!(
+        sim.time() > 0.0 && sim.time() < 0.25,
+        "ended at {} s",
+        sim.time()
+    );
+    let q3 = sim.state()[3];
+    assert!((DIVERGED..DIVERGED + 0.5).contains(&q3.abs()), "q3 {q3}");
+    for r in &trace.rows {
+        assert!(
+            r.x.iter().all(|v| v.is_finite()),
+            "a non-finite row at {}",
+            r.t
+        );
+    }
 }
 
 // The water world (`world = water`, resistive-force drag): the same time-shift chain

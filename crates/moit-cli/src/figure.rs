@@ -193,7 +193,25 @@ pub fn trace_plot(paths: &[PathBuf], x: &str, y: &str) -> anyhow::Result<TracePl
         series,
         x: x.to_string(),
         y: y.to_string(),
+        equal: false,
     })
+}
+
+/// The ranges widened so one unit spans as many pixels on both axes in a plotting area
+/// of `pixels` (width, height): the range with fewer pixels per unit is kept and the other
+/// widened about its centre.
+pub fn equal_aspect(
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+    (w, h): (u32, u32),
+) -> ((f64, f64), (f64, f64)) {
+    let (w, h) = (f64::from(w.max(1)), f64::from(h.max(1)));
+    let per_pixel = ((x1 - x0) / w).max((y1 - y0) / h);
+    let widen = |a: f64, b: f64, pixels: f64| {
+        let (mid, half) = (0.5 * (a + b), 0.5 * per_pixel * pixels);
+        (mid - half, mid + half)
+    };
+    (widen(x0, x1, w), widen(y0, y1, h))
 }
 
 /// Bounds of a set of points with a 5 % margin (a unit span around a single value).
@@ -236,6 +254,8 @@ pub struct TracePlot {
     pub x: String,
     /// Axis labels.
     pub y: String,
+    /// One unit the same length on both axes ([`equal_aspect`]).
+    pub equal: bool,
 }
 
 /// Axes over `[x0, x1] × [y0, y1]` with a caption (text, font size), the axis labels and,
@@ -274,16 +294,17 @@ impl Figure for TracePlot {
             .series
             .iter()
             .flat_map(|s| s.pieces.iter().flatten().copied());
-        let ((x0, x1), (y0, y1)) = bounds(all);
+        let (mut xs, mut ys) = bounds(all);
         let caption = format!("{} vs {}", self.y, self.x);
-        let mut chart = axes(
-            root,
-            (&caption, 24),
-            [&self.x, &self.y],
-            (x0, x1),
-            (y0, y1),
-            true,
-        )?;
+        let labels = [self.x.as_str(), self.y.as_str()];
+        if self.equal {
+            // The plotting area's size is known once the axes are laid out: lay them out,
+            // measure, clear and lay them out again over the widened ranges.
+            let chart = axes(root, (&caption, 24), labels, xs, ys, true)?;
+            (xs, ys) = equal_aspect(xs, ys, chart.plotting_area().dim_in_pixel());
+            root.fill(&WHITE).map_err(plot_error)?;
+        }
+        let mut chart = axes(root, (&caption, 24), labels, xs, ys, true)?;
         for (k, s) in self.series.iter().enumerate() {
             let color = PALETTE[k % PALETTE.len()];
             for (j, piece) in s.pieces.iter().enumerate() {

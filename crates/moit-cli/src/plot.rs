@@ -36,6 +36,11 @@ pub struct PlotArgs {
     /// Image size in pixels, WIDTHxHEIGHT.
     #[arg(long, value_name = "WxH", default_value = "1024x768")]
     pub size: String,
+
+    /// One unit the same length on both axes (a path in the plane, e.g. `--x x --y y`:
+    /// a circle drawn round): the shorter range is widened about its centre.
+    #[arg(long)]
+    pub equal: bool,
 }
 
 /// Parse `WxH`.
@@ -53,17 +58,19 @@ pub fn parse_size(text: &str) -> anyhow::Result<(u32, u32)> {
 pub fn execute(args: &PlotArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     Format::of(&args.output, "-o")?;
     let size = parse_size(&args.size)?;
-    let plot = figure::trace_plot(&args.traces, &args.x, &args.y)?;
+    let mut plot = figure::trace_plot(&args.traces, &args.x, &args.y)?;
+    plot.equal = args.equal;
     figure::save(&args.output, "-o", size, &plot)?;
     let jumps: usize = plot.series.iter().map(|s| s.before.len()).sum();
     writeln!(
         out,
-        "{}: {} vs {} from {} trace{} ({jumps} jumps marked)",
+        "{}: {} vs {} from {} trace{} ({jumps} jumps marked{})",
         args.output.display(),
         args.y,
         args.x,
         plot.series.len(),
-        if plot.series.len() == 1 { "" } else { "s" }
+        if plot.series.len() == 1 { "" } else { "s" },
+        if args.equal { ", equal axes" } else { "" }
     )?;
     Ok(())
 }

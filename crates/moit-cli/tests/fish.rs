@@ -1,5 +1,6 @@
 //! `moit run fish` (thesis 8.4): the trace's `v, kappa` columns after its own, the path
-//! for `moit plot`, a sweep over the offset, and a bad `lag` named with its range.
+//! for `moit plot` (drawn round with `--equal`), a sweep over the offset, and a bad `lag`
+//! named with its range.
 
 mod common;
 
@@ -36,6 +37,48 @@ fn a_fish_run_writes_speed_and_curvature_columns() {
         "plot f.csv --x x --y y -o path.png",
     ));
     assert!(dir.path().join("path.png").exists(), "{text}");
+}
+
+/// The drawn extent (width, height in pixels) of the longest polyline in an SVG plot.
+fn drawn_extent(svg: &str) -> (f64, f64) {
+    let points = svg
+        .split("points=\"")
+        .skip(1)
+        .map(|rest| rest.split('"').next().unwrap_or(""))
+        .max_by_key(|p| p.len())
+        .expect("a polyline");
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for pair in points.split_whitespace() {
+        let (x, y) = pair.split_once(',').unwrap();
+        let (x, y): (f64, f64) = (x.parse().unwrap(), y.parse().unwrap());
+        (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+    }
+    (x1 - x0, y1 - y0)
+}
+
+/// `moit plot --equal`: one full turn of the offset fish's 2.5 m circle is drawn as wide
+/// as it is tall; without the flag the 1024x768 image stretches it.
+#[test]
+fn plot_equal_draws_the_swim_circle_round() {
+    let dir = tempfile::tempdir().unwrap();
+    stdout(&mut moit_in(
+        dir.path(),
+        "run fish --set offset=0.05 --time 16 --sample 0.05 -o f.csv",
+    ));
+    let text = stdout(&mut moit_in(
+        dir.path(),
+        "plot f.csv --x x --y y --equal -o round.svg",
+    ));
+    assert!(text.contains("equal axes"), "{text}");
+    stdout(&mut moit_in(
+        dir.path(),
+        "plot f.csv --x x --y y -o stretched.svg",
+    ));
+    let read = |name: &str| std::fs::read_to_string(dir.path().join(name)).unwrap();
+    let (w, h) = drawn_extent(&read("round.svg"));
+    assert!((w / h - 1.0).abs() < 0.01, "equal axes: {w} x {h} px");
+    let (w, h) = drawn_extent(&read("stretched.svg"));
+    assert!((w / h - 1.0).abs() > 0.1, "fitted axes: {w} x {h} px");
 }
 
 #[test]

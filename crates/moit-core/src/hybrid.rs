@@ -422,6 +422,38 @@ macro_rules! delegate_hybrid_system {
 }
 pub(crate) use delegate_hybrid_system;
 
+/// Implement [`Mechanical`] by delegating every method to an inner mechanical system:
+/// `delegate_mechanical!(Type, |s| inner)` where `inner` is an expression of `s: &Self`
+/// giving a `&impl Mechanical` (for a plant wrapped with its CPG: the wrapper's
+/// coordinates, potential, actuated inputs and guards are the plant's).
+macro_rules! delegate_mechanical {
+    ($ty:ty, |$s:ident| $inner:expr) => {
+        impl $crate::hybrid::Mechanical for $ty {
+            fn dof(&self) -> usize {
+                let $s = self;
+                $crate::hybrid::Mechanical::dof($inner)
+            }
+            fn potential(&self, mode: $crate::hybrid::Mode, q: &[f64]) -> f64 {
+                let $s = self;
+                $crate::hybrid::Mechanical::potential($inner, mode, q)
+            }
+            fn potential_gradient(&self, mode: $crate::hybrid::Mode, q: &[f64], out: &mut [f64]) {
+                let $s = self;
+                $crate::hybrid::Mechanical::potential_gradient($inner, mode, q, out)
+            }
+            fn force_input(&self, k: usize) -> Option<usize> {
+                let $s = self;
+                $crate::hybrid::Mechanical::force_input($inner, k)
+            }
+            fn guards_read_forces(&self) -> bool {
+                let $s = self;
+                $crate::hybrid::Mechanical::guards_read_forces($inner)
+            }
+        }
+    };
+}
+pub(crate) use delegate_mechanical;
+
 delegate_hybrid_system!([S: HybridSystem + ?Sized] &S, |s| (**s));
 delegate_hybrid_system!([S: HybridSystem + ?Sized] Box<S>, |s| (**s));
 

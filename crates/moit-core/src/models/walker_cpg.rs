@@ -480,26 +480,10 @@ pub fn with_length_ratio(w: &KneedWalker, alpha_l: f64) -> KneedWalker {
 
 crate::hybrid::delegate_hybrid_system!([] KneedWalkerCpg, |s| s.system);
 
-/// The walker's mechanics: its three angles, potential and torque inputs (which pass
-/// through the coupling beside the CPG's hip torque), so group actions
-/// ([`crate::symmetry::Symmetric`]) can act on the entrained walker too.
-impl crate::hybrid::Mechanical for KneedWalkerCpg {
-    fn dof(&self) -> usize {
-        crate::hybrid::Mechanical::dof(self.walker())
-    }
-    fn potential(&self, mode: Mode, q: &[f64]) -> f64 {
-        self.walker().potential(mode, q)
-    }
-    fn potential_gradient(&self, mode: Mode, q: &[f64], out: &mut [f64]) {
-        self.walker().potential_gradient(mode, q, out)
-    }
-    fn force_input(&self, k: usize) -> Option<usize> {
-        self.walker().force_input(k)
-    }
-    fn guards_read_forces(&self) -> bool {
-        false
-    }
-}
+// The walker's mechanics: its three angles, potential and torque inputs (which pass
+// through the coupling beside the CPG's hip torque), so group actions
+// ([`crate::symmetry::Symmetric`]) can act on the entrained walker too.
+crate::hybrid::delegate_mechanical!(KneedWalkerCpg, |s| s.walker());
 
 /// The registry's adjoint ([`super::group`]): the walker from `p` with its CPG
 /// transformed for the walker's action (thesis 5.1.2). The CPG's input (the hip angle

@@ -45,7 +45,7 @@ use crate::Error;
 use crate::analysis::{NewtonOptions, PoincareMap, Section};
 use crate::compose::{Coupled, Coupling};
 use crate::cpg::{Matsuoka, Network, advance_system};
-use crate::hybrid::{Direction, HybridSystem, Invariants, Mechanical, Mode};
+use crate::hybrid::{Direction, HybridSystem, Invariants, Mode};
 use crate::params::Params;
 use crate::pose::{Drawing, Role, v2};
 use crate::sim::SimOptions;
@@ -330,23 +330,7 @@ fn joint_amplitude(sys: &FishSystem, state: &[f64; 6], period: f64) -> Result<f6
     Ok(trace.rows.iter().map(|r| r.x[0].abs()).fold(0.0, f64::max))
 }
 
-impl Mechanical for Fish {
-    fn dof(&self) -> usize {
-        self.joints()
-    }
-    fn potential(&self, mode: Mode, q: &[f64]) -> f64 {
-        self.body().potential(mode, q)
-    }
-    fn potential_gradient(&self, mode: Mode, q: &[f64], out: &mut [f64]) {
-        self.body().potential_gradient(mode, q, out)
-    }
-    fn force_input(&self, k: usize) -> Option<usize> {
-        self.body().force_input(k)
-    }
-    fn guards_read_forces(&self) -> bool {
-        false
-    }
-}
+crate::hybrid::delegate_mechanical!(Fish, |s| s.body());
 
 impl Fish {
     /// The drawing: the spine seen from above, the head a disc, the camera on the head.

@@ -169,21 +169,5 @@ impl KneedWalkerTorsoCpg {
 
 crate::hybrid::delegate_hybrid_system!([] KneedWalkerTorsoCpg, |s| s.system);
 
-/// The walker's mechanics (the group actions act on the entrained walker too).
-impl crate::hybrid::Mechanical for KneedWalkerTorsoCpg {
-    fn dof(&self) -> usize {
-        N
-    }
-    fn potential(&self, mode: Mode, q: &[f64]) -> f64 {
-        self.walker().potential(mode, q)
-    }
-    fn potential_gradient(&self, mode: Mode, q: &[f64], out: &mut [f64]) {
-        self.walker().potential_gradient(mode, q, out)
-    }
-    fn force_input(&self, k: usize) -> Option<usize> {
-        self.walker().force_input(k)
-    }
-    fn guards_read_forces(&self) -> bool {
-        false
-    }
-}
+// The walker's mechanics (the group actions act on the entrained walker too).
+crate::hybrid::delegate_mechanical!(KneedWalkerTorsoCpg, |s| s.walker());

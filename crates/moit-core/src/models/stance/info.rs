@@ -232,24 +232,8 @@ impl StanceCpg {
 
 crate::hybrid::delegate_hybrid_system!([] StanceCpg, |s| s.system);
 
-/// The stance's mechanics, so the group actions act on the entrained stance too.
-impl crate::hybrid::Mechanical for StanceCpg {
-    fn dof(&self) -> usize {
-        1
-    }
-    fn potential(&self, mode: Mode, q: &[f64]) -> f64 {
-        self.stance().potential(mode, q)
-    }
-    fn potential_gradient(&self, mode: Mode, q: &[f64], out: &mut [f64]) {
-        self.stance().potential_gradient(mode, q, out)
-    }
-    fn force_input(&self, _k: usize) -> Option<usize> {
-        Some(0)
-    }
-    fn guards_read_forces(&self) -> bool {
-        false
-    }
-}
+// The stance's mechanics, so the group actions act on the entrained stance too.
+crate::hybrid::delegate_mechanical!(StanceCpg, |s| s.stance());
 
 /// The registry's build of `stance`: the model, or under the supervisor with
 /// `schedule = fast` (whose outward quarters are the speed action: the group's `speed`
