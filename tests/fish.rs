@@ -8,10 +8,11 @@
 //! the end.
 //!
 //! Pointwise comparisons of two runs (the offset's, the speed's and the energy's against
-//! the reference) are held to 1e-7, not the spec's 1e-9/1e-8: two adaptive Dop853 runs at
-//! 1e-12 drift apart in phase by 1.5-3e-8 rad over 30 periods (measured; section 8.4
-//! meets the offset's 1e-9 by running both on the same fixed RK4 steps). The ratios (period, amplitude, speed)
-//! meet 1e-8. The mean speed's check uses 64 samples a period (the trapezoid's error is
+//! the reference) run both on the same fixed RK4 steps (`T/512`, and `T/(512 ε)` for the
+//! speed ε, so step k of one is step k of the other) and are held to the spec's 1e-9: two
+//! adaptive Dop853 runs at 1e-12 choose different steps and drift apart in phase by
+//! 1.5-3e-8 rad over 30 periods at the cells' kinks, which would measure the integrator,
+//! not the action. The ratios (period, amplitude, speed), on the adaptive runs, meet 1e-8. The mean speed's check uses 64 samples a period (the trapezoid's error is
 //! 7e-6 there, so 1e-5); the report's 4096-sample mean meets 1e-6.
 
 use moit::cpg::{Matsuoka, Network};
@@ -59,6 +60,13 @@ fn run(s: &Scenario, period: f64, periods: f64) -> (Trace, Simulation<Box<dyn Mo
         "the fish swims on"
     );
     (trace, sim)
+}
+
+/// [`run`] on fixed RK4 steps of `step` (the runs whose states are compared pointwise).
+fn run_fixed(set: &[(&str, f64)], step: f64, period: f64, periods: f64) -> Trace {
+    let mut s = scenario(set);
+    s.sim.integrator = Method::rk4(step);
+    run(&s, period, periods).0
 }
 
 /// Largest `|q_i(t) - q_0(t - i lag T)|` and the same of `q̇` over the trace.
@@ -164,24 +172,24 @@ fn ac_fi_2_lag_one_eighth_swims_straight_at_the_world_laws_speed() {
 #[test]
 fn ac_fi_3_the_offset_turns_the_fish_on_a_circle() {
     let c = cycle();
-    let (base, _) = run(&scenario(&[]), c.period, 30.0);
+    let h = c.period / 512.0;
+    let base = run_fixed(&[], h, c.period, 30.0);
     for (b, c_kappa) in [(0.05, 1.0), (-0.05, 1.0), (0.05, -0.5)] {
-        let (turn, sim) = run(
-            &scenario(&[("offset", b), ("c_kappa", c_kappa)]),
-            c.period,
-            30.0,
-        );
+        let set = [("offset", b), ("c_kappa", c_kappa)];
         let n = 8;
-        for (r, s) in turn.rows.iter().zip(&base.rows) {
+        let shifted = run_fixed(&set, h, c.period, 30.0);
+        assert_eq!(shifted.rows.len(), base.rows.len());
+        for (r, s) in shifted.rows.iter().zip(&base.rows) {
             for i in 0..n {
                 assert!(
-                    (r.x[i] - b - s.x[i]).abs() < 1e-7,
+                    (r.x[i] - b - s.x[i]).abs() < 1e-9,
                     "b {b}: joint {i} at {}",
                     r.t
                 );
-                assert!((r.x[n + i] - s.x[n + i]).abs() < 1e-7);
+                assert!((r.x[n + i] - s.x[n + i]).abs() < 1e-9);
             }
         }
+        let (turn, sim) = run(&scenario(&set), c.period, 30.0);
         let w = 2 * n;
         let p: Vec<[f64; 2]> = turn.rows.iter().map(|r| [r.x[w], r.x[w + 1]]).collect();
         let k = p.len();
@@ -215,11 +223,16 @@ fn ac_fi_4_the_speed_action_shortens_the_period_and_speeds_up_by_eps_squared() {
     let (base, b) = run(&scenario(&[]), c.period, 12.0);
     let (fast, f) = run(&scenario(&[("speed", eps)]), c.period / eps, 12.0);
     let n = 8;
-    // Sample k of the fast run is at k T/(64 ε), the reference's at k T/64.
-    for (r, s) in fast.rows.iter().zip(&base.rows) {
+    // Sample k of the fast run is at k T/(64 ε), the reference's at k T/64; on fixed
+    // steps, RK4 step k of the fast run (T/(512 ε)) is step k of the reference's (T/512).
+    let h = c.period / 512.0;
+    let slow_fixed = run_fixed(&[], h, c.period, 12.0);
+    let fast_fixed = run_fixed(&[("speed", eps)], h / eps, c.period / eps, 12.0);
+    assert_eq!(fast_fixed.rows.len(), slow_fixed.rows.len());
+    for (r, s) in fast_fixed.rows.iter().zip(&slow_fixed.rows) {
         for i in 0..n {
-            assert!((r.x[i] - s.x[i]).abs() < 1e-7, "joint {i} at {}", r.t);
-            assert!((r.x[n + i] - eps * s.x[n + i]).abs() < 1e-7 * eps);
+            assert!((r.x[i] - s.x[i]).abs() < 1e-9, "joint {i} at {}", r.t);
+            assert!((r.x[n + i] - eps * s.x[n + i]).abs() < 1e-9 * eps);
         }
     }
     // Period T/ε: the fast run one period T/ε later is where it was.
@@ -244,15 +257,20 @@ fn ac_fi_5_the_energy_action_scales_the_swimming_intensity() {
         let (base, b) = run(&scenario(&[("lag", lag)]), c.period, 12.0);
         let (soft, e) = run(&scenario(&[("lag", lag), ("energy", eps)]), c.period, 12.0);
         let fish = e.system().as_fish().unwrap();
-        let mut ripple = [(f64::MAX, f64::MIN); 2];
-        for (r, s) in soft.rows.iter().zip(&base.rows) {
+        let h = c.period / 512.0;
+        let loud_fixed = run_fixed(&[("lag", lag)], h, c.period, 12.0);
+        let soft_fixed = run_fixed(&[("lag", lag), ("energy", eps)], h, c.period, 12.0);
+        for (r, s) in soft_fixed.rows.iter().zip(&loud_fixed.rows) {
             for i in 0..2 * n {
                 assert!(
-                    (r.x[i] - eps * s.x[i]).abs() < 1e-7 * eps,
+                    (r.x[i] - eps * s.x[i]).abs() < 1e-9 * eps,
                     "lag {lag}, {i} at {}",
                     r.t
                 );
             }
+        }
+        let mut ripple = [(f64::MAX, f64::MIN); 2];
+        for (r, s) in soft.rows.iter().zip(&base.rows) {
             for (m, x) in ripple.iter_mut().zip([&s.x, &r.x]) {
                 let k = fish.speed_and_curvature(x).1;
                 *m = (m.0.min(k), m.1.max(k));
