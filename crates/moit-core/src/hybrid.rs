@@ -253,9 +253,10 @@ pub trait HybridSystem {
 /// products here), so nothing can be cached in the system itself. A system with more
 /// constants (a body of many joints, whose mass-matrix products grow with the square of
 /// its joints, so no fixed length would do) forms them once when it is built, keeps
-/// them in its own fields, and leaves this at its default. `LEN` stays 16: 32 measured
-/// no faster on the walker benchmarks (docs/performance.md, "Inputs without a ceiling"),
-/// and no fixed length would lift the ceiling a body of many joints meets.
+/// them in its own fields, and leaves this at its default. `LEN` stays 16: 32 costs the
+/// walkers 0.1-0.2 % more instructions (callgrind; docs/performance.md, "Inputs without a
+/// ceiling") and helps no model, and no fixed length would lift the ceiling a body of many
+/// joints meets.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FlowConstants(pub [f64; FlowConstants::LEN]);
 

@@ -51,10 +51,20 @@ use crate::pose::{Drawing, Role, v2};
 use crate::sim::SimOptions;
 
 /// The fish's coupling: CPG `i` reads joint `i`'s rate, its output is joint `i`'s torque.
+/// It keeps the cells (their output maps), not the network's links: `JointDrive::of` the
+/// network it drives, so the two cannot disagree.
 #[derive(Debug, Clone, PartialEq)]
 pub struct JointDrive {
-    /// The network (its outputs are the torques).
-    pub network: Network,
+    cells: Vec<Matsuoka>,
+}
+
+impl JointDrive {
+    /// The drive of `network`'s cells.
+    pub fn of(network: &Network) -> Self {
+        Self {
+            cells: network.cells().to_vec(),
+        }
+    }
 }
 
 impl Coupling for JointDrive {
@@ -63,8 +73,8 @@ impl Coupling for JointDrive {
         u_o.copy_from_slice(&plant[n..2 * n]);
     }
     fn plant_input(&self, _t: f64, _plant: &[f64], osc: &[f64], u_p: &mut [f64]) {
-        for (i, u) in u_p.iter_mut().enumerate() {
-            *u = self.network.output(osc, i);
+        for ((u, cell), x) in u_p.iter_mut().zip(&self.cells).zip(osc.chunks_exact(4)) {
+            *u = cell.output(x);
         }
     }
 }
@@ -113,9 +123,7 @@ impl Fish {
                 message: format!("{} cells for {} joints", network.len(), body.joints),
             });
         }
-        let drive = JointDrive {
-            network: network.clone(),
-        };
+        let drive = JointDrive::of(&network);
         Ok(Self {
             system: Coupled::new(body, network, drive)?,
             lag,
@@ -166,7 +174,8 @@ impl Fish {
         };
         let cell = self.network().cells()[i];
         let network = Network::uniform(cell, 1)?;
-        Coupled::new(body, network.clone(), JointDrive { network })
+        let drive = JointDrive::of(&network);
+        Coupled::new(body, network, drive)
     }
 
     /// The one-joint limit cycle (of cell 0), found once per model: 40 returns to the
