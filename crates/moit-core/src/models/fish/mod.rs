@@ -32,6 +32,7 @@
 //! joint), the CPG's `h_i → h_i/ε`, `h_o → ε h_o` (amplitude `× ε`).
 
 mod body;
+mod cycles;
 mod info;
 pub mod water;
 
@@ -178,11 +179,23 @@ impl Fish {
         Coupled::new(body, network, drive)
     }
 
-    /// The one-joint limit cycle (of cell 0), found once per model: 40 returns to the
-    /// section `q = 0` rising from the CPG's start state, then Newton.
+    /// The one-joint limit cycle (of cell 0), found once per process for each body and
+    /// cell (a school of like fish shares one search): 40 returns to the section `q = 0`
+    /// rising from the CPG's start state, then Newton.
     pub fn joint_cycle(&self) -> Result<&JointCycle, Error> {
         self.cycle
-            .get_or_init(|| self.find_joint_cycle().map_err(|e| e.to_string()))
+            .get_or_init(|| {
+                let Some(&cell) = self.network().cells().first() else {
+                    return Err("a fish without joints".to_string());
+                };
+                let key = cycles::Key {
+                    stiffness: self.body().stiffness,
+                    damping: self.body().damping,
+                    body_length: self.body().body_length,
+                    cell,
+                };
+                cycles::cycle(key, || self.find_joint_cycle().map_err(|e| e.to_string()))
+            })
             .as_ref()
             .map_err(|message| Error::Invalid {
                 field: "fish".into(),
