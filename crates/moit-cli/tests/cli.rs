@@ -605,6 +605,7 @@ fn sweep_writes_one_row_per_point_with_the_metrics() {
             "speed",
             "max_abs_multiplier",
             "cost_of_transport",
+            "turn_rate",
             "fall_reason"
         ]
     );
@@ -631,8 +632,10 @@ fn sweep_writes_one_row_per_point_with_the_metrics() {
     // Slow starts on shallow slopes stop on two spokes, with the reason.
     let stopped = rows.iter().find(|r| &r[3] == "zeno").expect("a zeno row");
     assert_eq!(&stopped[4], "false");
-    assert!(stopped[11].contains("Zeno"), "{stopped:?}");
+    assert!(stopped[12].contains("Zeno"), "{stopped:?}");
     assert!(stopped[6].is_empty(), "no period for a stop");
+    // A wheel has no turn rate (only a body in the plane without a cycle does).
+    assert!(rows.iter().all(|r| r[11].is_empty()), "{rows:?}");
 }
 
 #[test]

@@ -95,6 +95,50 @@ fn a_sweep_over_the_offset_runs_every_point() {
     for (g, e) in got.iter().zip([-0.05, -0.025, 0.0, 0.025, 0.05]) {
         assert!((g - e).abs() < 1e-12, "{got:?}");
     }
+    // Each point's stroke, speed and turn over the run's second half: the joint cycle's
+    // period 0.6216 s and speed 0.9945 m/s (docs/fish.md) whatever the offset, and the
+    // world law's turn psi' = v kappa with kappa = 8 c_kappa b on the offset cycle.
+    let [period, speed, turn, stroke] =
+        ["period", "speed", "turn_rate", "step_length"].map(|k| column(&header, k));
+    for (r, b) in rows.iter().zip(&got) {
+        let (v, w) = (num(r, speed), num(r, turn));
+        assert!((num(r, period) - 0.6216).abs() < 1e-4, "{r:?}");
+        assert!((v - 0.9945).abs() < 1e-3, "{r:?}");
+        assert!(
+            (w - v * 8.0 * b).abs() < 1e-6,
+            "b {b}: turn {w} vs {}",
+            v * 8.0 * b
+        );
+        assert!((num(r, stroke) - v * num(r, period)).abs() < 1e-12);
+    }
+}
+
+/// The speed action in a sweep: the stroke's period / eps and the speed x eps^2 (the
+/// kinematic law); in water an offset turns the fish the other way, at the rate
+/// docs/fish.md reports (-0.0620 rad/s at b = 0.05).
+#[test]
+fn a_sweep_reports_the_speed_actions_stroke_and_the_waters_turn() {
+    let dir = tempfile::tempdir().unwrap();
+    stdout(&mut moit_in(
+        dir.path(),
+        "sweep fish --vary speed=1:1.5:2 -o fast.csv",
+    ));
+    let (header, rows) = read_csv(&dir.path().join("fast.csv"));
+    let [period, speed] = ["period", "speed"].map(|k| column(&header, k));
+    let ratio = |c: usize| num(&rows[1], c) / num(&rows[0], c);
+    assert!(
+        (ratio(period) - 1.0 / 1.5).abs() < 1e-6,
+        "{}",
+        ratio(period)
+    );
+    assert!((ratio(speed) - 2.25).abs() < 1e-5, "{}", ratio(speed));
+    stdout(&mut moit_in(
+        dir.path(),
+        "sweep fish --set world=water --vary offset=0.05:0.05:1 -o water.csv",
+    ));
+    let (header, rows) = read_csv(&dir.path().join("water.csv"));
+    let turn = num(&rows[0], column(&header, "turn_rate"));
+    assert!((turn + 0.0620).abs() < 5e-4, "water turn {turn}");
 }
 
 #[test]

@@ -47,7 +47,7 @@ use crate::output::{csv_line, num};
 pub const WINDOW_PER_THREAD: usize = 64;
 
 /// The metric columns, after `index` and the varied keys.
-pub const METRIC_COLUMNS: [&str; 9] = [
+pub const METRIC_COLUMNS: [&str; 10] = [
     "outcome",
     "converged",
     "steps_to_converge",
@@ -56,6 +56,7 @@ pub const METRIC_COLUMNS: [&str; 9] = [
     "speed",
     "max_abs_multiplier",
     "cost_of_transport",
+    "turn_rate",
     "fall_reason",
 ];
 
@@ -212,6 +213,7 @@ impl Sweep {
             opt(m.speed),
             opt(m.max_abs_multiplier),
             opt(m.cost_of_transport),
+            opt(m.turn_rate),
             m.fall_reason.replace(['\n', '\r'], " "),
         ]);
         csv_line(&cells)

@@ -85,6 +85,13 @@ pub trait Model: HybridSystem + Send + Sync {
     fn as_fish(&self) -> Option<&crate::models::Fish> {
         None
     }
+    /// The body's position and heading `[x, y, ψ]` in the plane at state `x`, for a model
+    /// that moves in the plane without a limit cycle of its whole state (the fish): the
+    /// sweep measures its speed and turn rate from it ([`crate::measures::planar`]).
+    /// `None` for the others.
+    fn planar_pose(&self, _x: &[f64]) -> Option<[f64; 3]> {
+        None
+    }
     /// The model as a biped whose gait can stop and start ([`Biped`]); `None` for
     /// models without legs.
     fn biped(&self) -> Option<&dyn Biped> {

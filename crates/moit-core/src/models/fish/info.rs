@@ -275,4 +275,8 @@ impl Model for Fish {
     fn as_fish(&self) -> Option<&Fish> {
         Some(self)
     }
+    fn planar_pose(&self, x: &[f64]) -> Option<[f64; 3]> {
+        let w = self.body().world_index()?;
+        Some([x[w], x[w + 1], x[w + 2]])
+    }
 }

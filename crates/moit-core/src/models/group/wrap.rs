@@ -100,6 +100,9 @@ impl Model for Symmetric<MechanicalModel> {
     fn as_fish(&self) -> Option<&super::super::Fish> {
         self.plant.0.as_fish()
     }
+    fn planar_pose(&self, x: &[f64]) -> Option<[f64; 3]> {
+        self.plant.0.planar_pose(x)
+    }
     // The plant's potential and force inputs: a force given to this model's inputs reaches
     // the plant's beside the symmetry torque (the lateral sway's share of gravity,
     // [`super::super::out_of_plane`], is a force on the plant, not on the controller).

@@ -1,6 +1,9 @@
 //! Per-point measures of a run for sweeps and basin cells ([`PointMetrics`], [`evaluate`]):
-//! the outcome, the steps to converge and, for a model with a cycle, the cycle's measures
-//! (see [`crate::metrics`] for the whole picture).
+//! the outcome, the steps to converge and, for a model with a cycle, the cycle's measures;
+//! for a body in the plane without one (the fish), its stroke, speed and turn rate
+//! ([`planar`]). See [`crate::metrics`] for the whole picture.
+
+pub mod planar;
 
 use crate::analysis::{AnalysisError, Convergence, PoincareMap};
 use crate::cycle::{Cycle, CycleSpec, MetricsOptions, approach, cycle_from, fixed_point_from};
@@ -30,6 +33,9 @@ pub struct PointMetrics {
     pub max_abs_multiplier: Option<f64>,
     /// Mechanical cost of transport.
     pub cost_of_transport: Option<f64>,
+    /// Mean heading rate (rad/s, counter-clockwise positive), for a body in the plane
+    /// without a cycle ([`planar`]: the fish); `None` for the others.
+    pub turn_rate: Option<f64>,
     /// Why the run ended early (a fall's reason, a Zeno pile-up), empty otherwise.
     pub fall_reason: String,
 }
@@ -47,6 +53,7 @@ impl PointMetrics {
             speed: None,
             max_abs_multiplier: None,
             cost_of_transport: None,
+            turn_rate: None,
             fall_reason: reason,
         }
     }
@@ -164,19 +171,33 @@ fn returns_outcome(
     None
 }
 
+/// A run of `sim.t_max`: its outcome and, for a body in the plane, the measures of its
+/// second half ([`planar`]: period and stroke length, speed along the path, turn rate).
 fn plain_run(model: &dyn Model, mode: Mode, x0: &[f64], sim: SimOptions) -> PointMetrics {
     let mut run = match Simulation::new(model, mode, x0, sim) {
         Ok(run) => run,
         Err(e) => return PointMetrics::ended("failed", e.to_string()),
     };
-    let outcome = run.run(&mut ());
+    let start = run.time();
+    let mut meter = planar::PlanarMeter::new(model, start + 0.5 * (sim.t_max - start));
+    let outcome = match meter.as_mut() {
+        Some(meter) => run.run(meter),
+        None => run.run(&mut ()),
+    };
+    let planar = meter.and_then(|m| m.measures());
     let reason = match &outcome {
         Outcome::TimeUp { .. } | Outcome::EventLimit { .. } | Outcome::StepLimit { .. } => {
             String::new()
         }
         other => other.to_string(),
     };
-    PointMetrics::ended(outcome.code(), reason)
+    PointMetrics {
+        period: planar.map(|m| m.period),
+        step_length: planar.map(|m| m.stroke_length),
+        speed: planar.map(|m| m.speed),
+        turn_rate: planar.map(|m| m.turn_rate),
+        ..PointMetrics::ended(outcome.code(), reason)
+    }
 }
 
 /// [`evaluate`] for a scenario: its model, [`cycle_spec`], initial state, settings and
