@@ -43,14 +43,64 @@ use crate::world::{Footprint, WorldPose, WorldTracker};
 /// drops the backlog instead of freezing the game).
 pub const MAX_SUBSTEPS_PER_FRAME: u32 = 240;
 
+/// The fixed-substep clock of a game-loop runner ([`Character`] and
+/// [`crate::swimmer::Swimmer`]): a frame's `dt` is added to a backlog, and the whole
+/// substeps in it (at most [`MAX_SUBSTEPS_PER_FRAME`]) are due; the rest carries over.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct FrameClock {
+    substep: f64,
+    backlog: f64,
+    substeps: u64,
+}
+
+impl FrameClock {
+    pub(crate) fn new(substep: f64) -> Self {
+        Self {
+            substep,
+            backlog: 0.0,
+            substeps: 0,
+        }
+    }
+
+    /// The time to run to for a frame of `dt` seconds, or `None` when no whole substep is
+    /// due (or `dt` is not a positive number). Targets are on the substep grid,
+    /// `t = k · substep`, so a long game does not drift.
+    pub(crate) fn frame(&mut self, dt: f64) -> Option<f64> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return None;
+        }
+        self.backlog += dt;
+        let n = ((self.backlog / self.substep) as u64).min(MAX_SUBSTEPS_PER_FRAME as u64);
+        if n == 0 {
+            return None;
+        }
+        self.substeps += n;
+        self.backlog = (self.backlog - n as f64 * self.substep).min(self.substep);
+        Some(self.substeps as f64 * self.substep)
+    }
+}
+
+/// A game-loop runner's settings from a scenario's: RK4 on a fixed `substep`, and no
+/// time, step or event limit of its own (a game runs until it stops the body).
+pub(crate) fn game_options(
+    scenario: &Scenario,
+    substep: f64,
+) -> Result<crate::sim::SimOptions, Error> {
+    let mut options = scenario.sim;
+    options.integrator = Method::rk4(substep);
+    options.t_max = 1e7;
+    options.max_steps = 1_000_000_000;
+    options.max_events = 100_000_000;
+    options.validate()?;
+    Ok(options)
+}
+
 /// One simulated character (a walker, a wheel, a ball) for a game loop.
 pub struct Character {
     scenario: Scenario,
     /// The running primitive: the scenario's model, or the stance a walker stopped into.
     switcher: Switcher,
-    substep: f64,
-    backlog: f64,
-    substeps: u64,
+    clock: FrameClock,
     /// The world frame: heading, footprints (thesis 8.2.2 turning).
     tracker: WorldTracker,
     /// The walker's model, for the tracker's heel strikes (the running primitive may be
@@ -96,13 +146,7 @@ impl Observer for Jumps {
 impl Character {
     /// A character running `scenario` with RK4 on a fixed `substep` (seconds).
     pub fn new(scenario: &Scenario, substep: f64) -> Result<Self, Error> {
-        let mut options = scenario.sim;
-        options.integrator = Method::rk4(substep);
-        // A game runs until it stops the character: no time limit of its own.
-        options.t_max = 1e7;
-        options.max_steps = 1_000_000_000;
-        options.max_events = 100_000_000;
-        options.validate()?;
+        let options = game_options(scenario, substep)?;
         let model = scenario.build()?;
         model.check_state(scenario.initial_mode, &scenario.initial)?;
         // From the scenario's time shift, as `Scenario::simulation` starts.
@@ -119,9 +163,7 @@ impl Character {
         Ok(Self {
             scenario: scenario.clone(),
             switcher: Switcher::with_simulation(scenario, sim)?,
-            substep,
-            backlog: 0.0,
-            substeps: 0,
+            clock: FrameClock::new(substep),
             tracker,
             walker_model,
             jumps: Jumps::default(),
@@ -131,19 +173,12 @@ impl Character {
     /// Advance by a frame of `dt` seconds in whole substeps; returns the outcome if the
     /// character's run has ended (a fall, a rest).
     pub fn step(&mut self, dt: f64) -> Option<&Outcome> {
-        if self.switcher.outcome().is_none() && dt.is_finite() && dt > 0.0 {
-            self.backlog += dt;
-            let n = ((self.backlog / self.substep) as u64).min(MAX_SUBSTEPS_PER_FRAME as u64);
-            if n > 0 {
-                // Targets on the substep grid: t = k · substep, no drift over long games.
-                let target = (self.substeps + n) as f64 * self.substep;
-                let (primitive, switches) =
-                    (self.switcher.primitive(), self.switcher.switches().len());
-                self.switcher.run_until(target, &mut self.jumps);
-                self.follow(primitive, switches);
-                self.substeps += n;
-                self.backlog = (self.backlog - n as f64 * self.substep).min(self.substep);
-            }
+        if self.switcher.outcome().is_none()
+            && let Some(target) = self.clock.frame(dt)
+        {
+            let (primitive, switches) = (self.switcher.primitive(), self.switcher.switches().len());
+            self.switcher.run_until(target, &mut self.jumps);
+            self.follow(primitive, switches);
         }
         self.switcher.outcome()
     }

@@ -33,8 +33,7 @@
 use glam::Vec3;
 
 use crate::Error;
-use crate::game::MAX_SUBSTEPS_PER_FRAME;
-use crate::integrate::Method;
+use crate::game::{FrameClock, game_options};
 use crate::models::{Fish, Model};
 use crate::scenario::Scenario;
 use crate::sim::{Outcome, Simulation};
@@ -55,20 +54,14 @@ pub struct SwimPose {
 pub struct Swimmer {
     scenario: Scenario,
     sim: Simulation<Box<dyn Model>>,
-    substep: f64,
-    backlog: f64,
-    substeps: u64,
+    clock: FrameClock,
     points: Vec<[f64; 2]>,
 }
 
 impl Swimmer {
     /// A swimmer running `scenario` (a `fish` scenario) with RK4 on a fixed `substep`.
     pub fn new(scenario: &Scenario, substep: f64) -> Result<Self, Error> {
-        let mut options = scenario.sim;
-        options.integrator = Method::rk4(substep);
-        options.t_max = 1e7;
-        options.max_steps = 1_000_000_000;
-        options.validate()?;
+        let options = game_options(scenario, substep)?;
         let model = scenario.build()?;
         if model.as_fish().is_none() {
             return Err(Error::Invalid {
@@ -82,9 +75,7 @@ impl Swimmer {
         Ok(Self {
             scenario: scenario.clone(),
             sim,
-            substep,
-            backlog: 0.0,
-            substeps: 0,
+            clock: FrameClock::new(substep),
             points: Vec::new(),
         })
     }
@@ -100,15 +91,10 @@ impl Swimmer {
     /// Advance by a frame of `dt` seconds in whole substeps; the outcome if the run has
     /// ended (a coupling that diverged).
     pub fn step(&mut self, dt: f64) -> Option<&Outcome> {
-        if self.sim.outcome().is_none() && dt.is_finite() && dt > 0.0 {
-            self.backlog += dt;
-            let n = ((self.backlog / self.substep) as u64).min(MAX_SUBSTEPS_PER_FRAME as u64);
-            if n > 0 {
-                let target = (self.substeps + n) as f64 * self.substep;
-                self.sim.run_until(target, &mut ());
-                self.substeps += n;
-                self.backlog = (self.backlog - n as f64 * self.substep).min(self.substep);
-            }
+        if self.sim.outcome().is_none()
+            && let Some(target) = self.clock.frame(dt)
+        {
+            self.sim.run_until(target, &mut ());
         }
         self.sim.outcome()
     }

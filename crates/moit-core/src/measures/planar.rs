@@ -49,7 +49,9 @@ impl<'a> PlanarMeter<'a> {
     /// no planar pose or no generalised velocity.
     pub fn new(model: &'a dyn Model, from: f64) -> Option<Self> {
         let dof = model.dof().filter(|d| *d > 0)?;
-        model.planar_pose(&vec![0.0; model.dim()])?;
+        let buffer = vec![0.0; model.dim()];
+        // Whether the model has a pose at all (it reads indices only, not values).
+        model.planar_pose(&buffer)?;
         Some(Self {
             model,
             from,
@@ -59,7 +61,7 @@ impl<'a> PlanarMeter<'a> {
             last: None,
             samples: 0,
             arc: 0.0,
-            buffer: vec![0.0; model.dim()],
+            buffer,
         })
     }
 
